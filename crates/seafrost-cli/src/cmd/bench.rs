@@ -78,6 +78,11 @@ pub fn run(a: &BenchArgs) -> CliResult {
     let mut passes: BTreeMap<String, PassAcc> = BTreeMap::new();
     let mut cpu: BTreeMap<String, Vec<f64>> = BTreeMap::new();
     let mut counters: BTreeMap<String, f64> = BTreeMap::new();
+    // Frames in which each node of the schedule recorded nothing.
+    let mut skipped: BTreeMap<String, u32> = seafrost::render::schedule::FRAME
+        .iter()
+        .map(|n| (n.name.to_string(), 0))
+        .collect();
     let (mut cpu_frame, mut gpu_frame, mut wall_frame) = (Vec::new(), Vec::new(), Vec::new());
     for i in 0..(a.warmup + a.frames) {
         let input = FrameInput::from_scene(&scene, a.time, i as u64, a.fps, a.static_camera);
@@ -123,6 +128,9 @@ pub fn run(a: &BenchArgs) -> CliResult {
         for (name, v) in &stats.counters {
             *counters.entry(name.clone()).or_default() += v;
         }
+        for name in &stats.skipped {
+            *skipped.entry(name.clone()).or_default() += 1;
+        }
     }
     let mut rows: Vec<(String, PassAcc)> = passes.into_iter().collect();
     rows.sort_by_key(|r| r.1.order);
@@ -158,6 +166,8 @@ pub fn run(a: &BenchArgs) -> CliResult {
             "cpu_ms": cpu_json,
             "passes": passes_json,
             "counters": counters,
+            "schedule": seafrost::render::schedule::FRAME.iter().map(|n| n.name).collect::<Vec<_>>(),
+            "skipped_frames": skipped,
         });
         println!(
             "{}",
@@ -198,6 +208,14 @@ pub fn run(a: &BenchArgs) -> CliResult {
         }
         for (k, v) in &counters {
             println!("counter {k}: {v}");
+        }
+        let never: Vec<&str> = skipped
+            .iter()
+            .filter(|(_, n)| **n as usize == a.frames as usize)
+            .map(|(k, _)| k.as_str())
+            .collect();
+        if !never.is_empty() {
+            println!("schedule nodes that recorded nothing: {}", never.join(", "));
         }
     }
     Ok(())

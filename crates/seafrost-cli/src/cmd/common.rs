@@ -37,7 +37,7 @@ pub fn gpu_error(e: GpuError) -> CliError {
 pub fn render_error(e: seafrost::render::RenderError) -> CliError {
     use seafrost::render::RenderError as R;
     match e {
-        R::Size(..) | R::Settings(_) | R::Scene(_) => CliError::input(e),
+        R::Size(..) | R::Settings(_) | R::Scene(_) | R::UnknownPass(_) => CliError::input(e),
         R::Gpu(g) => gpu_error(g),
     }
 }

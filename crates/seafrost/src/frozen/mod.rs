@@ -569,8 +569,8 @@ impl FrostGpu {
     /// Generate and upload the textures (a few milliseconds, once per renderer).
     pub fn new(gpu: &Gpu) -> FrostGpu {
         let uniform =
-            crate::render::util::uniform_buffer(gpu, "frost", std::mem::size_of::<FrostUniform>());
-        let droplets = crate::render::gpu_scene::upload_texture(
+            crate::gpu::util::uniform_buffer(gpu, "frost", std::mem::size_of::<FrostUniform>());
+        let droplets = crate::frame::gpu_scene::upload_texture(
             gpu,
             &droplet_texture(DROPLET_SIZE, 0x5eaf_0057),
         );

@@ -2,6 +2,7 @@
 
 pub mod bloom;
 pub mod exposure;
+pub mod finish;
 pub mod grade;
 pub mod motion_blur;
 pub mod sun_shafts;

@@ -1,28 +1,33 @@
-//! The renderer: a fully dynamic HDR forward renderer with a deferred-style prepass.
+//! The renderer: a fully dynamic HDR forward renderer with a deferred-style prepass, run as a
+//! declared schedule of passes over a frame context computed once per frame.
 //!
-//! See [`renderer`] for the order of passes in a frame.
+//! This is the top layer: it gathers every effect's settings ([`RenderSettings`]), owns the
+//! effects ([`effects`]), computes the frame context ([`prepare`]) and runs the passes in the
+//! order of [`schedule::FRAME`]. See `docs/ARCHITECTURE.md`.
 
-pub mod camera;
-pub mod frame;
-pub mod gpu_scene;
-pub mod lighting;
+pub mod effects;
+pub mod prepare;
 pub mod renderer;
-mod settings;
-pub mod skin;
-pub mod sky;
-pub mod stats;
-pub mod util;
+pub mod schedule;
+pub mod settings;
 
 pub use renderer::{FrameInput, RenderError, Renderer};
 pub use settings::*;
-pub use stats::{FrameStats, PassStat};
+
+// Paths of modules that moved down the layers (kept so that code using them still builds).
+pub use crate::camera;
+pub use crate::frame::stats::{FrameStats, PassStat};
+pub use crate::frame::{gpu_scene, stats, uniforms as frame};
+pub use crate::gpu::util;
+pub use crate::scene_pass::lighting;
+pub use crate::{skin, sky};
 
 /// Every renderer shader, composed, for naga validation.
 pub fn shaders() -> Vec<(&'static str, String)> {
     vec![
-        ("scene", renderer::scene_wgsl()),
-        ("sky", renderer::sky_wgsl()),
-        ("shadow", renderer::shadow_wgsl()),
-        ("skin", renderer::skin_wgsl()),
+        ("scene", crate::scene_pass::scene_wgsl()),
+        ("sky", crate::sky::sky_wgsl()),
+        ("shadow", crate::shadow::shadow_wgsl()),
+        ("skin", crate::skin::skin_wgsl()),
     ]
 }

@@ -1,125 +1,13 @@
 //! User-facing renderer settings, with documented ranges and defaults. Each validates into an
 //! error, never a panic. The GPU-side uniforms are separate `#[repr(C)]` mirrors.
+//!
+//! Each effect's settings live in its folder; [`RenderSettings`] gathers them.
 
-/// Which filmic curve maps HDR scene colour to display.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Tonemapper {
-    /// Narkowicz's 2015 fit of the ACES reference rendering transform (RRT+ODT).
-    #[default]
-    AcesFitted,
-    /// Hable's "Uncharted 2" filmic curve, white point 11.2.
-    Hable,
-    /// Extended Reinhard on luminance, white point 4.
-    Reinhard,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct ShadowSettings {
-    /// Number of sun cascades, 3..=4.
-    pub cascades: u32,
-    /// Resolution of each cascade, 256..=4096.
-    pub cascade_resolution: u32,
-    /// Distance covered by the cascades, metres, > near.
-    pub distance: f32,
-    /// Split blend between uniform (0) and logarithmic (1) cascade splits.
-    pub split_lambda: f32,
-    /// Shadow-casting point lights, 0..=8 (the first lights flagged `cast_shadows`).
-    pub max_point_shadows: u32,
-    /// Resolution of each cube face, 64..=2048.
-    pub point_resolution: u32,
-    /// PCF kernel radius in texels, 0..=4.
-    pub pcf_radius: f32,
-    /// Depth bias in texels.
-    pub bias: f32,
-}
-
-impl Default for ShadowSettings {
-    fn default() -> Self {
-        ShadowSettings {
-            cascades: 4,
-            cascade_resolution: 1024,
-            distance: 250.0,
-            split_lambda: 0.8,
-            max_point_shadows: 4,
-            point_resolution: 256,
-            pcf_radius: 1.5,
-            bias: 1.0,
-        }
-    }
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct BloomSettings {
-    pub enabled: bool,
-    /// Amount of the blurred image added back, 0..=1.
-    pub intensity: f32,
-    /// Blur radius as a fraction of the image height per mip, 0.1..=2.
-    pub radius: f32,
-}
-
-impl Default for BloomSettings {
-    fn default() -> Self {
-        BloomSettings {
-            enabled: true,
-            intensity: 0.04,
-            radius: 1.0,
-        }
-    }
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct ExposureSettings {
-    /// Eye adaptation from a luminance histogram; off = `fixed_ev`.
-    pub auto: bool,
-    /// Exposure value (EV100) used when `auto` is off.
-    pub fixed_ev: f32,
-    /// Added to the metered exposure, in stops.
-    pub compensation: f32,
-    /// Limits of the metered EV100.
-    pub min_ev: f32,
-    pub max_ev: f32,
-    /// Adaptation speed toward brighter / darker scenes, in 1/s.
-    pub speed_up: f32,
-    pub speed_down: f32,
-}
-
-impl Default for ExposureSettings {
-    fn default() -> Self {
-        ExposureSettings {
-            auto: true,
-            fixed_ev: 4.0,
-            compensation: 0.0,
-            min_ev: -8.0,
-            max_ev: 16.0,
-            speed_up: 3.0,
-            speed_down: 1.0,
-        }
-    }
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct SkySettings {
-    /// Rayleigh scattering scale (1 = Earth).
-    pub rayleigh: f32,
-    /// Mie scattering scale (haze; 1 = clear day).
-    pub mie: f32,
-    /// Scale of sky light used as ambient on surfaces.
-    pub ambient: f32,
-    /// Distance fog density (1/m) along the view ray, tinted by the sky.
-    pub fog_density: f32,
-}
-
-impl Default for SkySettings {
-    fn default() -> Self {
-        SkySettings {
-            rayleigh: 1.0,
-            mie: 1.0,
-            ambient: 1.0,
-            fog_density: 0.0015,
-        }
-    }
-}
+pub use crate::post::bloom::BloomSettings;
+pub use crate::post::exposure::ExposureSettings;
+pub use crate::post::tonemap::Tonemapper;
+pub use crate::shadow::ShadowSettings;
+pub use crate::sky::SkySettings;
 
 /// Everything the renderer lets a user tune. Effects add their own fields as they land.
 #[derive(Clone, Debug, PartialEq, Default)]

@@ -12,11 +12,13 @@
 
 pub mod desc;
 pub mod grid;
+pub mod passes;
 pub mod reflection;
+pub mod reflection_pass;
 pub mod textures;
 
 use crate::gpu::Gpu;
-use crate::render::util::{self, layout};
+use crate::gpu::util::{self, layout};
 use crate::shaders;
 use glam::{Vec2, Vec3};
 use seafrost_ocean::{Ocean, OceanFrame, OceanParams};
@@ -608,7 +610,7 @@ impl Water {
             "water.caustics",
             std::mem::size_of::<CausticsUniform>(),
         );
-        let caustics_view = crate::render::gpu_scene::upload_texture(
+        let caustics_view = crate::frame::gpu_scene::upload_texture(
             gpu,
             &crate::scene::TextureData {
                 name: "water.caustics".into(),

@@ -23,7 +23,7 @@
 //!   of reflections on a rough sea, and less aliasing of the half-resolution image.
 
 use crate::gpu::Gpu;
-use crate::render::util::{self, layout};
+use crate::gpu::util::{self, layout};
 use crate::shaders;
 use glam::{Mat4, Vec3, Vec4};
 use std::sync::Arc;
@@ -895,7 +895,7 @@ pub fn blur_wgsl() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::camera::projection;
+    use crate::camera::projection;
 
     fn clip(m: Mat4, p: Vec3) -> Vec4 {
         m * p.extend(1.0)

@@ -2,7 +2,7 @@
 //! the four detail normal layers (baked once from a small second simulation), and foam.
 
 use crate::gpu::Gpu;
-use crate::render::util::f32_to_half;
+use crate::gpu::util::f32_to_half;
 use seafrost_ocean::{Ocean, OceanFrame, OceanParams};
 
 fn mip_chain(n: u32, base: Vec<[f32; 4]>) -> Vec<(u32, Vec<[f32; 4]>)> {
@@ -184,7 +184,7 @@ pub fn foam(gpu: &Gpu) -> wgpu::TextureView {
         rgba8: foam_pattern(256),
         srgb: false,
     };
-    crate::render::gpu_scene::upload_texture(gpu, &t)
+    crate::frame::gpu_scene::upload_texture(gpu, &t)
 }
 
 /// A tileable caustic pattern (Dave Hoskins' "Tileable Water Caustic" iteration, evaluated

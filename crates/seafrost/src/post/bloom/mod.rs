@@ -4,8 +4,27 @@
 //! `c' = lerp(c, bloom, intensity)`, which conserves energy (no threshold, so nothing pops).
 
 use crate::gpu::Gpu;
-use crate::render::util;
+use crate::gpu::util;
 use crate::shaders;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct BloomSettings {
+    pub enabled: bool,
+    /// Amount of the blurred image added back, 0..=1.
+    pub intensity: f32,
+    /// Blur radius as a fraction of the image height per mip, 0.1..=2.
+    pub radius: f32,
+}
+
+impl Default for BloomSettings {
+    fn default() -> Self {
+        BloomSettings {
+            enabled: true,
+            intensity: 0.04,
+            radius: 1.0,
+        }
+    }
+}
 
 pub const WGSL: &str = include_str!("bloom.wgsl");
 const MAX_LEVELS: u32 = 6;

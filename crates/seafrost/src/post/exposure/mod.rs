@@ -3,15 +3,44 @@
 //! 2014 (EV100 and the saturation-based exposure 1 / (1.2 · 2^EV100)).
 //!
 //! The exposure never leaves the GPU: the tonemapper reads the multiplier from [`buffer`].
-//! [`ExposureSettings`](crate::render::ExposureSettings) gives the EV range, the compensation
+//! [`ExposureSettings`](ExposureSettings) gives the EV range, the compensation
 //! and the adaptation speeds (faster toward bright scenes, as eyes do).
 //!
 //! [`buffer`]: AutoExposure::buffer
 
 use crate::gpu::Gpu;
-use crate::render::ExposureSettings;
-use crate::render::util;
+use crate::gpu::util;
 use crate::shaders;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExposureSettings {
+    /// Eye adaptation from a luminance histogram; off = `fixed_ev`.
+    pub auto: bool,
+    /// Exposure value (EV100) used when `auto` is off.
+    pub fixed_ev: f32,
+    /// Added to the metered exposure, in stops.
+    pub compensation: f32,
+    /// Limits of the metered EV100.
+    pub min_ev: f32,
+    pub max_ev: f32,
+    /// Adaptation speed toward brighter / darker scenes, in 1/s.
+    pub speed_up: f32,
+    pub speed_down: f32,
+}
+
+impl Default for ExposureSettings {
+    fn default() -> Self {
+        ExposureSettings {
+            auto: true,
+            fixed_ev: 4.0,
+            compensation: 0.0,
+            min_ev: -8.0,
+            max_ev: 16.0,
+            speed_up: 3.0,
+            speed_down: 1.0,
+        }
+    }
+}
 
 pub const WGSL: &str = include_str!("exposure.wgsl");
 /// Every `STRIDE`-th pixel in x and y votes; enough for a mean and 4× cheaper.
@@ -159,4 +188,10 @@ impl AutoExposure {
         pass.set_pipeline(&self.average_pipe);
         pass.dispatch_workgroups(1, 1, 1);
     }
+}
+
+/// EV100 to the exposure multiplier of a saturation-based sensor (Lagarde & de Rousiers 2014,
+/// "Moving Frostbite to PBR"): 1 / (1.2 · 2^EV100).
+pub fn ev100_to_exposure(ev100: f32) -> f32 {
+    1.0 / (1.2 * 2f32.powf(ev100))
 }

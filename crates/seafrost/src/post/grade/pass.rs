@@ -210,7 +210,7 @@ fn texture_entry(binding: u32, dim: wgpu::TextureViewDimension) -> wgpu::BindGro
 
 impl GradePass {
     /// The GPU timing scope name, as `seafrost bench` prints it.
-    pub const TIMING_SCOPE: &'static str = "post.grade";
+    pub const TIMING_SCOPE: &'static str = crate::frame::names::GRADE;
 
     /// Create the pass for targets of `output_format` (any renderable colour format; for an
     /// sRGB format the shader hands linear values to the hardware's encoding).

@@ -4,7 +4,7 @@
 
 use super::{CameraBlurSettings, MAX_TAPS, UniformPool};
 use crate::gpu::Gpu;
-use crate::render::util::{self, layout};
+use crate::gpu::util::{self, layout};
 use crate::shaders;
 use glam::{Mat4, Quat, Vec3};
 
@@ -189,7 +189,7 @@ impl CameraBlur {
             &pl(&gather_layout),
             &module,
             "fs_gather",
-            crate::render::renderer::HDR_FORMAT,
+            crate::gpu::formats::HDR_FORMAT,
             None,
         );
         let uniforms = UniformPool::new(
@@ -361,7 +361,7 @@ impl CameraBlur {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::camera::projection;
+    use crate::camera::projection;
 
     fn pose(pos: Vec3, target: Vec3) -> Mat4 {
         crate::scene::CameraPose {

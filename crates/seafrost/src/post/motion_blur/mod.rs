@@ -62,11 +62,13 @@
 
 pub mod camera;
 pub mod cpu;
+pub mod effect;
 pub mod object;
 pub mod reference;
 
+use crate::frame::names;
 use crate::gpu::Gpu;
-use crate::render::util;
+use crate::gpu::util;
 
 /// Camera blur shader (velocity + mask, gather).
 pub const CAMERA_WGSL: &str = include_str!("camera_blur.wgsl");
@@ -297,7 +299,7 @@ impl Scratch {
                 gpu,
                 label,
                 size,
-                crate::render::renderer::HDR_FORMAT,
+                crate::gpu::formats::HDR_FORMAT,
                 wgpu::TextureUsages::COPY_SRC,
             )
         };
@@ -488,7 +490,7 @@ impl MotionBlur {
         gpu: &Gpu,
         profiler: &wgpu_profiler::GpuProfiler,
         encoder: &mut wgpu::CommandEncoder,
-        stats: &mut crate::render::FrameStats,
+        stats: &mut crate::frame::FrameStats,
         cs: &CameraBlurSettings,
         os: &ObjectBlurSettings,
         cam: Option<&camera::CameraPlan>,
@@ -498,7 +500,7 @@ impl MotionBlur {
         let gathers = obj.map(|o| o.passes).unwrap_or(0);
         let mut cur = Slot::Hdr;
         if let Some(cp) = cam {
-            let scope = profiler.scope("post.camera_blur", encoder);
+            let scope = profiler.scope(names::CAMERA_BLUR, encoder);
             let enc: &mut wgpu::CommandEncoder = scope.recorder;
             self.camera.record_velocity(
                 gpu,
@@ -543,8 +545,8 @@ impl MotionBlur {
                 );
                 cur = Slot::Hdr;
             }
-            stats.ran("post.camera_blur");
-            stats.pass("post.camera_blur").draw_calls += 1 + cp.passes;
+            stats.ran(names::CAMERA_BLUR);
+            stats.pass(names::CAMERA_BLUR).draw_calls += 1 + cp.passes;
             stats.counter("camera_blur.passes", cp.passes as f64);
             stats.counter("camera_blur.virtual_taps", cp.virtual_taps as f64);
             stats.counter("camera_blur.estimate_px", cp.estimate_px as f64);
@@ -556,20 +558,20 @@ impl MotionBlur {
             near: t.near,
         };
         {
-            let scope = profiler.scope("post.object_blur.mask", encoder);
+            let scope = profiler.scope(names::OBJECT_BLUR_MASK, encoder);
             let n = self.object.record_mask(gpu, scope.recorder, os, op, t.near);
-            stats.ran("post.object_blur.mask");
-            stats.pass("post.object_blur.mask").draw_calls += n;
+            stats.ran(names::OBJECT_BLUR_MASK);
+            stats.pass(names::OBJECT_BLUR_MASK).draw_calls += n;
         }
         {
-            let scope = profiler.scope("post.object_blur.dilate", encoder);
+            let scope = profiler.scope(names::OBJECT_BLUR_DILATE, encoder);
             let n = self
                 .object
                 .record_dilate(gpu, scope.recorder, os, op, &inputs);
-            stats.ran("post.object_blur.dilate");
-            stats.pass("post.object_blur.dilate").draw_calls += n;
+            stats.ran(names::OBJECT_BLUR_DILATE);
+            stats.pass(names::OBJECT_BLUR_DILATE).draw_calls += n;
         }
-        let scope = profiler.scope("post.object_blur.gather", encoder);
+        let scope = profiler.scope(names::OBJECT_BLUR_GATHER, encoder);
         let enc: &mut wgpu::CommandEncoder = scope.recorder;
         // Scratch textures not holding the scene.
         let free: Vec<usize> = (0..3).filter(|&i| cur != Slot::Scratch(i)).collect();
@@ -623,8 +625,8 @@ impl MotionBlur {
                 draws += 2;
             }
         }
-        stats.ran("post.object_blur.gather");
-        stats.pass("post.object_blur.gather").draw_calls += draws;
+        stats.ran(names::OBJECT_BLUR_GATHER);
+        stats.pass(names::OBJECT_BLUR_GATHER).draw_calls += draws;
         stats.counter("object_blur.passes", op.passes as f64);
         stats.counter("object_blur.virtual_taps", op.virtual_taps as f64);
     }

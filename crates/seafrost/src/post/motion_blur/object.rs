@@ -3,8 +3,8 @@
 
 use super::{MAX_TAPS, ObjectBlurSettings, UniformPool};
 use crate::gpu::Gpu;
-use crate::render::renderer::{DEPTH_FORMAT, HDR_FORMAT};
-use crate::render::util::{self, layout};
+use crate::gpu::formats::{DEPTH_FORMAT, HDR_FORMAT};
+use crate::gpu::util::{self, layout};
 use crate::shaders;
 use glam::Mat4;
 
@@ -222,7 +222,7 @@ impl ObjectBlur {
             ],
             immediate_size: 0,
         });
-        let stride = crate::render::gpu_scene::VERTEX_STRIDE;
+        let stride = crate::frame::gpu_scene::VERTEX_STRIDE;
         const POS: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 => Float32x3];
         const PREV: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![4 => Float32x3];
         let velocity_pipeline = d.create_render_pipeline(&wgpu::RenderPipelineDescriptor {

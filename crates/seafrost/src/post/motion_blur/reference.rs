@@ -7,9 +7,9 @@
 //! about `blur / K` pixels per sub-frame shows K distinct copies, so K should exceed the longest
 //! blur in pixels for a clean reference (64–256 in `docs/QUALITY.md`).
 
+use crate::frame::FrameInput;
 use crate::gpu::Gpu;
-use crate::render::FrameInput;
-use crate::render::util::{self, layout};
+use crate::gpu::util::{self, layout};
 use crate::scene::CameraPose;
 use crate::shaders;
 
@@ -116,7 +116,7 @@ impl Accumulator {
             &pl(&resolve_layout),
             &module,
             "fs_resolve",
-            crate::render::renderer::HDR_FORMAT,
+            crate::gpu::formats::HDR_FORMAT,
             None,
         );
         let sums = d.create_buffer(&wgpu::BufferDescriptor {

@@ -33,9 +33,10 @@
 //! changed from the seed.
 
 pub mod cpu;
+mod effect;
 
 use crate::gpu::Gpu;
-use crate::render::util::{self, layout};
+use crate::gpu::util::{self, layout};
 use crate::shaders;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
@@ -334,7 +335,7 @@ impl SunShafts {
             &pl(&src_layout),
             &module,
             "fs_compose",
-            crate::render::renderer::HDR_FORMAT,
+            crate::gpu::formats::HDR_FORMAT,
             Some(blend),
         );
         let sampler = d.create_sampler(&wgpu::SamplerDescriptor {
@@ -540,7 +541,7 @@ impl SunShafts {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::camera::projection;
+    use crate::camera::projection;
     use crate::scene::CameraPose;
 
     #[test]

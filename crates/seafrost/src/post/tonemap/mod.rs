@@ -10,8 +10,20 @@
 //! [`tonemap_display`] is the CPU twin of `tonemap.wgsl`; a test compares the two.
 
 use crate::gpu::Gpu;
-use crate::render::Tonemapper;
 use crate::shaders;
+
+/// Which filmic curve maps HDR scene colour to display.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Tonemapper {
+    /// Narkowicz's 2015 fit of the ACES reference rendering transform (RRT+ODT).
+    #[default]
+    AcesFitted,
+    /// Hable's "Uncharted 2" filmic curve, white point 11.2.
+    Hable,
+    /// Extended Reinhard on luminance, white point 4.
+    Reinhard,
+}
 
 pub const WGSL: &str = include_str!("tonemap.wgsl");
 
@@ -158,7 +170,7 @@ impl TonemapPass {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = crate::render::util::fullscreen_pipeline(
+        let pipeline = crate::gpu::util::fullscreen_pipeline(
             gpu,
             "post.tonemap",
             &pl,
@@ -167,11 +179,8 @@ impl TonemapPass {
             output_format,
             None,
         );
-        let uniform = crate::render::util::uniform_buffer(
-            gpu,
-            "tonemap",
-            std::mem::size_of::<TonemapUniform>(),
-        );
+        let uniform =
+            crate::gpu::util::uniform_buffer(gpu, "tonemap", std::mem::size_of::<TonemapUniform>());
         let sampler = d.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("tonemap"),
             mag_filter: wgpu::FilterMode::Linear,
@@ -188,7 +197,7 @@ impl TonemapPass {
         });
         gpu.queue
             .write_buffer(&default_exposure, 0, bytemuck::cast_slice(&[1.0f32; 4]));
-        let black = crate::render::util::solid_texture(
+        let black = crate::gpu::util::solid_texture(
             gpu,
             "black",
             [0, 0, 0, 0],
@@ -255,7 +264,7 @@ impl TonemapPass {
                 },
             ],
         });
-        crate::render::util::fullscreen_pass(encoder, "post.tonemap", output, &self.pipeline, &bg);
+        crate::gpu::util::fullscreen_pass(encoder, "post.tonemap", output, &self.pipeline, &bg);
     }
 }
 

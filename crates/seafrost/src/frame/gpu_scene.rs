@@ -1,8 +1,8 @@
 //! The scene uploaded to the GPU: vertex/index buffers, material bind groups, skinning.
 
-use super::frame::{MaterialUniform, UNIFORM_STRIDE};
-use super::util;
+use super::uniforms::{MaterialUniform, UNIFORM_STRIDE};
 use crate::gpu::Gpu;
+use crate::gpu::util;
 use crate::scene::{MeshData, Scene, ShadingModel};
 use wgpu::util::DeviceExt;
 

@@ -17,3 +17,6 @@ pub fn skin_vertex_cpu(
     }
     m.transform_point3(Vec3::from(p)).to_array()
 }
+
+mod pass;
+pub use pass::{SkinPass, skin_wgsl};

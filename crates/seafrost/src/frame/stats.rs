@@ -20,6 +20,8 @@ pub struct FrameStats {
     pub cpu_ms: Vec<(String, f64)>,
     /// Named counters (e.g. `light_passes`).
     pub counters: Vec<(String, f64)>,
+    /// The schedule's nodes that recorded nothing this frame (switched off, or nothing to do).
+    pub skipped: Vec<String>,
 }
 
 impl FrameStats {

@@ -9,6 +9,29 @@
 
 use glam::Vec3;
 
+#[derive(Clone, Debug, PartialEq)]
+pub struct SkySettings {
+    /// Rayleigh scattering scale (1 = Earth).
+    pub rayleigh: f32,
+    /// Mie scattering scale (haze; 1 = clear day).
+    pub mie: f32,
+    /// Scale of sky light used as ambient on surfaces.
+    pub ambient: f32,
+    /// Distance fog density (1/m) along the view ray, tinted by the sky.
+    pub fog_density: f32,
+}
+
+impl Default for SkySettings {
+    fn default() -> Self {
+        SkySettings {
+            rayleigh: 1.0,
+            mie: 1.0,
+            ambient: 1.0,
+            fog_density: 0.0015,
+        }
+    }
+}
+
 pub const WGSL: &str = include_str!("sky.wgsl");
 /// Size of the radiance table (latitude-longitude).
 pub const LUT_SIZE: (u32, u32) = (128, 64);
@@ -153,3 +176,6 @@ mod tests {
         );
     }
 }
+
+mod pass;
+pub use pass::{SkyPass, sky_wgsl};

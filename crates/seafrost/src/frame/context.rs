@@ -1,0 +1,163 @@
+//! The frame context: everything the passes of one frame read, computed once by the
+//! renderer's `prepare` step (`render::prepare`) before any pass is recorded. No pass
+//! recomputes a camera, the sun, a cascade, a light's slot or an object's motion.
+
+use super::SceneGpu;
+use crate::camera::{Cascade, Frustum};
+use crate::gpu::Gpu;
+use crate::scene::{CameraPose, InReflection, Scene};
+use glam::{Mat4, Vec3};
+
+/// What one frame needs from the caller: the time, the step since the previous frame, and the
+/// camera now and then (so that a viewer's fly camera and a scene's path work alike).
+#[derive(Clone, Copy, Debug)]
+pub struct FrameInput {
+    pub time: f32,
+    pub dt: f32,
+    pub camera: CameraPose,
+    pub prev_camera: CameraPose,
+    pub frame_index: u64,
+}
+
+impl FrameInput {
+    /// Frame `index` of a scene's own camera path at `fps`, starting at `start`.
+    /// With `static_camera`, the camera stays at its pose at `start`.
+    pub fn from_scene(
+        scene: &Scene,
+        start: f32,
+        index: u64,
+        fps: f32,
+        static_camera: bool,
+    ) -> FrameInput {
+        let dt = 1.0 / fps;
+        let time = start + index as f32 * dt;
+        let (ct, pt) = if static_camera {
+            (start, start)
+        } else {
+            (time, time - dt)
+        };
+        FrameInput {
+            time,
+            dt,
+            camera: scene.camera_at(ct),
+            prev_camera: scene.camera_at(pt),
+            frame_index: index,
+        }
+    }
+}
+
+/// The main camera of the frame, now and one frame before.
+#[derive(Clone, Copy, Debug)]
+pub struct View {
+    pub view: Mat4,
+    pub prev_view: Mat4,
+    pub inv_view: Mat4,
+    pub prev_inv_view: Mat4,
+    /// Reversed-z, infinite-far projection (the same for both frames).
+    pub proj: Mat4,
+    pub view_proj: Mat4,
+    pub prev_view_proj: Mat4,
+    pub frustum: Frustum,
+    pub position: Vec3,
+    pub prev_position: Vec3,
+    pub forward: Vec3,
+    pub near: f32,
+    pub fov_y_deg: f32,
+    pub aspect: f32,
+}
+
+/// The sun of the frame: direction toward it, transmitted colour, the sky's ambient.
+#[derive(Clone, Copy, Debug)]
+pub struct SunLight {
+    pub dir: Vec3,
+    pub color: Vec3,
+    /// Above (or just below) the horizon: the cascades are drawn.
+    pub up: bool,
+    /// Up and bright: it lights the scene and may cast shafts.
+    pub lit: bool,
+    /// Hemisphere ambient: up, horizon, down.
+    pub ambient: [Vec3; 3],
+}
+
+/// Per-frame CPU state of a drawable.
+#[derive(Clone, Copy, Debug)]
+pub struct DrawState {
+    pub center: Vec3,
+    pub radius: f32,
+    /// Its transform or bones changed since the previous frame (object motion blur draws it).
+    pub moving: bool,
+    /// Upper bound of any vertex's motion since the previous frame (world units).
+    pub motion: f32,
+    /// Its frost amount is above 0 this frame (drawn with the frost pipelines).
+    pub frozen: bool,
+    /// How it appears in the planar reflection; `Only` objects skip every main-view pass.
+    pub in_reflection: InReflection,
+}
+
+impl DrawState {
+    /// Drawn in the main view (not a reflection-only stand-in).
+    pub fn main(&self) -> bool {
+        self.in_reflection != InReflection::Only
+    }
+}
+
+/// A point light of the frame that survived culling.
+#[derive(Clone, Copy, Debug)]
+pub struct LightNow {
+    pub pos: Vec3,
+    pub radius: f32,
+    pub color: Vec3,
+    /// Its cube-shadow slot, or -1.
+    pub shadow_slot: i32,
+}
+
+/// The camera mirrored in the water plane, when the planar reflection is re-rendered this frame.
+#[derive(Clone, Copy, Debug)]
+pub struct MirrorView {
+    pub frustum: Frustum,
+    pub position: Vec3,
+}
+
+/// Everything the passes of one frame read. Built once per frame by the renderer.
+pub struct FrameContext<'a> {
+    pub gpu: &'a Gpu,
+    pub scene: &'a Scene,
+    pub input: FrameInput,
+    /// Size of the frame's targets.
+    pub size: (u32, u32),
+    /// Frames rendered before this one (not counting motion-reference sub-frames).
+    pub frames_rendered: u64,
+    pub view: View,
+    pub sun: SunLight,
+    /// One per drawable of [`SceneGpu::drawables`].
+    pub draws: Vec<DrawState>,
+    /// The sun's cascades (empty when the sun is down).
+    pub cascades: Vec<Cascade>,
+    /// Visible point lights, in light-batch order.
+    pub lights: Vec<LightNow>,
+    /// Shadow-casting lights: (index into `lights`, its six face matrices), one per slot.
+    pub shadow_slots: Vec<(usize, [Mat4; 6])>,
+    /// Light batches of [`crate::frame::uniforms::LIGHTS_PER_PASS`] (at least 1).
+    pub light_batches: usize,
+    /// The mirrored camera, when the reflection is re-rendered this frame.
+    pub mirror: Option<MirrorView>,
+    /// A `--motion-reference` sub-frame: the HDR image is summed and post is skipped.
+    pub reference_subframe: bool,
+    /// The scene on the GPU: drawables, meshes, materials, shared bind groups.
+    pub gpu_scene: &'a SceneGpu,
+}
+
+impl FrameContext<'_> {
+    /// The drawables visible in the main view (frustum-culled, reflection-only ones left out).
+    pub fn visible(&self) -> impl Iterator<Item = usize> + '_ {
+        self.draws
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.main() && self.view.frustum.intersects_sphere(s.center, s.radius))
+            .map(|(i, _)| i)
+    }
+    /// Spheres of the visible point lights.
+    pub fn light_spheres(&self) -> Vec<(Vec3, f32)> {
+        self.lights.iter().map(|l| (l.pos, l.radius)).collect()
+    }
+}

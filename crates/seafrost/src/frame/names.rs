@@ -1,0 +1,33 @@
+//! Every pass name of the frame, in one place. A name is the pass's GPU timing scope, its
+//! record in [`super::FrameStats`], and the row `seafrost bench` prints.
+
+pub const SKINNING: &str = "scene.skinning";
+pub const SKY_LUT: &str = "sky.lut";
+pub const SHADOW_SUN: &str = "shadow.sun";
+pub const SHADOW_POINTS: &str = "shadow.points";
+pub const PREPASS: &str = "scene.prepass";
+pub const OPAQUE: &str = "scene.opaque";
+pub const SKY: &str = "sky";
+pub const WATER_REFLECTION: &str = "water.reflection";
+pub const WATER_REFRACTION_COPY: &str = "water.refraction_copy";
+pub const WATER_CAUSTICS: &str = "water.caustics";
+pub const WATER_SURFACE: &str = "water.surface";
+pub const WATER_VISIBILITY: &str = "water.visibility";
+pub const OBJECT_BLUR_VELOCITY: &str = "post.object_blur.velocity";
+/// The motion-blur node of the schedule (camera blur, then object blur).
+pub const MOTION_BLUR: &str = "post.motion_blur";
+pub const CAMERA_BLUR: &str = "post.camera_blur";
+pub const OBJECT_BLUR_MASK: &str = "post.object_blur.mask";
+pub const OBJECT_BLUR_DILATE: &str = "post.object_blur.dilate";
+pub const OBJECT_BLUR_GATHER: &str = "post.object_blur.gather";
+pub const SUN_SHAFTS: &str = "post.sun_shafts";
+pub const MOTION_REFERENCE: &str = "post.motion_reference";
+pub const BLOOM: &str = "post.bloom";
+pub const EXPOSURE: &str = "post.exposure";
+pub const TONEMAP: &str = "post.tonemap";
+pub const GRADE: &str = "post.grade";
+
+/// CPU stages of a frame (`FrameStats::cpu_ms`).
+pub const CPU_PREPARE: &str = "cpu.prepare";
+pub const CPU_RECORD: &str = "cpu.record";
+pub const CPU_SUBMIT: &str = "cpu.submit";

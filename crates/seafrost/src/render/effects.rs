@@ -1,0 +1,52 @@
+//! The effects the schedule runs, and the little per-frame state they share.
+
+use crate::frame::{FrameContext, Recorder};
+use crate::post::finish::Finish;
+use crate::post::grade::Look;
+use crate::post::motion_blur::MotionBlur;
+use crate::post::motion_blur::reference::Accumulator;
+use crate::post::sun_shafts::SunShafts;
+use crate::scene_pass::ScenePass;
+use crate::shadow::Shadows;
+use crate::skin::SkinPass;
+use crate::sky::SkyPass;
+use crate::water::passes::WaterEffect;
+
+pub struct Effects {
+    pub skin: SkinPass,
+    pub sky: SkyPass,
+    pub shadows: Shadows,
+    pub scene: ScenePass,
+    /// The water with its planar reflection (when the scene has a sea and the water is on).
+    pub water: Option<WaterEffect>,
+    pub motion_blur: MotionBlur,
+    pub sun_shafts: SunShafts,
+    pub finish: Finish,
+    /// Sums of `--motion-reference` sub-frames (created on first use).
+    pub reference: Option<Accumulator>,
+    /// This frame's look (the scene's looks at the sun's hour, or the settings' override);
+    /// None: no grade, tonemapping writes the output.
+    pub look: Option<Look>,
+}
+
+impl Effects {
+    /// `post.motion_reference`: in a `--motion-reference` sub-frame, add the HDR image to the
+    /// sums (post is skipped).
+    pub fn accumulate_reference(&mut self, ctx: &FrameContext, rec: &mut Recorder) -> bool {
+        if !ctx.reference_subframe {
+            return false;
+        }
+        let acc = self
+            .reference
+            .as_mut()
+            .expect("render_motion_reference creates the accumulator");
+        let hdr = rec.targets.hdr_current();
+        acc.add(ctx.gpu, rec.encoder, hdr);
+        true
+    }
+
+    /// `post.grade` with this frame's look.
+    pub fn record_grade(&mut self, ctx: &FrameContext, rec: &mut Recorder) -> bool {
+        self.finish.record_grade(ctx, rec, self.look.as_ref())
+    }
+}

@@ -1,0 +1,260 @@
+//! Dynamic shadows: the sun's cascades (`shadow.sun`, 3–4 stable, texel-snapped orthographic
+//! boxes fitted by `camera::fit_cascade`) and the cube faces of up to
+//! [`MAX_POINT_SHADOWS`] point lights (`shadow.points`), depth only, drawn from the frame
+//! context's cascades and shadow slots. The seed: "Completely dynamic lighting and shadows".
+//!
+//! The point-shadow array has one spare layer: the GL backend guesses a cube-array view for
+//! layer counts divisible by 6.
+
+use crate::camera::Frustum;
+use crate::frame::gpu_scene::{UniformArray, VERTEX_STRIDE};
+use crate::frame::{FrameContext, Recorder, names};
+use crate::gpu::Gpu;
+use crate::gpu::formats::SHADOW_FORMAT;
+use crate::shaders;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShadowSettings {
+    /// Number of sun cascades, 3..=4.
+    pub cascades: u32,
+    /// Resolution of each cascade, 256..=4096.
+    pub cascade_resolution: u32,
+    /// Distance covered by the cascades, metres, > near.
+    pub distance: f32,
+    /// Split blend between uniform (0) and logarithmic (1) cascade splits.
+    pub split_lambda: f32,
+    /// Shadow-casting point lights, 0..=8 (the first lights flagged `cast_shadows`).
+    pub max_point_shadows: u32,
+    /// Resolution of each cube face, 64..=2048.
+    pub point_resolution: u32,
+    /// PCF kernel radius in texels, 0..=4.
+    pub pcf_radius: f32,
+    /// Depth bias in texels.
+    pub bias: f32,
+}
+
+impl Default for ShadowSettings {
+    fn default() -> Self {
+        ShadowSettings {
+            cascades: 4,
+            cascade_resolution: 1024,
+            distance: 250.0,
+            split_lambda: 0.8,
+            max_point_shadows: 4,
+            point_resolution: 256,
+            pcf_radius: 1.5,
+            bias: 1.0,
+        }
+    }
+}
+
+pub use crate::frame::draw::MAX_POINT_SHADOWS;
+pub const WGSL: &str = include_str!("shadow.wgsl");
+
+/// The composed WGSL of the shadow pass.
+pub fn shadow_wgsl() -> String {
+    shaders::compose(&[WGSL])
+}
+
+pub struct Shadows {
+    pipeline: wgpu::RenderPipeline,
+    sun_layers: Vec<wgpu::TextureView>,
+    point_layers: Vec<wgpu::TextureView>,
+    /// Array views, for frame group 0.
+    pub sun_view: wgpu::TextureView,
+    pub point_view: wgpu::TextureView,
+}
+
+impl Shadows {
+    /// Shadow maps of `cascade_resolution`² (4 layers) and `point_resolution`² (6 per light).
+    pub fn new(
+        gpu: &Gpu,
+        cascade_resolution: u32,
+        point_resolution: u32,
+        shadow_view_layout: &wgpu::BindGroupLayout,
+        object_layout: &wgpu::BindGroupLayout,
+    ) -> Shadows {
+        let d = &gpu.device;
+        let array = |label, res: u32, layers: u32| {
+            let t = d.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d {
+                    width: res,
+                    height: res,
+                    depth_or_array_layers: layers,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: SHADOW_FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                    | wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            });
+            let layer_views = (0..layers)
+                .map(|l| {
+                    t.create_view(&wgpu::TextureViewDescriptor {
+                        dimension: Some(wgpu::TextureViewDimension::D2),
+                        base_array_layer: l,
+                        array_layer_count: Some(1),
+                        ..Default::default()
+                    })
+                })
+                .collect();
+            let view = t.create_view(&wgpu::TextureViewDescriptor {
+                dimension: Some(wgpu::TextureViewDimension::D2Array),
+                ..Default::default()
+            });
+            (layer_views, view)
+        };
+        let (sun_layers, sun_view) = array(names::SHADOW_SUN, cascade_resolution, 4);
+        let point_count = (MAX_POINT_SHADOWS * 6 + 1) as u32;
+        let (point_layers, point_view) = array(names::SHADOW_POINTS, point_resolution, point_count);
+
+        let module = gpu.shader("shadow", &shadow_wgsl());
+        let layout = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("shadow"),
+            bind_group_layouts: &[Some(shadow_view_layout), Some(object_layout)],
+            immediate_size: 0,
+        });
+        let pos_only = [wgpu::VertexAttribute {
+            format: wgpu::VertexFormat::Float32x3,
+            offset: 0,
+            shader_location: 0,
+        }];
+        let pipeline = d.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("shadow"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_shadow"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: VERTEX_STRIDE,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &pos_only,
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: SHADOW_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                stencil: Default::default(),
+                bias: wgpu::DepthBiasState {
+                    constant: 2,
+                    slope_scale: 2.0,
+                    clamp: 0.0,
+                },
+            }),
+            multisample: Default::default(),
+            fragment: None,
+            multiview_mask: None,
+            cache: None,
+        });
+        Shadows {
+            pipeline,
+            sun_layers,
+            point_layers,
+            sun_view,
+            point_view,
+        }
+    }
+
+    fn depth_pass<'e>(
+        encoder: &'e mut wgpu::CommandEncoder,
+        label: &str,
+        view: &wgpu::TextureView,
+    ) -> wgpu::RenderPass<'e> {
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(label),
+            color_attachments: &[],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
+    }
+
+    /// `shadow.sun`: each cascade, drawing the casters inside its light-space box (extended
+    /// toward the sun). Skipped when the sun is down.
+    pub fn record_sun(&self, ctx: &FrameContext, rec: &mut Recorder) -> bool {
+        if !ctx.sun.up {
+            return false;
+        }
+        let g = ctx.gpu_scene;
+        rec.scope(names::SHADOW_SUN, |enc, stats, _| {
+            for (ci, c) in ctx.cascades.iter().enumerate() {
+                let mut pass = Self::depth_pass(enc, names::SHADOW_SUN, &self.sun_layers[ci]);
+                pass.set_pipeline(&self.pipeline);
+                pass.set_bind_group(0, &g.shadow_view_bind, &[UniformArray::offset(ci)]);
+                for (di, st) in ctx.draws.iter().enumerate() {
+                    let dr = &g.drawables[di];
+                    if !dr.cast_shadows || dr.first_person {
+                        continue;
+                    }
+                    let p = c.light_view.transform_point3(st.center);
+                    let box_c = (c.view_proj * st.center.extend(1.0)).truncate();
+                    let r_ndc = st.radius / c.half;
+                    if box_c.x.abs() > 1.0 + r_ndc || box_c.y.abs() > 1.0 + r_ndc {
+                        continue;
+                    }
+                    let depth = -p.z;
+                    if depth + st.radius < c.depth_range.0 || depth - st.radius > c.depth_range.1 {
+                        continue;
+                    }
+                    g.draw_positions(&mut pass, di, stats, names::SHADOW_SUN);
+                }
+                stats.ran(names::SHADOW_SUN);
+            }
+        });
+        true
+    }
+
+    /// `shadow.points`: six faces per shadow slot, drawing the casters within the light's
+    /// radius and the face's frustum.
+    pub fn record_points(&self, ctx: &FrameContext, rec: &mut Recorder) -> bool {
+        if ctx.shadow_slots.is_empty() {
+            return false;
+        }
+        let g = ctx.gpu_scene;
+        rec.scope(names::SHADOW_POINTS, |enc, stats, _| {
+            for (slot, (li, faces)) in ctx.shadow_slots.iter().enumerate() {
+                let light = ctx.lights[*li];
+                for (f, m) in faces.iter().enumerate() {
+                    let layer = slot * 6 + f;
+                    let fr = Frustum::from_matrix(*m);
+                    let mut pass =
+                        Self::depth_pass(enc, names::SHADOW_POINTS, &self.point_layers[layer]);
+                    pass.set_pipeline(&self.pipeline);
+                    let offset = UniformArray::offset(4 + layer);
+                    pass.set_bind_group(0, &g.shadow_view_bind, &[offset]);
+                    for (di, st) in ctx.draws.iter().enumerate() {
+                        let dr = &g.drawables[di];
+                        if !dr.cast_shadows || dr.first_person {
+                            continue;
+                        }
+                        if st.center.distance(light.pos) > st.radius + light.radius
+                            || !fr.intersects_sphere(st.center, st.radius)
+                        {
+                            continue;
+                        }
+                        g.draw_positions(&mut pass, di, stats, names::SHADOW_POINTS);
+                    }
+                    stats.ran(names::SHADOW_POINTS);
+                }
+            }
+        });
+        true
+    }
+}
