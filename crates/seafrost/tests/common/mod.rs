@@ -8,7 +8,8 @@
 //! * A failed comparison writes `target/test-output/NAME.actual.png` and `NAME.diff.png` (the
 //!   FLIP error map, magma colours) and prints both paths.
 //!
-//! Every test binary includes this file with `mod common;`; not every binary uses every item.
+//! The four test binaries (`tests/{render,water,post,scene_and_frozen}/main.rs`) each include this
+//! file with `#[path = "../common/mod.rs"] mod common;`; not every binary uses every item.
 #![allow(dead_code)]
 
 use glam::{Mat4, Vec3, Vec4};
@@ -45,7 +46,9 @@ pub const MAX_FRACTION_OVER: f32 = 0.002;
 static GPU: OnceLock<Mutex<Gpu>> = OnceLock::new();
 
 /// The shared headless device of this test binary. Tests that use it run one at a time (the
-/// software rasterizers use every core anyway), and each starts with a clean error list.
+/// software rasterizers use every core anyway), and each starts with a clean error list. Every
+/// GPU test of a binary takes this one device (one lock), so the former files, now modules of
+/// one binary that runs tests on parallel threads, still never render at the same time.
 ///
 /// Panics (fails the test) when there is no adapter.
 pub fn gpu() -> MutexGuard<'static, Gpu> {

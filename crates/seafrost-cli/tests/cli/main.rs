@@ -1,0 +1,8 @@
+//! The `seafrost` command from the outside (one test binary; each module was its own file under tests/).
+//!
+//! Run one former file with a filter on its module: `cargo test -p seafrost-cli --test cli -- MODULE::`.
+
+mod grade_cli;
+mod ocean_cli;
+mod render_cli;
+mod view_cli;

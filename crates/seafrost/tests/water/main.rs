@@ -1,0 +1,11 @@
+//! Integration tests of seafrost: water (one test binary; each module was its own file under tests/).
+//!
+//! Run one former file with a filter on its module: `cargo test -p seafrost --test water -- MODULE::`.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod water_reflection;
+mod water_refraction;
+mod water_sines;
+mod water_surface;
