@@ -5,6 +5,7 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+mod custom_pass;
 mod noise_perlin;
 mod render_errors;
 mod render_images;

@@ -3,12 +3,11 @@
 //! after `post.sun_shafts` (on the HDR colour, through the schedule's ping-pong pair), each
 //! compared with the example's CPU twin applied to the same frame rendered without it.
 
-mod common;
-#[path = "../examples/custom_pass.rs"]
+#[path = "../../examples/custom_pass.rs"]
 #[allow(dead_code)]
 mod example;
 
-use common::{H, W};
+use crate::common::{self, H, W};
 use example::Vignette;
 use seafrost::frame::names;
 use seafrost::gpu::{Gpu, readback};
