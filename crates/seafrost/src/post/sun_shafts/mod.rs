@@ -15,7 +15,7 @@
 //!    point multiply: pass k covers s ∈ [0, 1/samples^k) and the passes compose *exactly*
 //!    into evenly spaced taps. (With linear steps, a later pass at a tap near the sun covers
 //!    a shorter distance than at the pixel, the taps bunch up, and the iteration is far from
-//!    the 512-tap result. `tests/post_shafts_accumulation.rs` checks the GPU passes against the
+//!    the 512-tap result. `tests/post/post_shafts_accumulation.rs` checks the GPU passes against the
 //!    CPU reference, and that the geometric 3 × 8 iteration is far closer to the continuous
 //!    radial integral than one pass of 8.) Weights are `decay^s`
 //!    (Mitchell's per-sample decay, made independent of the tap count), normalised.
