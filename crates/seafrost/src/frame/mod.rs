@@ -9,6 +9,7 @@
 pub mod context;
 pub mod custom;
 pub mod draw;
+pub mod effect;
 pub mod gpu_scene;
 pub mod names;
 pub mod recorder;
@@ -19,6 +20,7 @@ pub mod uniforms;
 pub use context::{DrawState, FrameContext, FrameInput, LightNow, MirrorView, SunLight, View};
 pub use custom::{CustomPass, PassIo};
 pub use draw::{Drawable, FrameLayouts, FrameResources, SceneGpu};
+pub use effect::Effect;
 pub use recorder::Recorder;
 pub use stats::{FrameStats, PassStat};
 pub use targets::{Slot, Targets};

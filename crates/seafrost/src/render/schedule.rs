@@ -3,13 +3,13 @@
 //! returns false recorded nothing this frame and is listed in `FrameStats::skipped`.
 //! Passes from outside the crate go after a named node (`Renderer::insert_pass`).
 //!
-//! Adding an effect: its folder (settings, pass, WGSL, CPU twin, tests), a field in
-//! [`Effects`], and its line here.
+//! Adding an effect: its folder (settings, an [`Effect`](crate::frame::Effect) or record
+//! methods, WGSL, CPU twin, tests), a field in [`Effects`], and its line here.
 
 use super::effects::Effects;
 use super::settings::RenderSettings;
 use crate::frame::Slot::*;
-use crate::frame::{FrameContext, Recorder, Slot, names};
+use crate::frame::{FrameContext, Recorder, Slot, effect, names};
 
 /// Records a node's passes; false when it recorded nothing.
 pub type Run = fn(&mut Effects, &RenderSettings, &FrameContext, &mut Recorder) -> bool;
@@ -53,8 +53,8 @@ pub const FRAME: &[Node] = &[
     node(names::WATER_VISIBILITY, &[Depth, WaterCopies], &[WaterCopies],
         |e, _, c, r| e.water.as_mut().is_some_and(|w| w.record_visibility(c, r))),
     node(names::MOTION_BLUR, &[Hdr, Depth, Id, Skinned], &[Hdr, ObjectVelocity],
-        |e, s, c, r| e.motion_blur.record_frame(c, r, &s.camera_blur, &s.object_blur)),
-    node(names::SUN_SHAFTS, &[Hdr, Depth], &[Hdr], |e, s, c, r| e.sun_shafts.record_frame(c, r, &s.sun_shafts)),
+        |e, s, c, r| effect::run(&mut e.motion_blur, c, r, &(&s.camera_blur, &s.object_blur))),
+    node(names::SUN_SHAFTS, &[Hdr, Depth], &[Hdr], |e, s, c, r| effect::run(&mut e.sun_shafts, c, r, &s.sun_shafts)),
     node(names::MOTION_REFERENCE, &[Hdr], &[], |e, _, c, r| e.accumulate_reference(c, r)),
     node(names::BLOOM, &[Hdr], &[], |e, s, c, r| !c.reference_subframe && e.finish.record_bloom(c, r, &s.bloom)),
     node(names::EXPOSURE, &[Hdr], &[], |e, s, c, r| !c.reference_subframe && e.finish.record_exposure(c, r, &s.exposure)),

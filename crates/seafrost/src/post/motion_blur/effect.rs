@@ -3,7 +3,7 @@
 //! [`MotionBlur::record`]. The `--motion-reference` ground truth is in [`super::reference`].
 
 use super::{CameraBlurSettings, MotionBlur, ObjectBlurSettings, camera, object};
-use crate::frame::{FrameContext, Recorder, names};
+use crate::frame::{Effect, FrameContext, Recorder, names};
 
 /// The visible drawables whose transform or bones changed this frame (object blur draws them).
 pub fn moving(ctx: &FrameContext, os: &ObjectBlurSettings, shutter: f32) -> Vec<usize> {
@@ -45,36 +45,55 @@ pub fn object_plan(
     Some(object::plan(os, est, h))
 }
 
-impl MotionBlur {
-    /// Camera blur, then object blur (velocity pass, mask, dilation, gather), on the HDR
-    /// colour in place. Records nothing when both are off or nothing moves.
-    pub fn record_frame(
-        &self,
+/// What motion blur does this frame.
+pub struct MotionPlan {
+    /// The drawables the object velocity pass draws.
+    pub moving: Vec<usize>,
+    pub object: Option<object::ObjectPlan>,
+    pub camera: Option<camera::CameraPlan>,
+}
+
+impl<'a> Effect<(&'a CameraBlurSettings, &'a ObjectBlurSettings)> for MotionBlur {
+    type Plan = MotionPlan;
+
+    /// Nothing when both blurs are off, or nothing moves enough.
+    fn plan(
+        &mut self,
+        ctx: &FrameContext,
+        &(cs, os): &(&'a CameraBlurSettings, &'a ObjectBlurSettings),
+    ) -> Option<MotionPlan> {
+        let moving = moving(ctx, os, cs.shutter);
+        let object = object_plan(ctx, os, cs.shutter, &moving);
+        let v = &ctx.view;
+        let camera = camera::plan(cs, v.view, v.prev_view, v.proj, v.near, ctx.size);
+        (object.is_some() || camera.is_some()).then_some(MotionPlan {
+            moving,
+            object,
+            camera,
+        })
+    }
+
+    /// The object velocity pass (when objects move), then camera blur and object blur (mask,
+    /// dilation, gather) on the HDR colour in place.
+    fn record(
+        &mut self,
         ctx: &FrameContext,
         rec: &mut Recorder,
-        cs: &CameraBlurSettings,
-        os: &ObjectBlurSettings,
-    ) -> bool {
-        let shutter = cs.shutter;
-        let moving = moving(ctx, os, shutter);
-        let obj_plan = object_plan(ctx, os, shutter, &moving);
+        &(cs, os): &(&'a CameraBlurSettings, &'a ObjectBlurSettings),
+        p: MotionPlan,
+    ) {
         let g = ctx.gpu_scene;
-        if obj_plan.is_some() {
+        if p.object.is_some() {
             rec.scope(names::OBJECT_BLUR_VELOCITY, |enc, stats, tg| {
                 let mut pass =
                     self.object
-                        .begin_velocity_pass(ctx.gpu, enc, &tg.depth_view, shutter, os);
+                        .begin_velocity_pass(ctx.gpu, enc, &tg.depth_view, cs.shutter, os);
                 pass.set_bind_group(0, g.frame_bind(), &[]);
-                for &di in &moving {
+                for &di in &p.moving {
                     g.draw(&mut pass, di, stats, names::OBJECT_BLUR_VELOCITY);
                 }
                 stats.ran(names::OBJECT_BLUR_VELOCITY);
             });
-        }
-        let v = &ctx.view;
-        let cam_plan = camera::plan(cs, v.view, v.prev_view, v.proj, v.near, ctx.size);
-        if cam_plan.is_none() && obj_plan.is_none() {
-            return false;
         }
         let (hdr, hdr_view) = rec.targets.current(crate::frame::Slot::Hdr).expect("hdr");
         let targets = super::BlurTargets {
@@ -82,19 +101,19 @@ impl MotionBlur {
             hdr_view,
             depth: &rec.targets.depth_view,
             id: &rec.targets.id_view,
-            near: v.near,
+            near: ctx.view.near,
         };
-        self.record(
+        MotionBlur::record(
+            self,
             ctx.gpu,
             rec.profiler,
             rec.encoder,
             rec.stats,
             cs,
             os,
-            cam_plan.as_ref(),
-            obj_plan.as_ref(),
+            p.camera.as_ref(),
+            p.object.as_ref(),
             &targets,
         );
-        true
     }
 }
