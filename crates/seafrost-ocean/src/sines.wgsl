@@ -34,9 +34,11 @@ struct SineWave {
 
 struct SinesUniform {
     count: u32,
-    pad0: u32,
-    pad1: u32,
-    pad2: u32,
+    // No member name ends in a digit: naga's WGSL writer would rename it (`pad0_`), and
+    // seafrost composes this file as a shared module (naga_oil writes such headers back).
+    pad_a: u32,
+    pad_b: u32,
+    pad_c: u32,
     waves: array<SineWave, 64>,
 }
 

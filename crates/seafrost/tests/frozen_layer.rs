@@ -18,7 +18,6 @@
 mod common;
 
 use seafrost::frozen::*;
-use seafrost::shaders;
 
 #[test]
 fn snow_is_monotonic_in_up() {
@@ -211,6 +210,14 @@ fn schedules() {
 }
 
 const TEST_WGSL: &str = r#"
+#import seafrost::common::{FullscreenOut, fullscreen_vertex}
+#import seafrost::frozen::{freeze_coverage, frost_variation, glitter_value, snow_amount}
+
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
+    return fullscreen_vertex(i);
+}
+
 @group(0) @binding(0) var in_a: texture_2d<f32>; // up, n, cover, level
 @group(0) @binding(1) var in_b: texture_2d<f32>; // softness, variation, amount, n01
 @group(0) @binding(2) var in_c: texture_2d<f32>; // width, d, exponent, threshold
@@ -286,15 +293,9 @@ fn wgsl_twins_match_cpu() {
     let tb = common::float_texture(&gpu, "b", w, h, &b);
     let tc = common::float_texture(&gpu, "c", w, h, &c);
     let td = common::float_texture(&gpu, "d", w, h, &d);
-    let src = shaders::compose(&[
-        shaders::COMMON,
-        shaders::LIGHTING,
-        seafrost::noise::WGSL,
-        seafrost::frozen::WGSL,
-        TEST_WGSL,
-    ]);
-    let out = common::run_fragment(&gpu, &src, "fs_twins", w, h, &[&ta, &tb, &tc, &td]);
-    let var = common::run_fragment(&gpu, &src, "fs_variation", w, h, &[&ta, &tb, &tc, &td]);
+    let src = TEST_WGSL;
+    let out = common::run_fragment(&gpu, src, "fs_twins", w, h, &[&ta, &tb, &tc, &td]);
+    let var = common::run_fragment(&gpu, src, "fs_variation", w, h, &[&ta, &tb, &tc, &td]);
     let mut worst = [0.0f32; 4];
     let mut boosted = 0;
     for i in 0..n {

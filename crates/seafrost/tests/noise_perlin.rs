@@ -18,7 +18,6 @@
 mod common;
 
 use seafrost::noise::{fbm3, perlin3};
-use seafrost::shaders;
 
 // ---- Ken Perlin's ImprovedNoise (2002), transcribed to Rust in f64 ---------------------------
 // public final class ImprovedNoise {
@@ -232,6 +231,14 @@ fn perlin3_matches_the_reference() {
 }
 
 const TEST_WGSL: &str = r#"
+#import seafrost::common::{FullscreenOut, fullscreen_vertex}
+#import seafrost::noise::{frost_fbm3, perlin3}
+
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
+    return fullscreen_vertex(i);
+}
+
 @group(0) @binding(0) var in_p: texture_2d<f32>; // xyz = point, w = fbm warp
 
 @fragment
@@ -264,8 +271,7 @@ fn wgsl_perlin3_matches_cpu() {
         .map(|(i, p)| [p[0], p[1], p[2], [0.0, 0.7, 2.5][i % 3]])
         .collect();
     let tex = common::float_texture(&gpu, "points", w, h, &input);
-    let src = shaders::compose(&[shaders::COMMON, seafrost::noise::WGSL, TEST_WGSL]);
-    let out = common::run_fragment(&gpu, &src, "fs_perlin", w, h, &[&tex]);
+    let out = common::run_fragment(&gpu, TEST_WGSL, "fs_perlin", w, h, &[&tex]);
     let mut worst = (0.0f32, 0usize, 0usize);
     for (i, (o, q)) in out.iter().zip(&input).enumerate() {
         let p = perlin3(q[0], q[1], q[2]);

@@ -1,7 +1,7 @@
 //! CPU references for the lighting math, compared with GPU evaluations.
 //!
 //! * `wgsl_lighting_matches_cpu_twin`: a test-only fragment shader composed from
-//!   `shaders::{COMMON, LIGHTING}` evaluates `shade()` and `point_falloff()` over a grid of
+//!   `seafrost::lighting` (imported) evaluates `shade()` and `point_falloff()` over a grid of
 //!   angles, roughness, metalness, fresnel, albedo and shading models (f32 results, stored
 //!   bit-exact in an Rgba32Uint target, which unlike Rgba32Float the GL backend can render to); every texel must match `render::lighting` within a tight relative tolerance.
 //! * `nine_point_lights_over_three_passes_match_one_cpu_sum`: the real renderer draws a flat
@@ -15,11 +15,18 @@ use glam::{Mat3, Quat, Vec3};
 use seafrost::render::lighting::{self, Surface};
 use seafrost::render::{RenderSettings, Renderer};
 use seafrost::scene::*;
-use seafrost::shaders;
 
-/// The test entry points, composed after COMMON and LIGHTING. Five parameter textures, one
-/// texel per case.
+/// The test entry points; they import `seafrost::lighting`. Five parameter textures, one texel
+/// per case.
 const TEST_WGSL: &str = r#"
+#import seafrost::common::{FullscreenOut, fullscreen_vertex}
+#import seafrost::lighting::{Surface, d_ggx, f_schlick, point_falloff, shade, v_smith}
+
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
+    return fullscreen_vertex(i);
+}
+
 @group(0) @binding(0) var in_n: texture_2d<f32>;   // normal.xyz, roughness
 @group(0) @binding(1) var in_v: texture_2d<f32>;   // view.xyz, metallic
 @group(0) @binding(2) var in_l: texture_2d<f32>;   // light.xyz, f0
@@ -37,7 +44,7 @@ fn case_surface(p: vec2i) -> Surface {
     s.normal = n.xyz;
     s.roughness = n.w;
     s.metallic = v.w;
-    s.f0 = l.w;
+    s.reflectance = l.w;
     s.model = u32(a.w);
     s.translucency = x.x;
     s.wrap = x.y;
@@ -66,7 +73,7 @@ fn fs_terms(in: FullscreenOut) -> @location(0) vec4u {
     let a = max(s.roughness * s.roughness, 0.002);
     let nov = max(dot(s.normal, v), 1e-4);
     let nol = max(dot(s.normal, l), 0.0);
-    return bitcast<vec4u>(vec4f(d_ggx(max(dot(s.normal, h), 0.0), a), v_smith(nov, nol, a), f_schlick(vec3f(s.f0), max(dot(v, h), 0.0)).x, nol));
+    return bitcast<vec4u>(vec4f(d_ggx(max(dot(s.normal, h), 0.0), a), v_smith(nov, nol, a), f_schlick(vec3f(s.reflectance), max(dot(v, h), 0.0)).x, nol));
 }
 "#;
 
@@ -156,10 +163,10 @@ fn wgsl_lighting_matches_cpu_twin() {
     let t_l = tex("l", &|c| c.l.extend(c.s.f0).to_array());
     let t_a = tex("a", &|c| c.s.albedo.extend(c.s.model as f32).to_array());
     let t_x = tex("x", &|c| [c.s.translucency, c.s.wrap, c.dist2, c.radius]);
-    let src = shaders::compose(&[shaders::COMMON, shaders::LIGHTING, TEST_WGSL]);
+    let src = TEST_WGSL;
     let inputs = [&t_n, &t_v, &t_l, &t_a, &t_x];
-    let shaded = common::run_fragment(&gpu, &src, "fs_shade", w, h, &inputs);
-    let terms = common::run_fragment(&gpu, &src, "fs_terms", w, h, &inputs);
+    let shaded = common::run_fragment(&gpu, src, "fs_shade", w, h, &inputs);
+    let terms = common::run_fragment(&gpu, src, "fs_terms", w, h, &inputs);
 
     // f32 on both sides, and the GPU's pow/sqrt/division are within a few ulp: 1e-4 relative
     // (plus 1e-6 absolute near 0). Only near the peak of a sharp lobe does the input's last

@@ -1,8 +1,7 @@
 // Frozen surfaces: a procedural frost layer over any material (`seafrost::frozen`).
 //
-// Composed after common.wgsl, lighting.wgsl (`Surface`) and noise.wgsl (`perlin3`,
-// `frost_fbm3`). Pure functions: textures and the sampler come in as arguments, so that tests
-// can compose this file with their own bindings. CPU twins of `freeze_coverage`,
+// Pure functions: textures and the sampler come in as arguments, so that tests can import
+// this module with their own bindings. CPU twins of `freeze_coverage`,
 // `snow_amount`, `frost_variation` and `glitter_value` are in `frozen/mod.rs`.
 //
 // The layer, after the seed (Crytek, "Frozen Surfaces", GDC 2008):
@@ -14,6 +13,11 @@
 // * rime: a thin white hoarfrost over everything frozen;
 // * glitter: random vectors from a 2D texture, g = pow(saturate(dot(noise, view)), big), boosted
 //   above a threshold for HDR bloom, lit by every light.
+#define_import_path seafrost::frozen
+
+#import seafrost::common::luma
+#import seafrost::lighting::Surface
+#import seafrost::noise::{frost_fbm3, fbm_sum}
 
 // Keep in sync with `seafrost::frozen::FrostUniform`.
 struct Frost {
@@ -21,10 +25,10 @@ struct Frost {
     ice: vec4f,         // rgb ice tint (droplets, rime), w = ice roughness
     snow_params: vec4f, // snow level (up component), softness, noise variation, rime amount
     drops: vec4f,       // layer repeats per metre (2), layer parallax depths in metres (2)
-    drops2: vec4f,      // droplet amount, droplet normal strength, unused, unused
+    drops_b: vec4f,     // droplet amount, droplet normal strength, unused, unused
     noise: vec4f,       // frequency (1/m), warp (noise cells), freeze front width, unused
     glitter: vec4f,     // exponent, threshold, HDR boost, strength
-    glitter2: vec4f,    // cell size (m) at level 0, smallest cell on screen (px), usable levels, unused
+    glitter_b: vec4f,   // cell size (m) at level 0, smallest cell on screen (px), usable levels, unused
 };
 
 struct FrostInput {
@@ -83,7 +87,7 @@ fn frost_drop(t: texture_2d<f32>, smp: sampler, uv: vec2f) -> vec4f {
 // cell (texture level `level`), a round sparkle at each cell's centre.
 fn frost_glitter_cell(t: texture_2d<f32>, c: vec2f, level: f32, v: vec3f, fr: Frost) -> f32 {
     let lv = u32(level);
-    let cell = fr.glitter2.x * exp2(level);
+    let cell = fr.glitter_b.x * exp2(level);
     let q = c / cell;
     let size = vec2i(textureDimensions(t, lv));
     let ij = vec2i(floor(q));
@@ -149,9 +153,9 @@ fn frost_layer(s_in: Surface, fi: FrostInput, fr: Frost, drops: texture_2d<f32>,
     let side = 1.0 - smoothstep(0.35, 0.85, abs(gup));
     // Droplets gather in patches (the noise), never under snow.
     let patches = smoothstep(-0.45, 0.25, var3.z);
-    let dw = fr.drops2.x * side * cover * patches * (1.0 - snow);
+    let dw = fr.drops_b.x * side * cover * patches * (1.0 - snow);
     let drop = clamp(m0 + m1 * (1.0 - m0), 0.0, 1.0) * dw;
-    let grad = (g0 + g1 * (1.0 - m0)) * dw * fr.drops2.y;
+    let grad = (g0 + g1 * (1.0 - m0)) * dw * fr.drops_b.y;
 
     // Rime: white hoarfrost wherever it is frozen, in drifts (the noise), under the droplets.
     let rime = fr.snow_params.w * cover * smoothstep(-0.9, 0.35, var3.z) * (1.0 - snow);
@@ -171,16 +175,16 @@ fn frost_layer(s_in: Surface, fi: FrostInput, fr: Frost, drops: texture_2d<f32>,
     s.normal = n;
     s.roughness = clamp(rough, 0.02, 1.0);
     s.metallic = s.metallic * (1.0 - opaque);
-    s.f0 = mix(s.f0, 0.02, max(opaque, drop));
+    s.reflectance = mix(s.reflectance, 0.02, max(opaque, drop));
     s.translucency = s.translucency * (1.0 - snow);
 
     // Glitter: cells on the plane of the dominant object axis, the level chosen so that a cell
-    // covers at least `glitter2.y` pixels, blended across levels; faded out past the last one.
+    // covers at least `glitter_b.y` pixels, blended across levels; faded out past the last one.
     let ag = abs(g_o);
     let c2 = select(select(p.xy, p.zy, ag.x > ag.z), p.xz, ag.y > max(ag.x, ag.z));
     let fp = max(length(dpdx(p)), length(dpdy(p)));
-    let raw = log2(max(fr.glitter2.y * fp / fr.glitter2.x, 1e-8));
-    let top = fr.glitter2.z - 1.0;
+    let raw = log2(max(fr.glitter_b.y * fp / fr.glitter_b.x, 1e-8));
+    let top = fr.glitter_b.z - 1.0;
     let lod = clamp(raw, 0.0, top);
     let l0 = floor(lod);
     let l1 = min(l0 + 1.0, top);

@@ -32,8 +32,8 @@ use crate::gpu::Gpu;
 use crate::scene::{Material, Object, TextureData};
 use bytemuck::{Pod, Zeroable};
 
-/// The frost layer's WGSL (needs `shaders::COMMON`, `shaders::LIGHTING` and
-/// [`crate::noise::WGSL`] in front of it).
+/// The frost layer's WGSL, the shared module `seafrost::frozen` (it imports `seafrost::common`,
+/// `seafrost::lighting` and `seafrost::noise`; see [`crate::shaders`]).
 pub const WGSL: &str = include_str!("frozen.wgsl");
 
 /// Which "up" the snow follows.
@@ -343,7 +343,7 @@ impl FrostSettings {
                 self.droplet_depth[0],
                 self.droplet_depth[1],
             ],
-            drops2: [self.droplet_amount, self.droplet_normal, 0.0, 0.0],
+            drops_b: [self.droplet_amount, self.droplet_normal, 0.0, 0.0],
             noise: [
                 1.0 / self.noise_scale,
                 self.noise_warp,
@@ -356,7 +356,7 @@ impl FrostSettings {
                 self.glitter_boost,
                 self.glitter_strength,
             ],
-            glitter2: [
+            glitter_b: [
                 self.glitter_cell,
                 self.glitter_min_pixels,
                 GLITTER_LEVELS as f32,
@@ -404,10 +404,10 @@ pub struct FrostUniform {
     pub ice: [f32; 4],
     pub snow_params: [f32; 4],
     pub drops: [f32; 4],
-    pub drops2: [f32; 4],
+    pub drops_b: [f32; 4],
     pub noise: [f32; 4],
     pub glitter: [f32; 4],
-    pub glitter2: [f32; 4],
+    pub glitter_b: [f32; 4],
 }
 
 // ---- CPU twins of frozen.wgsl ----------------------------------------------------------------
@@ -668,7 +668,22 @@ mod tests {
 
     #[test]
     fn uniform_size_matches_wgsl() {
-        assert_eq!(std::mem::size_of::<FrostUniform>(), 8 * 16);
+        use crate::shaders::{check_layout, compose_module, rust_layout};
+        // The shared module composed on its own keeps every item, `Frost` included.
+        let m = compose_module("frozen", WGSL).unwrap();
+        let rust = rust_layout!(FrostUniform {
+            snow,
+            ice,
+            snow_params,
+            drops,
+            drops_b,
+            noise,
+            glitter,
+            glitter_b,
+        });
+        if let Err(e) = check_layout(&m, "Frost", rust) {
+            panic!("{e}");
+        }
     }
 
     #[test]

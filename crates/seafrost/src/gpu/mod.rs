@@ -187,13 +187,27 @@ impl Gpu {
         });
     }
 
-    /// Compile WGSL made of shared modules followed by the effect's own source.
-    /// See [`crate::shaders`].
+    /// Compile a top-level WGSL shader: [`crate::shaders::compose_module`] resolves its
+    /// `#import`s and validates it, and wgpu gets the composed naga module.
+    ///
+    /// A shader that does not compose (a bug in our WGSL) is reported like a wgpu validation
+    /// error: the message joins [`Gpu::take_errors`], and the module returned is wgpu's
+    /// rejection of the raw source.
     pub fn shader(&self, label: &str, source: &str) -> wgpu::ShaderModule {
+        let source = match crate::shaders::compose_module(label, source) {
+            Ok(module) => wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(module)),
+            Err(e) => {
+                log::error!("{e}");
+                if let Ok(mut errs) = self.errors.lock() {
+                    errs.push(e.to_string());
+                }
+                wgpu::ShaderSource::Wgsl(source.into())
+            }
+        };
         self.device
             .create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(label),
-                source: wgpu::ShaderSource::Wgsl(source.into()),
+                source,
             })
     }
 }

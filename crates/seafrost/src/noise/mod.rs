@@ -14,7 +14,8 @@
 //! [`fbm3`] is the frost layer's variation: three octaves whose domains are offset and warped by
 //! the octaves before them, so that the 256-cell period and the lattice never line up visibly.
 
-/// `perlin3` and `frost_fbm3` in WGSL. Needs nothing else composed in front of it.
+/// `perlin3` and `frost_fbm3` in WGSL: the shared module `seafrost::noise` (it imports nothing;
+/// see [`crate::shaders`]).
 pub const WGSL: &str = include_str!("noise.wgsl");
 
 /// Perlin's reference permutation of 0..=255.

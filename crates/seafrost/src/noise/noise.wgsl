@@ -1,5 +1,6 @@
 // Ken Perlin's improved noise (2002), the WGSL twin of `seafrost::noise::perlin3`, and the
 // frost layer's three warped octaves (twin of `seafrost::noise::fbm3`). Self-contained.
+#define_import_path seafrost::noise
 
 // Perlin's reference permutation (151, 160, 137, 91, ...). A private array, not a `const`:
 // backends index a private array in place instead of copying a value array per lookup.

@@ -74,16 +74,72 @@ pub const UNIFORM_STRIDE: u64 = 256;
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::shaders::{compose_module, rust_layout};
+
+    fn check(m: &naga::Module, wgsl: &str, rust: (usize, Vec<(&str, usize)>)) {
+        if let Err(e) = crate::shaders::check_layout(m, wgsl, rust) {
+            panic!("{e}");
+        }
+    }
+
+    /// Sizes and offsets as naga lays the composed WGSL structs out.
     #[test]
     fn uniform_sizes_match_wgsl() {
-        // Sizes as naga lays the WGSL structs out (all members 16-byte aligned here).
-        assert_eq!(
-            std::mem::size_of::<FrameUniform>(),
-            5 * 64 + 4 * 64 + 14 * 16
-        );
-        assert_eq!(std::mem::size_of::<ObjectUniform>(), 208);
+        let scene = compose_module("scene", include_str!("scene_pass/scene.wgsl")).unwrap();
+        let shadow = compose_module("shadow", include_str!("shadow/shadow.wgsl")).unwrap();
+        let frame = rust_layout!(FrameUniform {
+            view,
+            proj,
+            view_proj,
+            inv_view_proj,
+            prev_view_proj,
+            cascade_view_proj,
+            camera_pos,
+            prev_camera_pos,
+            sun_dir,
+            sun_color,
+            viewport,
+            fog,
+            shadow,
+            cascade_far,
+            cascade_texel,
+            point_shadow,
+            sky,
+            ambient_up,
+            ambient_horizon,
+            ambient_down,
+        });
+        check(&scene, "Frame", frame);
+        let object = || {
+            rust_layout!(ObjectUniform {
+                model,
+                prev_model,
+                normal_matrix,
+                params
+            })
+        };
+        check(&scene, "Object", object());
+        check(&shadow, "Object", object());
         assert!(std::mem::size_of::<ObjectUniform>() as u64 <= UNIFORM_STRIDE);
-        assert_eq!(std::mem::size_of::<MaterialUniform>(), 64);
-        assert_eq!(std::mem::size_of::<LightBatchUniform>(), 16 + 4 * 32);
+        let material = rust_layout!(MaterialUniform {
+            base_color,
+            emissive,
+            params,
+            params2
+        });
+        check(&scene, "Material", material);
+        check(
+            &scene,
+            "PointLight",
+            rust_layout!(PointLightGpu {
+                pos_radius,
+                color_shadow
+            }),
+        );
+        check(
+            &scene,
+            "LightBatch",
+            rust_layout!(LightBatchUniform { count, lights }),
+        );
     }
 }

@@ -16,13 +16,3 @@ pub mod util;
 pub use renderer::{FrameInput, RenderError, Renderer};
 pub use settings::*;
 pub use stats::{FrameStats, PassStat};
-
-/// Every renderer shader, composed, for naga validation.
-pub fn shaders() -> Vec<(&'static str, String)> {
-    vec![
-        ("scene", renderer::scene_wgsl()),
-        ("sky", renderer::sky_wgsl()),
-        ("shadow", renderer::shadow_wgsl()),
-        ("skin", renderer::skin_wgsl()),
-    ]
-}

@@ -21,7 +21,6 @@ use crate::post::bloom::Bloom;
 use crate::post::exposure::AutoExposure;
 use crate::post::tonemap::{Exposure, TonemapPass};
 use crate::scene::{CameraPose, InReflection, Material, MeshData, Object, Scene, ShadingModel};
-use crate::shaders;
 use glam::{Mat4, Vec3};
 use std::time::Instant;
 use wgpu::util::DeviceExt;
@@ -282,26 +281,18 @@ fn vertex_layouts() -> [wgpu::VertexBufferLayout<'static>; 2] {
     ]
 }
 
-/// The composed WGSL of the scene passes.
-pub fn scene_wgsl() -> String {
-    shaders::compose(&[
-        shaders::COMMON,
-        shaders::FRAME,
-        shaders::LIGHTING,
-        shaders::SCENE_COMMON,
-        crate::noise::WGSL,
-        crate::frozen::WGSL,
-        include_str!("scene_pass/scene.wgsl"),
-    ])
+/// The WGSL of the scene passes; it imports what it needs (see [`crate::shaders`]).
+pub fn scene_wgsl() -> &'static str {
+    include_str!("scene_pass/scene.wgsl")
 }
-pub fn sky_wgsl() -> String {
-    shaders::compose(&[shaders::COMMON, shaders::FRAME, super::sky::WGSL])
+pub fn sky_wgsl() -> &'static str {
+    super::sky::WGSL
 }
-pub fn shadow_wgsl() -> String {
-    shaders::compose(&[include_str!("shadow/shadow.wgsl")])
+pub fn shadow_wgsl() -> &'static str {
+    include_str!("shadow/shadow.wgsl")
 }
-pub fn skin_wgsl() -> String {
-    shaders::compose(&[super::skin::WGSL])
+pub fn skin_wgsl() -> &'static str {
+    super::skin::WGSL
 }
 
 impl Renderer {
@@ -864,7 +855,7 @@ impl Renderer {
         skin: &wgpu::BindGroupLayout,
     ) -> Pipelines {
         let d = &gpu.device;
-        let scene_module = gpu.shader("scene", &scene_wgsl());
+        let scene_module = gpu.shader("scene", scene_wgsl());
         let pl = |label, layouts: &[Option<&wgpu::BindGroupLayout>]| {
             d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
                 label: Some(label),
@@ -995,7 +986,7 @@ impl Renderer {
             )
         });
 
-        let shadow_module = gpu.shader("shadow", &shadow_wgsl());
+        let shadow_module = gpu.shader("shadow", shadow_wgsl());
         let shadow_layout = pl("shadow", &[Some(shadow_view), Some(object)]);
         let pos_only = [wgpu::VertexAttribute {
             format: wgpu::VertexFormat::Float32x3,
@@ -1036,7 +1027,7 @@ impl Renderer {
             cache: None,
         });
 
-        let sky_module = gpu.shader("sky", &sky_wgsl());
+        let sky_module = gpu.shader("sky", sky_wgsl());
         let sky_layout = pl("sky", &[Some(sky)]);
         let sky_lut = util::fullscreen_pipeline(
             gpu,
@@ -1075,7 +1066,7 @@ impl Renderer {
             cache: None,
         });
 
-        let skin_module = gpu.shader("skin", &skin_wgsl());
+        let skin_module = gpu.shader("skin", skin_wgsl());
         let skin_pl = pl("skin", &[Some(skin)]);
         let skin = d.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some("skin"),

@@ -1,4 +1,6 @@
-// Per-frame uniforms shared by scene passes. Keep in sync with `render::frame::FrameUniform`.
+// Per-frame uniforms shared by scene passes. Keep in sync with `render::frame::FrameUniform`
+// (a test compares the layouts).
+#define_import_path seafrost::frame
 
 struct Frame {
     view: mat4x4f,

@@ -1,4 +1,7 @@
 // Shading models and light falloff. CPU twins live in `render/lighting.rs`; tests compare them.
+#define_import_path seafrost::lighting
+
+#import seafrost::common::PI
 
 // Point light falloff: inverse square windowed to zero at the radius (Karis 2013).
 fn point_falloff(dist2: f32, radius: f32) -> f32 {
@@ -32,7 +35,9 @@ struct Surface {
     normal: vec3f,
     roughness: f32,
     metallic: f32,
-    f0: f32,
+    // f0, the reflectance at normal incidence (the CPU twin's `f0`). Members of shared structs
+    // never end in a digit: naga_oil rejects names that naga's WGSL writer would change.
+    reflectance: f32,
     model: u32,       // 0 Blinn-Phong, 1 GGX, 2 foliage
     translucency: f32,
     wrap: f32,
@@ -62,12 +67,12 @@ fn shade(s: Surface, v: vec3f, l: vec3f) -> vec3f {
         let a = max(s.roughness * s.roughness, 0.002);
         let e = max(2.0 / (a * a) - 2.0, 1.0);
         let spec = (e + 8.0) / (8.0 * PI) * pow(noh, e);
-        let f = f_schlick(vec3f(s.f0), voh);
+        let f = f_schlick(vec3f(s.reflectance), voh);
         return (s.albedo / PI + f * spec) * nol;
     }
     // GGX: Lambert diffuse + D·V·F specular.
     let a = max(s.roughness * s.roughness, 0.002);
-    let f0 = mix(vec3f(s.f0), s.albedo, s.metallic);
+    let f0 = mix(vec3f(s.reflectance), s.albedo, s.metallic);
     let f = f_schlick(f0, voh);
     let spec = d_ggx(noh, a) * v_smith(nov, nol, a) * f;
     let diffuse = (1.0 - s.metallic) * s.albedo / PI * (vec3f(1.0) - f);

@@ -1,6 +1,10 @@
 // Group 0 of every lit pass (frame uniform, shadow maps, sky table) and the helpers that
-// read it: cascaded sun shadows, point-light shadows, sky radiance, ambient, fog.
-// Composed after common.wgsl, frame.wgsl and lighting.wgsl.
+// read it: cascaded sun shadows, point-light shadows, sky radiance, ambient, fog. A pass that
+// imports any of them gets the bindings they read (and only those).
+#define_import_path seafrost::scene_common
+
+#import seafrost::common::sky_uv
+#import seafrost::frame::Frame
 
 @group(0) @binding(0) var<uniform> frame: Frame;
 @group(0) @binding(1) var sun_shadow: texture_depth_2d_array;
@@ -71,12 +75,6 @@ fn point_shadow_factor(slot: i32, light_pos: vec3f, world: vec3f, n: vec3f) -> f
 }
 
 // ---- sky helpers ----------------------------------------------------------------------------
-
-fn sky_uv(dir: vec3f) -> vec2f {
-    let u = atan2(dir.x, -dir.z) / TAU + 0.5;
-    let v = acos(clamp(dir.y, -1.0, 1.0)) / PI;
-    return vec2f(u, v);
-}
 
 fn sky_radiance(dir: vec3f) -> vec3f {
     return textureSampleLevel(sky_lut, clamp_sampler, sky_uv(dir), 0.0).rgb;

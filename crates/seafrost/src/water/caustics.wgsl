@@ -1,7 +1,10 @@
 // Procedural caustics on underwater geometry, and wet darkening just above the waterline
 // (seed: "Procedural Caustics"). A full-screen pass over the opaque scene that multiplies the
-// HDR colour by (1 + c): blend src·dst + dst. Composed after common, frame, lighting and
-// scene_common (group 0: frame, sun shadows).
+// HDR colour by (1 + c): blend src·dst + dst. Group 0 is the lit passes' (frame, sun shadows).
+
+#import seafrost::common::{FullscreenOut, fullscreen_vertex}
+#import seafrost::frame::world_from_uv_depth
+#import seafrost::scene_common::{frame, sun_shadow_factor}
 
 struct Caustics {
     // x = intensity, y = pattern scale (1/m), z = depth fade (1/m), w = time (s)
@@ -18,6 +21,11 @@ struct Caustics {
 @group(1) @binding(3) var pattern_tex: texture_2d<f32>;  // tileable caustic pattern
 @group(1) @binding(4) var surface_tex: texture_2d<f32>;  // water [nx, J, nz, h]
 @group(1) @binding(5) var wrap_sampler: sampler;
+
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
+    return fullscreen_vertex(i);
+}
 
 // Three layers of the tileable pattern, moving in different directions at different scales;
 // their sum, plus a triple product that brightens where all three ridges cross.

@@ -17,7 +17,6 @@ pub mod textures;
 
 use crate::gpu::Gpu;
 use crate::render::util::{self, layout};
-use crate::shaders;
 use glam::{Vec2, Vec3};
 use seafrost_ocean::{Ocean, OceanFrame, OceanParams};
 use wgpu::util::DeviceExt;
@@ -489,7 +488,7 @@ impl Water {
                 layout::uniform(9, wgpu::ShaderStages::VERTEX, false),
             ],
         });
-        let module = gpu.shader("water", &water_wgsl());
+        let module = gpu.shader("water", WGSL);
         let sines = match settings.model {
             WaveModel::Sines => Some(
                 seafrost_ocean::SinesOcean::new(&settings.ocean, settings.sine_count as usize)
@@ -575,7 +574,7 @@ impl Water {
                 layout::sampler(5, fs, wgpu::SamplerBindingType::Filtering),
             ],
         });
-        let cmodule = gpu.shader("water.caustics", &caustics_wgsl());
+        let cmodule = gpu.shader("water.caustics", CAUSTICS_WGSL);
         let cpl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("water.caustics"),
             bind_group_layouts: &[Some(frame_layout), Some(&caustics_layout)],
@@ -624,7 +623,7 @@ impl Water {
             label: Some("water.depth_copy"),
             entries: &[layout::texture(0, fs, d2, false)],
         });
-        let dmodule = gpu.shader("water.depth_copy", &depth_copy_wgsl());
+        let dmodule = gpu.shader("water.depth_copy", DEPTH_COPY_WGSL);
         let dpl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("water.depth_copy"),
             bind_group_layouts: &[Some(&depth_copy_layout)],
@@ -1084,49 +1083,8 @@ fn estimate_max_height(p: &OceanParams) -> f32 {
 /// backend renders to neither Depth32Float copies nor R32Float, but to R32Uint everywhere).
 const DEPTH_COPY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 
-const DEPTH_COPY_WGSL: &str = "
-@group(0) @binding(0) var scene_depth: texture_2d<f32>;
-
-@fragment
-fn fs_depth_copy(in: FullscreenOut) -> @location(0) vec4u {
-    return vec4u(bitcast<u32>(textureLoad(scene_depth, vec2i(in.position.xy), 0).r), 0u, 0u, 0u);
-}
-";
-
-pub fn depth_copy_wgsl() -> String {
-    shaders::compose(&[shaders::COMMON, DEPTH_COPY_WGSL])
-}
-
-pub fn caustics_wgsl() -> String {
-    shaders::compose(&[
-        shaders::COMMON,
-        shaders::FRAME,
-        shaders::LIGHTING,
-        shaders::SCENE_COMMON,
-        CAUSTICS_WGSL,
-    ])
-}
-
-pub fn water_wgsl() -> String {
-    let sines = seafrost_ocean::sines_wgsl_with_binding(1, 9);
-    shaders::compose(&[
-        shaders::COMMON,
-        shaders::FRAME,
-        shaders::LIGHTING,
-        shaders::SCENE_COMMON,
-        WGSL,
-        &sines,
-    ])
-}
-
-/// Every water shader, composed, for naga validation.
-pub fn shaders() -> Vec<(&'static str, String)> {
-    vec![
-        ("water.surface", water_wgsl()),
-        ("water.caustics", caustics_wgsl()),
-        ("water.depth_copy", depth_copy_wgsl()),
-    ]
-}
+/// The depth copy's shader (`depth_copy.wgsl`).
+pub const DEPTH_COPY_WGSL: &str = include_str!("depth_copy.wgsl");
 
 /// Place a floating object on the water: the plane that best fits its rectangular footprint
 /// on `frame` (least squares over a 3×3 Gauss rule, `seafrost-ocean`'s physics query) gives

@@ -24,7 +24,6 @@
 
 use crate::gpu::Gpu;
 use crate::render::util::{self, layout};
-use crate::shaders;
 use glam::{Mat4, Vec3, Vec4};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU8, Ordering};
@@ -599,7 +598,7 @@ impl Reflection {
                 layout::uniform(2, fs, false),
             ],
         });
-        let module = gpu.shader("water.reflection.blur", &blur_wgsl());
+        let module = gpu.shader("water.reflection.blur", BLUR_WGSL);
         let pl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("water.reflection.blur"),
             bind_group_layouts: &[Some(&blur_layout)],
@@ -886,10 +885,6 @@ impl Reflection {
             &self.blur_bind,
         );
     }
-}
-
-pub fn blur_wgsl() -> String {
-    shaders::compose(&[shaders::COMMON, BLUR_WGSL])
 }
 
 #[cfg(test)]

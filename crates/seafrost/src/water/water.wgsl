@@ -1,11 +1,16 @@
-// The water surface above (and seen from below) the waterline.
-// Composed after common, frame, lighting and scene_common (group 0).
+// The water surface above (and seen from below) the waterline. Group 0 is the lit passes'.
 //
 // Vertex: a camera-aligned polar grid (see water/grid.rs) displaced by the CPU simulation's
 // FP32 displacement, sampled with the exact bilinear filter that physics uses.
 // Fragment: FFT normals + 4 moving detail normal layers, Schlick fresnel, planar or sky
 // reflection with sun glitter, masked refraction of the HDR scene with chromatic dispersion,
 // depth absorption, crest scattering, shore and wave foam, soft intersection.
+
+#import seafrost::common::PI
+#import seafrost::frame::{linear_depth, world_from_uv_depth}
+#import seafrost::lighting::{d_ggx, v_smith}
+#import seafrost::scene_common::{frame, fog_amount, fog_color, sky_radiance, sun_shadow_factor}
+#import seafrost_ocean::sines::ocean_sines
 
 struct Water {
     // xy = snapped grid centre (world xz), z = snapped yaw (rad), w = sea level
@@ -43,8 +48,8 @@ struct Water {
 @group(1) @binding(6) var refraction_depth: texture_2d<u32>;
 @group(1) @binding(7) var reflection_tex: texture_2d<f32>;
 @group(1) @binding(8) var repeat_sampler: sampler;
-// The low-spec path: `ocean_sines` (seafrost-ocean's sines.wgsl, composed after this file) is
-// bound at group 1, binding 9, and SINES selects it at pipeline creation.
+// The low-spec path: `ocean_sines` (seafrost-ocean's sines.wgsl; the composer registers it with
+// its uniform at group 1, binding 9), and SINES selects it at pipeline creation.
 override SINES: bool = false;
 
 fn wrap_i(x: i32, n: i32) -> i32 {

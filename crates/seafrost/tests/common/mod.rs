@@ -346,8 +346,8 @@ pub fn float_texture(gpu: &Gpu, label: &str, w: u32, h: u32, data: &[[f32; 4]]) 
     tex
 }
 
-/// Run fragment entry `fs_entry` of `source` (which must define `vs_fullscreen`, i.e. be
-/// composed with `shaders::COMMON`) over a `w`×`h` target, with `inputs` bound as
+/// Run fragment entry `fs_entry` of `source` (a top-level WGSL shader, composed by
+/// `Gpu::shader`, which must define the entry `vs_fullscreen`) over a `w`×`h` target, with `inputs` bound as
 /// `texture_2d<f32>` at group 0, bindings 0.., and read the target back.
 ///
 /// The entry returns `@location(0) vec4u`: its f32 results `bitcast<vec4u>(...)`. The target

@@ -2,6 +2,8 @@
 // Warfare": a 13-tap downsample chain (Karis-averaged on the first step so single bright
 // pixels do not flicker) and a 3×3 tent upsample added back up the chain.
 
+#import seafrost::common::{FullscreenOut, fullscreen_vertex, luma}
+
 struct BloomParams {
     // xy = source texel size, z = 1 on the first downsample (Karis average), w = tent radius
     params: vec4f,
@@ -9,6 +11,11 @@ struct BloomParams {
 @group(0) @binding(0) var src: texture_2d<f32>;
 @group(0) @binding(1) var samp: sampler;
 @group(0) @binding(2) var<uniform> bp: BloomParams;
+
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
+    return fullscreen_vertex(i);
+}
 
 fn karis_weight(c: vec3f) -> f32 {
     return 1.0 / (1.0 + luma(c));

@@ -5,7 +5,6 @@
 
 use crate::gpu::Gpu;
 use crate::render::util;
-use crate::shaders;
 
 pub const WGSL: &str = include_str!("bloom.wgsl");
 const MAX_LEVELS: u32 = 6;
@@ -52,7 +51,7 @@ impl Bloom {
         let sizes = (0..levels)
             .map(|m| ((bw >> m).max(1), (bh >> m).max(1)))
             .collect();
-        let module = gpu.shader("post.bloom", &shaders::compose(&[shaders::COMMON, WGSL]));
+        let module = gpu.shader("post.bloom", WGSL);
         let fs = wgpu::ShaderStages::FRAGMENT;
         let layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("bloom"),

@@ -3,6 +3,8 @@
 // turns the mean luminance into an EV100 target, and adapts the current EV toward it with an
 // exponential response. Keep `ExposureParams` in sync with `post/exposure/mod.rs`.
 
+#import seafrost::common::luma
+
 struct ExposureParams {
     // min log2 lum, 1 / log2 lum range, log2 lum range, frame delta (s)
     a: vec4f,

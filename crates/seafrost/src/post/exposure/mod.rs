@@ -11,7 +11,6 @@
 use crate::gpu::Gpu;
 use crate::render::ExposureSettings;
 use crate::render::util;
-use crate::shaders;
 
 pub const WGSL: &str = include_str!("exposure.wgsl");
 /// Every `STRIDE`-th pixel in x and y votes; enough for a mean and 4× cheaper.
@@ -53,7 +52,7 @@ impl AutoExposure {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let module = gpu.shader("post.exposure", &shaders::compose(&[shaders::COMMON, WGSL]));
+        let module = gpu.shader("post.exposure", WGSL);
         let mk = |entry| {
             d.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                 label: Some(entry),

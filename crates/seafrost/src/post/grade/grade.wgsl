@@ -3,7 +3,8 @@
 // in CMYK, photo filter, an optional .cube LUT, grain. The formulas and their order are in
 // post/grade/mod.rs; cpu.rs is the reference this shader must match (max error 1/255).
 // Every step clamps its output to [0, 1]; a step at its identity is skipped (flags).
-// Composed after shaders/common.wgsl (luma, srgb_decode, vs_fullscreen).
+
+#import seafrost::common::{FullscreenOut, fullscreen_vertex, luma, srgb_decode}
 
 // Keep in sync with `GradeUniforms` in pass.rs.
 struct Grade {
@@ -58,6 +59,11 @@ const F_SRGB_OUT: u32 = 4096u;
 @group(0) @binding(1) var lut3d: texture_3d<f32>;
 @group(0) @binding(2) var shaper: texture_2d<f32>;
 @group(1) @binding(0) var src: texture_2d<f32>;
+
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
+    return fullscreen_vertex(i);
+}
 
 fn lerp3(a: vec3<f32>, b: vec3<f32>, t: f32) -> vec3<f32> {
     return a + (b - a) * t;

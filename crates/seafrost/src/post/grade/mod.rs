@@ -118,13 +118,8 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-/// The WGSL of the grading pass (composed after [`crate::shaders::COMMON`]).
+/// The WGSL of the grading pass (it imports what it needs; see [`crate::shaders`]).
 pub const WGSL: &str = include_str!("grade.wgsl");
-
-/// The composed shader source of the grading pass.
-pub fn shader_source() -> String {
-    crate::shaders::compose(&[crate::shaders::COMMON, WGSL])
-}
 
 // ---------------------------------------------------------------------------------------------
 // Errors

@@ -216,7 +216,7 @@ impl GradePass {
     /// sRGB format the shader hands linear values to the hardware's encoding).
     pub fn new(gpu: &Gpu, output_format: wgpu::TextureFormat) -> Self {
         let device = &gpu.device;
-        let module = gpu.shader("post.grade", &super::shader_source());
+        let module = gpu.shader("post.grade", super::WGSL);
         let look_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("post.grade look"),
             entries: &[
@@ -547,12 +547,50 @@ fn upload_lut(gpu: &Gpu, cube: Option<&Cube>) -> (wgpu::Texture, wgpu::Texture) 
 mod tests {
     use super::*;
 
-    /// The WGSL struct is 7 vec4 + 8 u32 + 16 f32 = 208 bytes. (A mirror smaller than the
-    /// WGSL block also fails pipeline creation, through the layout's `min_binding_size`; the
-    /// shader itself is validated by naga in tests/shaders.rs through `post::shaders()`.)
+    /// The WGSL struct's size and offsets, as naga lays the composed shader out. (A mirror
+    /// smaller than the WGSL block also fails pipeline creation, through the layout's
+    /// `min_binding_size`; tests/shaders.rs validates the shader itself.) WGSL `pad0`/`pad1`
+    /// hold the region size, which the shader does not read.
     #[test]
     fn uniform_size_matches_wgsl() {
-        assert_eq!(std::mem::size_of::<GradeUniforms>(), 208);
+        use crate::shaders::{check_layout, compose_module, rust_layout};
+        let m = compose_module("post.grade", super::super::WGSL).unwrap();
+        let rust = rust_layout!(GradeUniforms {
+            selective_color,
+            selective_cmyk,
+            photo_color,
+            lut_min,
+            lut_max,
+            shaper_min,
+            shaper_max,
+            flags,
+            frame,
+            seed,
+            lut_size,
+            shaper_size,
+            shaper_width,
+            pad0 = size_x,
+            pad1 = size_y,
+            sharpen,
+            in_black,
+            in_white,
+            inv_gamma,
+            out_black,
+            out_white,
+            brightness,
+            contrast,
+            saturation,
+            photo_density,
+            grain_amount,
+            grain_luma,
+            lut_mix,
+            pad2 = _pad,
+            pad3 = _pad + 4,
+            pad4 = _pad + 8,
+        });
+        if let Err(e) = check_layout(&m, "Grade", rust) {
+            panic!("{e}");
+        }
         assert_eq!(std::mem::size_of::<GradeUniforms>() % 16, 0);
     }
 

@@ -5,7 +5,6 @@
 use super::{CameraBlurSettings, MAX_TAPS, UniformPool};
 use crate::gpu::Gpu;
 use crate::render::util::{self, layout};
-use crate::shaders;
 use glam::{Mat4, Quat, Vec3};
 
 /// Format of the per-pixel blur vector + mask target.
@@ -145,10 +144,7 @@ pub struct CameraBlur {
 impl CameraBlur {
     pub fn new(gpu: &Gpu, size: (u32, u32)) -> CameraBlur {
         let d = &gpu.device;
-        let module = gpu.shader(
-            "post.camera_blur",
-            &shaders::compose(&[shaders::COMMON, super::CAMERA_WGSL]),
-        );
+        let module = gpu.shader("post.camera_blur", super::CAMERA_WGSL);
         let fs = wgpu::ShaderStages::FRAGMENT;
         let d2 = wgpu::TextureViewDimension::D2;
         let velocity_layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -374,7 +370,18 @@ mod tests {
 
     #[test]
     fn uniform_size_matches_wgsl() {
-        assert_eq!(std::mem::size_of::<CameraBlurUniform>(), 64 + 4 * 16);
+        use crate::shaders::{check_layout, compose_module, rust_layout};
+        let m = compose_module("post.camera_blur", super::super::CAMERA_WGSL).unwrap();
+        let rust = rust_layout!(CameraBlurUniform {
+            reproj,
+            mask,
+            view,
+            pass_,
+            viewport
+        });
+        if let Err(e) = check_layout(&m, "CameraBlurUniform", rust) {
+            panic!("{e}");
+        }
     }
 
     #[test]

@@ -1,6 +1,8 @@
 // Camera motion blur (the seed's CMB): per-pixel velocity from depth and the effective previous
 // camera, a depth mask for first-person objects, and an iterative gather along the velocity.
-// Composed after common.wgsl. Keep `CameraBlurUniform` in sync with `camera.rs`.
+// Keep `CameraBlurUniform` in sync with `camera.rs`.
+
+#import seafrost::common::{FullscreenOut, bilinear_load, fullscreen_vertex, ign}
 
 struct CameraBlurUniform {
     // Effective previous view-projection × inverse current view-projection: maps this frame's
@@ -25,9 +27,9 @@ struct CameraBlurUniform {
 @group(0) @binding(3) var cam_vel: texture_2d<f32>;
 @group(0) @binding(4) var src: texture_2d<f32>;
 
-// Interleaved gradient noise (Jimenez 2014). CPU twin: `motion_blur::ign`.
-fn ign(p: vec2f) -> f32 {
-    return fract(52.9829189 * fract(dot(p, vec2f(0.06711056, 0.00583715))));
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
+    return fullscreen_vertex(i);
 }
 
 // uv-space motion of a pixel at `ndc` whose previous clip position is `prev`.
@@ -67,22 +69,6 @@ fn fs_velocity(in: FullscreenOut) -> @location(0) vec4f {
     return vec4f(v, pull, dist);
 }
 
-// Bilinear filtering from four texel loads, clamped to the edge: exactly what a linear
-// sampler does, but several times cheaper than `textureSampleLevel` in a loop on the software
-// rasterizers (llvmpipe/lavapipe), and identical to the CPU twin.
-fn bilinear(uv: vec2f, size: vec2i) -> vec3f {
-    let x = uv * cb.viewport.xy - 0.5;
-    let x0 = floor(x);
-    let f = x - x0;
-    let i0 = vec2i(x0);
-    let hi = size - 1;
-    let a = textureLoad(src, clamp(i0, vec2i(0), hi), 0).rgb;
-    let b = textureLoad(src, clamp(i0 + vec2i(1, 0), vec2i(0), hi), 0).rgb;
-    let c = textureLoad(src, clamp(i0 + vec2i(0, 1), vec2i(0), hi), 0).rgb;
-    let d = textureLoad(src, clamp(i0 + vec2i(1, 1), vec2i(0), hi), 0).rgb;
-    return mix(mix(a, b, f.x), mix(c, d, f.x), f.y);
-}
-
 // One pass of the iterative gather: up to `taps` taps over `span` of the blur vector, centred
 // on the pixel, from the previous pass's result.
 @fragment
@@ -115,7 +101,7 @@ fn fs_gather(in: FullscreenOut) -> @location(0) vec4f {
         // smear into the world.
         let qp = clamp(vec2i(floor(q * cb.viewport.xy)), vec2i(0), size - 1);
         let pull = textureLoad(cam_vel, qp, 0).z;
-        acc = acc + bilinear(uv + cv.xy * u * pull, size);
+        acc = acc + bilinear_load(src, uv + cv.xy * u * pull, size).rgb;
     }
     return vec4f(acc / f32(n), centre.a);
 }

@@ -75,16 +75,6 @@ pub const OBJECT_WGSL: &str = include_str!("object_blur.wgsl");
 /// Accumulation of `--motion-reference` sub-frames.
 pub const REFERENCE_WGSL: &str = include_str!("reference.wgsl");
 
-/// The composed shaders of this module, for naga validation.
-pub fn shaders() -> Vec<(&'static str, String)> {
-    use crate::shaders::{COMMON, FRAME, compose};
-    vec![
-        ("post.camera_blur", compose(&[COMMON, CAMERA_WGSL])),
-        ("post.object_blur", compose(&[COMMON, FRAME, OBJECT_WGSL])),
-        ("post.motion_reference", compose(&[COMMON, REFERENCE_WGSL])),
-    ]
-}
-
 /// Camera motion blur settings. The shutter lives here because it is the camera's: object
 /// blur and `--motion-reference` use the same value.
 #[derive(Clone, Debug, PartialEq)]

@@ -5,7 +5,6 @@ use super::{MAX_TAPS, ObjectBlurSettings, UniformPool};
 use crate::gpu::Gpu;
 use crate::render::renderer::{DEPTH_FORMAT, HDR_FORMAT};
 use crate::render::util::{self, layout};
-use crate::shaders;
 use glam::Mat4;
 
 /// The velocity, depth and instance id target (FP16, as the seed's).
@@ -190,10 +189,7 @@ impl ObjectBlur {
         object_layout: &wgpu::BindGroupLayout,
     ) -> ObjectBlur {
         let d = &gpu.device;
-        let module = gpu.shader(
-            "post.object_blur",
-            &shaders::compose(&[shaders::COMMON, shaders::FRAME, super::OBJECT_WGSL]),
-        );
+        let module = gpu.shader("post.object_blur", super::OBJECT_WGSL);
         let fs = wgpu::ShaderStages::FRAGMENT;
         let d2 = wgpu::TextureViewDimension::D2;
         let params_layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -703,8 +699,27 @@ mod tests {
 
     #[test]
     fn uniform_sizes_match_wgsl() {
-        assert_eq!(std::mem::size_of::<VelocityParams>(), 16);
-        assert_eq!(std::mem::size_of::<BlurPassUniform>(), 48);
+        use crate::render::frame::ObjectUniform;
+        use crate::shaders::{check_layout, compose_module, rust_layout};
+        let m = compose_module("post.object_blur", super::super::OBJECT_WGSL).unwrap();
+        let checks = [
+            ("VelocityParams", rust_layout!(VelocityParams { params })),
+            ("BlurPass", rust_layout!(BlurPassUniform { a, b, viewport })),
+            (
+                "BlurObject",
+                rust_layout!(ObjectUniform {
+                    model,
+                    prev_model,
+                    normal_matrix,
+                    params
+                }),
+            ),
+        ];
+        for (wgsl, rust) in checks {
+            if let Err(e) = check_layout(&m, wgsl, rust) {
+                panic!("{e}");
+            }
+        }
     }
 
     #[test]

@@ -1,6 +1,9 @@
 // Object motion blur (the seed's OMB): velocity pass, 8× smaller velocity mask, separable
 // dilation, and the gather with instance ids and an alpha blend mask.
-// Composed after common.wgsl and frame.wgsl. Keep the uniforms in sync with `object.rs`.
+// Keep the uniforms in sync with `object.rs`.
+
+#import seafrost::common::{FullscreenOut, fullscreen_vertex, ign}
+#import seafrost::frame::Frame
 
 // ---- step 1: the velocity pass (moving objects only, against the prepass depth) -----------
 
@@ -85,8 +88,9 @@ struct BlurPass {
 @group(0) @binding(7) var background_tex: texture_2d<f32>;
 @group(0) @binding(8) var layer_tex: texture_2d<f32>;
 
-fn ign(p: vec2f) -> f32 {
-    return fract(52.9829189 * fract(dot(p, vec2f(0.06711056, 0.00583715))));
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
+    return fullscreen_vertex(i);
 }
 
 fn view_dist(p: vec2i) -> f32 {

@@ -11,7 +11,6 @@ use crate::gpu::Gpu;
 use crate::render::FrameInput;
 use crate::render::util::{self, layout};
 use crate::scene::CameraPose;
-use crate::shaders;
 
 /// Keep in sync with `AccumUniform` in reference.wgsl.
 #[repr(C)]
@@ -76,10 +75,7 @@ impl Accumulator {
                 size.0, size.1
             ));
         }
-        let module = gpu.shader(
-            "post.motion_reference",
-            &shaders::compose(&[shaders::COMMON, super::REFERENCE_WGSL]),
-        );
+        let module = gpu.shader("post.motion_reference", super::REFERENCE_WGSL);
         let cs = wgpu::ShaderStages::COMPUTE;
         let fs = wgpu::ShaderStages::FRAGMENT;
         let d2 = wgpu::TextureViewDimension::D2;
@@ -263,6 +259,10 @@ mod tests {
 
     #[test]
     fn uniform_size() {
-        assert_eq!(std::mem::size_of::<AccumUniform>(), 16);
+        use crate::shaders::{check_layout, compose_module, rust_layout};
+        let m = compose_module("post.motion_reference", super::super::REFERENCE_WGSL).unwrap();
+        if let Err(e) = check_layout(&m, "AccumUniform", rust_layout!(AccumUniform { params })) {
+            panic!("{e}");
+        }
     }
 }

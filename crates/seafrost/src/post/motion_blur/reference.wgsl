@@ -1,6 +1,8 @@
 // `--motion-reference`: sum sharp HDR sub-frames in FP32 (a storage buffer, since the GL
 // backend cannot render to Rgba32Float), then write their mean back into the HDR target.
-// Composed after common.wgsl. Keep `AccumUniform` in sync with `reference.rs`.
+// Keep `AccumUniform` in sync with `reference.rs`.
+
+#import seafrost::common::{FullscreenOut, fullscreen_vertex}
 
 struct AccumUniform {
     // x = 1 for the first sub-frame (no previous sum), y = 1 / sub-frame count,
@@ -12,6 +14,11 @@ struct AccumUniform {
 @group(0) @binding(1) var hdr_tex: texture_2d<f32>;
 @group(0) @binding(2) var<storage, read_write> sums: array<vec4f>;
 @group(0) @binding(3) var<storage, read> sums_in: array<vec4f>;
+
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
+    return fullscreen_vertex(i);
+}
 
 @compute @workgroup_size(8, 8)
 fn cs_accumulate(@builtin(global_invocation_id) id: vec3u) {

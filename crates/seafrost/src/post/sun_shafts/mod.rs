@@ -36,7 +36,6 @@ pub mod cpu;
 
 use crate::gpu::Gpu;
 use crate::render::util::{self, layout};
-use crate::shaders;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
 pub const WGSL: &str = include_str!("sun_shafts.wgsl");
@@ -268,10 +267,7 @@ pub fn low_size(size: (u32, u32), downsample: u32) -> (u32, u32) {
 impl SunShafts {
     pub fn new(gpu: &Gpu, size: (u32, u32), downsample: u32) -> SunShafts {
         let d = &gpu.device;
-        let module = gpu.shader(
-            "post.sun_shafts",
-            &shaders::compose(&[shaders::COMMON, WGSL]),
-        );
+        let module = gpu.shader("post.sun_shafts", WGSL);
         let fs = wgpu::ShaderStages::FRAGMENT;
         let d2 = wgpu::TextureViewDimension::D2;
         let mask_layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -545,7 +541,20 @@ mod tests {
 
     #[test]
     fn uniform_size_matches_wgsl() {
-        assert_eq!(std::mem::size_of::<ShaftsUniform>(), 64 + 6 * 16);
+        use crate::shaders::{check_layout, compose_module, rust_layout};
+        let m = compose_module("post.sun_shafts", WGSL).unwrap();
+        let rust = rust_layout!(ShaftsUniform {
+            inv_view_proj,
+            sun,
+            sun_dir,
+            blur,
+            mask,
+            compose,
+            viewport,
+        });
+        if let Err(e) = check_layout(&m, "ShaftsUniform", rust) {
+            panic!("{e}");
+        }
     }
 
     /// Every field is in the scene-file table (see the twin test in `motion_blur`).

@@ -1,7 +1,8 @@
 // Screen-space sun shafts (the seed's "Sun Shafts", after Mitchell, GPU Gems 3 ch. 13):
 // a depth mask at reduced resolution, an iterative radial blur toward the sun's screen
-// position, and an additive + soft-blend compose. Composed after common.wgsl.
-// Keep `ShaftsUniform` in sync with `mod.rs`.
+// position, and an additive + soft-blend compose. Keep `ShaftsUniform` in sync with `mod.rs`.
+
+#import seafrost::common::{FullscreenOut, bilinear_load, fullscreen_vertex, luma}
 
 struct ShaftsUniform {
     // Inverse view-projection of this frame (view directions for the scattering lobe).
@@ -23,6 +24,11 @@ struct ShaftsUniform {
 @group(0) @binding(2) var depth_tex: texture_2d<f32>; // Depth32Float read as unfilterable float (GL has no textureLoad on depth)
 @group(0) @binding(3) var src_tex: texture_2d<f32>;
 @group(0) @binding(4) var lin: sampler;
+
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
+    return fullscreen_vertex(i);
+}
 
 fn view_dir(uv: vec2f) -> vec3f {
     // A point at infinity (device depth 0 with the reversed infinite projection).
@@ -59,23 +65,6 @@ fn fs_mask(in: FullscreenOut) -> @location(0) vec4f {
     return vec4f(c * mask * lobe(uv), mask);
 }
 
-// Bilinear filtering from four texel loads, clamped to the edge (what a linear sampler does;
-// several times cheaper than `textureSampleLevel` in a loop on the software rasterizers, and
-// identical to the CPU reference).
-fn bilinear(uv: vec2f) -> vec4f {
-    let size = vec2i(textureDimensions(src_tex));
-    let x = uv * vec2f(size) - 0.5;
-    let x0 = floor(x);
-    let f = x - x0;
-    let i0 = vec2i(x0);
-    let hi = size - 1;
-    let a = textureLoad(src_tex, clamp(i0, vec2i(0), hi), 0);
-    let b = textureLoad(src_tex, clamp(i0 + vec2i(1, 0), vec2i(0), hi), 0);
-    let c = textureLoad(src_tex, clamp(i0 + vec2i(0, 1), vec2i(0), hi), 0);
-    let d = textureLoad(src_tex, clamp(i0 + vec2i(1, 1), vec2i(0), hi), 0);
-    return mix(mix(a, b, f.x), mix(c, d, f.x), f.y);
-}
-
 // Passes 1..: `taps` taps from the pixel toward the sun, at the image scaled about the sun by
 // (1 − density)^s for s in [0, span), weighted by decay^s and normalised. Scalings about one
 // point multiply, so pass k (span 1/taps^k) composes exactly with the others: 3 passes of 8
@@ -86,12 +75,13 @@ fn fs_radial(in: FullscreenOut) -> @location(0) vec4f {
     let n = u32(su.blur.w);
     let span = su.blur.z;
     let from_sun = uv - su.sun.xy;
+    let size = vec2i(textureDimensions(src_tex));
     var acc = vec4f(0.0);
     var wsum = 0.0;
     for (var i = 0u; i < n; i = i + 1u) {
         let s = span * f32(i) / f32(n);
         let w = exp(su.blur.y * s);
-        acc = acc + w * bilinear(su.sun.xy + from_sun * exp(su.blur.x * s));
+        acc = acc + w * bilinear_load(src_tex, su.sun.xy + from_sun * exp(su.blur.x * s), size);
         wsum = wsum + w;
     }
     return acc / wsum;

@@ -11,7 +11,6 @@
 
 use crate::gpu::Gpu;
 use crate::render::Tonemapper;
-use crate::shaders;
 
 pub const WGSL: &str = include_str!("tonemap.wgsl");
 
@@ -109,7 +108,7 @@ pub struct TonemapPass {
 impl TonemapPass {
     pub fn new(gpu: &Gpu, output_format: wgpu::TextureFormat) -> Self {
         let d = &gpu.device;
-        let module = gpu.shader("post.tonemap", &shaders::compose(&[shaders::COMMON, WGSL]));
+        let module = gpu.shader("post.tonemap", WGSL);
         let tex = |b| wgpu::BindGroupLayoutEntry {
             binding: b,
             visibility: wgpu::ShaderStages::FRAGMENT,

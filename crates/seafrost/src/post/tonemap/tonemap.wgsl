@@ -1,6 +1,8 @@
 // Filmic tonemapping: HDR scene colour (times exposure, plus bloom) to display-encoded sRGB.
 // Keep the curves in sync with `post/tonemap/mod.rs` (the CPU twin).
 
+#import seafrost::common::{FullscreenOut, fullscreen_vertex, luma, srgb_encode}
+
 struct TonemapUniform {
     // x = operator (0 ACES fitted, 1 Hable, 2 Reinhard), y = bloom intensity,
     // z = 1 when exposure comes from the auto-exposure buffer, w = fixed exposure multiplier.
@@ -14,6 +16,11 @@ struct TonemapUniform {
 @group(0) @binding(2) var bloom_tex: texture_2d<f32>;
 @group(0) @binding(3) var lin_sampler: sampler;
 @group(0) @binding(4) var<storage, read> exposure_buf: array<f32, 4>;
+
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
+    return fullscreen_vertex(i);
+}
 
 // Narkowicz 2015, "ACES Filmic Tone Mapping Curve".
 fn aces_fitted(x: vec3f) -> vec3f {

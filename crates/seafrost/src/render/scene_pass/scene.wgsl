@@ -1,5 +1,8 @@
 // Scene geometry: the depth/normal/id/velocity prepass and the multi-pass forward lighting.
-// Composed after common.wgsl, frame.wgsl, lighting.wgsl and scene_common.wgsl.
+
+#import seafrost::frozen::{Frost, FrostInput, FrostedSurface, frost_glint, frost_layer}
+#import seafrost::lighting::{Surface, f_schlick, point_falloff, shade}
+#import seafrost::scene_common::{ambient, fog_amount, fog_color, frame, point_shadow_factor, sky_radiance, sun_shadow_factor}
 
 struct Object {
     model: mat4x4f,
@@ -114,7 +117,7 @@ fn material_surface(in: VsOut, front: bool) -> Surface {
     s.normal = surface_normal(in, front);
     s.roughness = clamp(material.params.x, 0.02, 1.0);
     s.metallic = material.params.y;
-    s.f0 = material.params.z;
+    s.reflectance = material.params.z;
     s.model = u32(material.emissive.w);
     s.translucency = material.params2.x;
     s.wrap = material.params2.y;
@@ -177,7 +180,7 @@ fn fs_base(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4f 
     c = c + s.albedo * amb * diffuse_k;
     let r = reflect(-v, s.normal);
     let nov = max(dot(s.normal, v), 0.0);
-    let f0 = mix(vec3f(s.f0), s.albedo, s.metallic);
+    let f0 = mix(vec3f(s.reflectance), s.albedo, s.metallic);
     let fr = f_schlick(f0, nov) * (1.0 - s.roughness) * (1.0 - s.roughness);
     c = c + fr * sky_radiance(normalize(vec3f(r.x, max(r.y, 0.0), r.z))) * frame.sun_color.w;
     // The first batch of point lights.

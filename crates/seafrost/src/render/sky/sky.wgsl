@@ -4,6 +4,9 @@
 // moves; `fs_sky` draws the background from it, plus the sun disk.
 // Keep `atmosphere` in sync with the CPU twin in `render/sky/mod.rs`.
 
+#import seafrost::common::{FullscreenOut, PI, TAU, fullscreen_vertex, sky_uv}
+#import seafrost::frame::{Frame, world_from_uv_depth}
+
 const EARTH_R: f32 = 6360e3;
 const ATMOS_R: f32 = 6420e3;
 const H_R: f32 = 7994.0;
@@ -15,6 +18,11 @@ const MIE_G: f32 = 0.76;
 @group(0) @binding(0) var<uniform> frame: Frame;
 @group(0) @binding(1) var sky_lut: texture_2d<f32>;
 @group(0) @binding(2) var lut_sampler: sampler;
+
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
+    return fullscreen_vertex(i);
+}
 
 // Distance along the ray (origin o, unit dir d) to the far intersection with a sphere of
 // radius r centred at the planet's centre; negative when there is none.
@@ -78,12 +86,6 @@ fn lut_dir(uv: vec2f) -> vec3f {
     return vec3f(sin(theta) * sin(phi), cos(theta), -sin(theta) * cos(phi));
 }
 
-fn sky_uv(dir: vec3f) -> vec2f {
-    let u = atan2(dir.x, -dir.z) / TAU + 0.5;
-    let v = acos(clamp(dir.y, -1.0, 1.0)) / PI;
-    return vec2f(u, v);
-}
-
 // Radiance table: u = azimuth, v = polar angle from the zenith. Below the horizon the ground
 // direction repeats the horizon, darkened (the ocean and land fill it in the frame anyway).
 @fragment
@@ -106,13 +108,13 @@ struct SkyOut {
     @location(0) uv: vec2f,
 };
 
-// Full-screen triangle at the far plane (device depth 0 with reversed z).
+// The full-screen triangle at the far plane (device depth 0 with reversed z), invariant.
 @vertex
 fn vs_sky(@builtin(vertex_index) i: u32) -> SkyOut {
-    let uv = vec2f(f32((i << 1u) & 2u), f32(i & 2u));
+    let t = fullscreen_vertex(i);
     var o: SkyOut;
-    o.position = vec4f(uv * vec2f(2.0, -2.0) + vec2f(-1.0, 1.0), 0.0, 1.0);
-    o.uv = uv;
+    o.position = t.position;
+    o.uv = t.uv;
     return o;
 }
 
