@@ -191,8 +191,8 @@ impl Gpu {
     /// `#import`s and validates it, and wgpu gets the composed naga module.
     ///
     /// A shader that does not compose (a bug in our WGSL) is reported like a wgpu validation
-    /// error: the message joins [`Gpu::take_errors`], and the module returned is wgpu's
-    /// rejection of the raw source.
+    /// error, without a panic: the message joins [`Gpu::take_errors`], and the module returned
+    /// is wgpu's for the raw source (which wgpu rejects too when it has `#import`s).
     pub fn shader(&self, label: &str, source: &str) -> wgpu::ShaderModule {
         let source = match crate::shaders::compose_module(label, source) {
             Ok(module) => wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(module)),
