@@ -21,13 +21,3 @@ pub use crate::frame::{gpu_scene, stats, uniforms as frame};
 pub use crate::gpu::util;
 pub use crate::scene_pass::lighting;
 pub use crate::{skin, sky};
-
-/// Every renderer shader, composed, for naga validation.
-pub fn shaders() -> Vec<(&'static str, String)> {
-    vec![
-        ("scene", crate::scene_pass::scene_wgsl()),
-        ("sky", crate::sky::sky_wgsl()),
-        ("shadow", crate::shadow::shadow_wgsl()),
-        ("skin", crate::skin::skin_wgsl()),
-    ]
-}

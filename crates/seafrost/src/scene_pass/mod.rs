@@ -16,21 +16,12 @@ use crate::frame::uniforms::LIGHTS_PER_PASS;
 use crate::frame::{FrameContext, Recorder, names};
 use crate::gpu::Gpu;
 use crate::gpu::formats::*;
-use crate::shaders;
 
 pub const WGSL: &str = include_str!("scene.wgsl");
 
-/// The composed WGSL of the scene passes.
-pub fn scene_wgsl() -> String {
-    shaders::compose(&[
-        shaders::COMMON,
-        shaders::FRAME,
-        shaders::LIGHTING,
-        shaders::SCENE_COMMON,
-        crate::noise::WGSL,
-        crate::frozen::WGSL,
-        WGSL,
-    ])
+/// The WGSL of the scene passes; it imports what it needs (see [`crate::shaders`]).
+pub fn scene_wgsl() -> &'static str {
+    WGSL
 }
 
 /// A pipeline variant of the scene shader.
@@ -65,7 +56,7 @@ impl SceneShader {
             })
         };
         SceneShader {
-            module: gpu.shader("scene", &scene_wgsl()),
+            module: gpu.shader("scene", scene_wgsl()),
             prepass_layout: pl(
                 "prepass",
                 &[Some(&l.frame), Some(&l.object), Some(&l.material)],

@@ -11,7 +11,6 @@ use crate::frame::gpu_scene::{UniformArray, VERTEX_STRIDE};
 use crate::frame::{FrameContext, Recorder, names};
 use crate::gpu::Gpu;
 use crate::gpu::formats::SHADOW_FORMAT;
-use crate::shaders;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShadowSettings {
@@ -51,9 +50,9 @@ impl Default for ShadowSettings {
 pub use crate::frame::draw::MAX_POINT_SHADOWS;
 pub const WGSL: &str = include_str!("shadow.wgsl");
 
-/// The composed WGSL of the shadow pass.
-pub fn shadow_wgsl() -> String {
-    shaders::compose(&[WGSL])
+/// The WGSL of the shadow pass.
+pub fn shadow_wgsl() -> &'static str {
+    WGSL
 }
 
 pub struct Shadows {
@@ -111,7 +110,7 @@ impl Shadows {
         let point_count = (MAX_POINT_SHADOWS * 6 + 1) as u32;
         let (point_layers, point_view) = array(names::SHADOW_POINTS, point_resolution, point_count);
 
-        let module = gpu.shader("shadow", &shadow_wgsl());
+        let module = gpu.shader("shadow", shadow_wgsl());
         let layout = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("shadow"),
             bind_group_layouts: &[Some(shadow_view_layout), Some(object_layout)],

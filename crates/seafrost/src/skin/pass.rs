@@ -6,11 +6,10 @@
 use crate::frame::{FrameContext, Recorder, names};
 use crate::gpu::Gpu;
 use crate::gpu::util::layout;
-use crate::shaders;
 
-/// The composed WGSL of the skinning pass.
-pub fn skin_wgsl() -> String {
-    shaders::compose(&[super::WGSL])
+/// The WGSL of the skinning pass.
+pub fn skin_wgsl() -> &'static str {
+    super::WGSL
 }
 
 pub struct SkinPass {
@@ -34,7 +33,7 @@ impl SkinPass {
                 layout::uniform(5, cs, false),
             ],
         });
-        let module = gpu.shader("skin", &skin_wgsl());
+        let module = gpu.shader("skin", skin_wgsl());
         let pl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("skin"),
             bind_group_layouts: &[Some(&layout)],

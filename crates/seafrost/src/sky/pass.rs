@@ -6,11 +6,10 @@ use crate::frame::{FrameContext, Recorder, names};
 use crate::gpu::Gpu;
 use crate::gpu::formats::{DEPTH_FORMAT, HDR_FORMAT};
 use crate::gpu::util::{self, layout};
-use crate::shaders;
 
-/// The composed WGSL of the sky passes.
-pub fn sky_wgsl() -> String {
-    shaders::compose(&[shaders::COMMON, shaders::FRAME, super::WGSL])
+/// The WGSL of the sky passes; it imports what it needs (see [`crate::shaders`]).
+pub fn sky_wgsl() -> &'static str {
+    super::WGSL
 }
 
 pub struct SkyPass {
@@ -37,7 +36,7 @@ impl SkyPass {
                 layout::sampler(2, fs, wgpu::SamplerBindingType::Filtering),
             ],
         });
-        let module = gpu.shader("sky", &sky_wgsl());
+        let module = gpu.shader("sky", sky_wgsl());
         let pl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("sky"),
             bind_group_layouts: &[Some(&layout)],

@@ -5,7 +5,6 @@
 
 use crate::gpu::Gpu;
 use crate::gpu::util;
-use crate::shaders;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct BloomSettings {
@@ -71,7 +70,7 @@ impl Bloom {
         let sizes = (0..levels)
             .map(|m| ((bw >> m).max(1), (bh >> m).max(1)))
             .collect();
-        let module = gpu.shader("post.bloom", &shaders::compose(&[shaders::COMMON, WGSL]));
+        let module = gpu.shader("post.bloom", WGSL);
         let fs = wgpu::ShaderStages::FRAGMENT;
         let layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("bloom"),

@@ -10,7 +10,6 @@
 
 use crate::gpu::Gpu;
 use crate::gpu::util;
-use crate::shaders;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct ExposureSettings {
@@ -82,7 +81,7 @@ impl AutoExposure {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let module = gpu.shader("post.exposure", &shaders::compose(&[shaders::COMMON, WGSL]));
+        let module = gpu.shader("post.exposure", WGSL);
         let mk = |entry| {
             d.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                 label: Some(entry),

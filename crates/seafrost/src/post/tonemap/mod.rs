@@ -10,7 +10,6 @@
 //! [`tonemap_display`] is the CPU twin of `tonemap.wgsl`; a test compares the two.
 
 use crate::gpu::Gpu;
-use crate::shaders;
 
 /// Which filmic curve maps HDR scene colour to display.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
@@ -121,7 +120,7 @@ pub struct TonemapPass {
 impl TonemapPass {
     pub fn new(gpu: &Gpu, output_format: wgpu::TextureFormat) -> Self {
         let d = &gpu.device;
-        let module = gpu.shader("post.tonemap", &shaders::compose(&[shaders::COMMON, WGSL]));
+        let module = gpu.shader("post.tonemap", WGSL);
         let tex = |b| wgpu::BindGroupLayoutEntry {
             binding: b,
             visibility: wgpu::ShaderStages::FRAGMENT,
