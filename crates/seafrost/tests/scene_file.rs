@@ -1008,3 +1008,17 @@ fn gltf_frost_in_reflection_and_reflection_lod_are_checked() {
     .unwrap();
     assert!(s.meshes.iter().any(|m| m.name == "land.reflection"));
 }
+
+/// The small example at the top of scenes/README.md (a whole scene) loads, its `[render]`
+/// tables included.
+#[test]
+fn readme_small_example_loads() {
+    let readme = std::fs::read_to_string(repo_root().join("scenes/README.md")).unwrap();
+    let at = readme.find("## A small example").expect("a small example");
+    let start = at + readme[at..].find("```toml\n").expect("a toml example") + 8;
+    let end = start + readme[start..].find("```").unwrap();
+    let s = parse(&readme[start..end], &repo_root().join("scenes")).unwrap();
+    let r = s.render.unwrap();
+    assert_eq!(r.exposure.compensation, 0.5);
+    assert_eq!(r.shadows.max_point_shadows, 4);
+}

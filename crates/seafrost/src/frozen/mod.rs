@@ -187,90 +187,6 @@ pub fn object_amount(
     }
 }
 
-/// Global look of the frost layer. Every field has a documented range that
-/// [`FrostSettings::validate`] enforces.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FrostSettings {
-    /// Off: nothing is frozen (every amount reads as 0).
-    pub enabled: bool,
-    /// Every scene object is at least this frozen, [0, 1] (the viewer's freeze slider).
-    pub freeze_all: f32,
-    /// Linear albedo of snow, each in [0, 1].
-    pub snow_color: [f32; 3],
-    /// Roughness of snow, [0.02, 1].
-    pub snow_roughness: f32,
-    /// Up component of the normal above which a fully frozen surface holds snow, [-1, 1]
-    /// (the default 0.5: slopes up to 60°).
-    pub snow_level: f32,
-    /// Half-width of the snow edge in up-component units, [0.01, 1].
-    pub snow_softness: f32,
-    /// How far the noise moves the snow line, in up-component units, [0, 1].
-    pub snow_variation: f32,
-    /// Linear tint of ice (droplets, rime, the frozen base), each in [0, 1].
-    pub ice_color: [f32; 3],
-    /// Roughness of the clear ice of droplets, [0.02, 1].
-    pub ice_roughness: f32,
-    /// Amount of rime (thin white hoarfrost) on frozen surfaces, [0, 1].
-    pub rime: f32,
-    /// Repeats per metre of the two droplet layers, each in [0.1, 100].
-    pub droplet_scale: [f32; 2],
-    /// Parallax depth (m) of the two droplet layers below the surface, each in [0, 0.1].
-    pub droplet_depth: [f32; 2],
-    /// Droplet cover on the sides, [0, 1].
-    pub droplet_amount: f32,
-    /// Droplet bump strength, [0, 4].
-    pub droplet_normal: f32,
-    /// Size (m) of the first noise octave, [0.01, 100].
-    pub noise_scale: f32,
-    /// Domain warp of the later octaves, in noise cells, [0, 4].
-    pub noise_warp: f32,
-    /// Width of the freeze front in noise units, [0.01, 1].
-    pub front_width: f32,
-    /// Glitter exponent ("big value"), [1, 4096].
-    pub glitter_exponent: f32,
-    /// Glitter values above this are boosted, [0, 1].
-    pub glitter_threshold: f32,
-    /// The boost ("multiply by big value for HDR"), [1, 1000].
-    pub glitter_boost: f32,
-    /// Overall glitter, [0, 10] (0 = none).
-    pub glitter_strength: f32,
-    /// Size (m) of a glitter cell up close, [0.001, 1].
-    pub glitter_cell: f32,
-    /// Smallest glitter cell on screen, in pixels, [1, 32]: farther away a coarser level of
-    /// cells takes over, so sparkles never get smaller than this and do not shimmer.
-    pub glitter_min_pixels: f32,
-}
-
-impl Default for FrostSettings {
-    fn default() -> Self {
-        FrostSettings {
-            enabled: true,
-            freeze_all: 0.0,
-            snow_color: [0.86, 0.89, 0.93],
-            snow_roughness: 0.75,
-            snow_level: 0.5,
-            snow_softness: 0.12,
-            snow_variation: 0.3,
-            ice_color: [0.72, 0.84, 0.95],
-            ice_roughness: 0.12,
-            rime: 0.8,
-            droplet_scale: [1.1, 1.7],
-            droplet_depth: [0.002, 0.009],
-            droplet_amount: 0.9,
-            droplet_normal: 1.0,
-            noise_scale: 0.45,
-            noise_warp: 0.7,
-            front_width: 0.08,
-            glitter_exponent: 32.0,
-            glitter_threshold: 0.5,
-            glitter_boost: 40.0,
-            glitter_strength: 1.0,
-            glitter_cell: 0.008,
-            glitter_min_pixels: 4.0,
-        }
-    }
-}
-
 fn range(name: &str, v: f32, lo: f32, hi: f32) -> Result<(), String> {
     if v.is_finite() && v >= lo && v <= hi {
         Ok(())
@@ -279,49 +195,66 @@ fn range(name: &str, v: f32, lo: f32, hi: f32) -> Result<(), String> {
     }
 }
 
+crate::settings_struct! {
+    /// Global look of the frost layer (`[render.frost]`). Every field has a documented range
+    /// that [`FrostSettings::validate`] enforces.
+    #[derive(Clone, Debug, PartialEq)]
+    pub struct FrostSettings in "frost" {
+        /// Off: nothing is frozen (every amount reads as 0).
+        pub enabled: bool = true => "enabled";
+        /// Every scene object is at least this frozen, [0, 1] (the viewer's freeze slider).
+        pub freeze_all: f32 = 0.0 => "freeze everything", range(0.0, 1.0);
+        /// Linear albedo of snow, each in [0, 1].
+        pub snow_color: [f32; 3] = [0.86, 0.89, 0.93] => "snow", range(0.0, 1.0);
+        /// Roughness of snow, [0.02, 1].
+        pub snow_roughness: f32 = 0.75 => "snow roughness", range(0.02, 1.0);
+        /// Up component of the normal above which a fully frozen surface holds snow, [-1, 1]
+        /// (the default 0.5: slopes up to 60°).
+        pub snow_level: f32 = 0.5 => "snow above up =", range(-1.0, 1.0);
+        /// Half-width of the snow edge in up-component units, [0.01, 1].
+        pub snow_softness: f32 = 0.12 => "snow edge softness", range(0.01, 1.0);
+        /// How far the noise moves the snow line, in up-component units, [0, 1].
+        pub snow_variation: f32 = 0.3 => "snow line variation", range(0.0, 1.0);
+        /// Linear tint of ice (droplets, rime, the frozen base), each in [0, 1].
+        pub ice_color: [f32; 3] = [0.72, 0.84, 0.95] => "ice", range(0.0, 1.0);
+        /// Roughness of the clear ice of droplets, [0.02, 1].
+        pub ice_roughness: f32 = 0.12 => "ice roughness", range(0.02, 1.0);
+        /// Amount of rime (thin white hoarfrost) on frozen surfaces, [0, 1].
+        pub rime: f32 = 0.8 => "rime", range(0.0, 1.0);
+        /// Repeats per metre of the two droplet layers, each in [0.1, 100].
+        pub droplet_scale: [f32; 2] = [1.1, 1.7] => "repeats per m", range(0.1, 100.0), log(1e-6);
+        /// Parallax depth (m) of the two droplet layers below the surface, each in [0, 0.1].
+        pub droplet_depth: [f32; 2] = [0.002, 0.009] => "depth (m)", range(0.0, 0.1);
+        /// Droplet cover on the sides, [0, 1].
+        pub droplet_amount: f32 = 0.9 => "droplet cover", range(0.0, 1.0);
+        /// Droplet bump strength, [0, 4].
+        pub droplet_normal: f32 = 1.0 => "droplet bump", range(0.0, 4.0);
+        /// Size (m) of the first noise octave, [0.01, 100].
+        pub noise_scale: f32 = 0.45 => "noise size (m)", range(0.01, 100.0), log(1e-6);
+        /// Domain warp of the later octaves, in noise cells, [0, 4].
+        pub noise_warp: f32 = 0.7 => "noise warp", range(0.0, 4.0);
+        /// Width of the freeze front in noise units, [0.01, 1].
+        pub front_width: f32 = 0.08 => "freeze front width", range(0.01, 1.0);
+        /// Glitter exponent ("big value"), [1, 4096].
+        pub glitter_exponent: f32 = 32.0 => "exponent", range(1.0, 4096.0), log(1e-6);
+        /// Glitter values above this are boosted, [0, 1].
+        pub glitter_threshold: f32 = 0.5 => "threshold", range(0.0, 1.0);
+        /// The boost ("multiply by big value for HDR"), [1, 1000].
+        pub glitter_boost: f32 = 40.0 => "HDR boost", range(1.0, 1000.0), log(1e-6);
+        /// Overall glitter, [0, 10] (0 = none).
+        pub glitter_strength: f32 = 1.0 => "strength", range(0.0, 10.0);
+        /// Size (m) of a glitter cell up close, [0.001, 1].
+        pub glitter_cell: f32 = 0.008 => "cell size (m)", range(0.001, 1.0), log(1e-6);
+        /// Smallest glitter cell on screen, in pixels, [1, 32]: farther away a coarser level of
+        /// cells takes over, so sparkles never get smaller than this and do not shimmer.
+        pub glitter_min_pixels: f32 = 4.0 => "smallest cell (px)", range(1.0, 32.0);
+    }
+}
+
 impl FrostSettings {
     /// Check every range; the message names the setting (as `frost.NAME`).
     pub fn validate(&self) -> Result<(), String> {
-        let r = |n: &str, v: f32, lo: f32, hi: f32| range(&format!("frost.{n}"), v, lo, hi);
-        r("freeze_all", self.freeze_all, 0.0, 1.0)?;
-        for (i, &c) in self.snow_color.iter().enumerate() {
-            r(&format!("snow_color[{i}]"), c, 0.0, 1.0)?;
-        }
-        r("snow_roughness", self.snow_roughness, 0.02, 1.0)?;
-        r("snow_level", self.snow_level, -1.0, 1.0)?;
-        r("snow_softness", self.snow_softness, 0.01, 1.0)?;
-        r("snow_variation", self.snow_variation, 0.0, 1.0)?;
-        for (i, &c) in self.ice_color.iter().enumerate() {
-            r(&format!("ice_color[{i}]"), c, 0.0, 1.0)?;
-        }
-        r("ice_roughness", self.ice_roughness, 0.02, 1.0)?;
-        r("rime", self.rime, 0.0, 1.0)?;
-        for i in 0..2 {
-            r(
-                &format!("droplet_scale[{i}]"),
-                self.droplet_scale[i],
-                0.1,
-                100.0,
-            )?;
-            r(
-                &format!("droplet_depth[{i}]"),
-                self.droplet_depth[i],
-                0.0,
-                0.1,
-            )?;
-        }
-        r("droplet_amount", self.droplet_amount, 0.0, 1.0)?;
-        r("droplet_normal", self.droplet_normal, 0.0, 4.0)?;
-        r("noise_scale", self.noise_scale, 0.01, 100.0)?;
-        r("noise_warp", self.noise_warp, 0.0, 4.0)?;
-        r("front_width", self.front_width, 0.01, 1.0)?;
-        r("glitter_exponent", self.glitter_exponent, 1.0, 4096.0)?;
-        r("glitter_threshold", self.glitter_threshold, 0.0, 1.0)?;
-        r("glitter_boost", self.glitter_boost, 1.0, 1000.0)?;
-        r("glitter_strength", self.glitter_strength, 0.0, 10.0)?;
-        r("glitter_cell", self.glitter_cell, 0.001, 1.0)?;
-        r("glitter_min_pixels", self.glitter_min_pixels, 1.0, 32.0)?;
-        Ok(())
+        crate::settings::schema::check(self)
     }
 
     /// The GPU mirror.
@@ -366,35 +299,9 @@ impl FrostSettings {
     }
 }
 
-crate::desc_table!(
-    /// `[render.frost]` of a scene file, see [`FrostSettings`] (ranges as
-    /// [`FrostSettings::validate`] checks them). Not the per-object `frost = { amount, ... }`.
-    FrostSettingsDesc for FrostSettings {
-        enabled: bool,
-        freeze_all: f32,
-        snow_color: [f32; 3],
-        snow_roughness: f32,
-        snow_level: f32,
-        snow_softness: f32,
-        snow_variation: f32,
-        ice_color: [f32; 3],
-        ice_roughness: f32,
-        rime: f32,
-        droplet_scale: [f32; 2],
-        droplet_depth: [f32; 2],
-        droplet_amount: f32,
-        droplet_normal: f32,
-        noise_scale: f32,
-        noise_warp: f32,
-        front_width: f32,
-        glitter_exponent: f32,
-        glitter_threshold: f32,
-        glitter_boost: f32,
-        glitter_strength: f32,
-        glitter_cell: f32,
-        glitter_min_pixels: f32,
-    }
-);
+/// `[render.frost]` of a scene file, see [`FrostSettings`] (ranges as
+/// [`FrostSettings::validate`] checks them). Not the per-object `frost = { amount, ... }`.
+pub type FrostSettingsDesc = crate::settings::schema::Overrides<FrostSettings>;
 
 /// Keep in sync with `struct Frost` in `frozen.wgsl`.
 #[repr(C)]

@@ -4,53 +4,16 @@
 //! [`OceanParams`]), `[render.water.grid]` ([`GridDesc`], [`super::grid::GridShape`]) and
 //! `detail_layers` (exactly 4 tables `{ scale, velocity, weight }`, [`DetailLayerDesc`]).
 
-use super::{DetailLayer, WaterSettings, WaveModel};
+use super::{DetailLayer, WaterSettings};
+use crate::settings::schema::{Key, KeySeed, Overrides};
 use seafrost_ocean::{Cutoff, OceanParams, Spectrum, Spreading};
 use serde::{Deserialize, Serialize};
 
-crate::desc_table!(
-    /// `[render.water.grid]`, see [`super::grid::GridShape`].
-    GridDesc for super::grid::GridShape {
-        columns: u32,
-        rings: u32,
-        inner_spacing: f32,
-        far_radius: f32,
-        alpha: f32,
-    }
-);
+/// `[render.water.grid]`, see [`super::grid::GridShape`].
+pub type GridDesc = Overrides<super::grid::GridShape>;
 
 /// One of the 4 `detail_layers`: absent keys keep that layer's values.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct DetailLayerDesc {
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub scale: Option<f32>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub velocity: Option<[f32; 2]>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub weight: Option<f32>,
-}
-
-impl DetailLayerDesc {
-    pub fn apply(&self, l: &mut DetailLayer) {
-        if let Some(v) = self.scale {
-            l.scale = v;
-        }
-        if let Some(v) = self.velocity {
-            l.velocity = v;
-        }
-        if let Some(v) = self.weight {
-            l.weight = v;
-        }
-    }
-    pub fn from_layer(l: &DetailLayer) -> Self {
-        DetailLayerDesc {
-            scale: Some(l.scale),
-            velocity: Some(l.velocity),
-            weight: Some(l.weight),
-        }
-    }
-}
+pub type DetailLayerDesc = Overrides<DetailLayer>;
 
 /// `spectrum = "phillips" | "jonswap" | "tma"` of `[render.water.ocean]`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -380,104 +343,105 @@ fn kind_name(k: SpectrumKind) -> &'static str {
     }
 }
 
-/// Generates [`WaterDesc`]: one optional key per plain field of [`WaterSettings`], plus the
-/// nested tables.
-macro_rules! water_desc {
-    ($($f:ident: $t:ty),* $(,)?) => {
-        /// `[render.water]` of a scene file, see [`WaterSettings`]: every key optional.
-        #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-        #[serde(deny_unknown_fields, default)]
-        pub struct WaterDesc {
-            $(
-                #[serde(skip_serializing_if = "Option::is_none")]
-                pub $f: Option<$t>,
-            )*
-            /// `[render.water.ocean]`: the simulation.
-            #[serde(skip_serializing_if = "Option::is_none")]
-            pub ocean: Option<OceanDesc>,
-            /// `[render.water.grid]`: the camera-aligned grid.
-            #[serde(skip_serializing_if = "Option::is_none")]
-            pub grid: Option<GridDesc>,
-            /// Exactly 4 detail normal layers.
-            #[serde(skip_serializing_if = "Option::is_none")]
-            pub detail_layers: Option<[DetailLayerDesc; 4]>,
-        }
-
-        impl WaterDesc {
-            /// Write the given keys over `s`. Fails only on an ocean key that does not fit the
-            /// chosen spectrum (see [`OceanDesc::apply`]); ranges are
-            /// [`WaterSettings::validate`]'s job.
-            pub fn apply(&self, s: &mut WaterSettings) -> Result<(), String> {
-                $( if let Some(v) = self.$f { s.$f = v; } )*
-                if let Some(g) = &self.grid {
-                    g.apply(&mut s.grid);
-                }
-                if let Some(layers) = &self.detail_layers {
-                    for (d, l) in layers.iter().zip(s.detail_layers.iter_mut()) {
-                        d.apply(l);
-                    }
-                }
-                if let Some(o) = &self.ocean {
-                    o.apply(&mut s.ocean)?;
-                }
-                Ok(())
-            }
-
-            /// Every key, from `s` (for writing a scene file out).
-            pub fn from_settings(s: &WaterSettings) -> WaterDesc {
-                WaterDesc {
-                    $( $f: Some(s.$f), )*
-                    ocean: Some(OceanDesc::from_params(&s.ocean)),
-                    grid: Some(GridDesc::from_settings(&s.grid)),
-                    detail_layers: Some(s.detail_layers.each_ref().map(DetailLayerDesc::from_layer)),
-                }
-            }
-        }
-    };
+/// `[render.water]` of a scene file, see [`WaterSettings`]: every key optional. The plain
+/// keys are [`WaterSettings`]' schema; `ocean`, `grid` and `detail_layers` are tables of their
+/// own.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct WaterDesc {
+    /// The plain keys (`reflection_scale = 0.25`, ...).
+    pub settings: Overrides<WaterSettings>,
+    /// `[render.water.ocean]`: the simulation.
+    pub ocean: Option<OceanDesc>,
+    /// `[render.water.grid]`: the camera-aligned grid.
+    pub grid: Option<GridDesc>,
+    /// Exactly 4 detail normal layers.
+    pub detail_layers: Option<[DetailLayerDesc; 4]>,
 }
 
-water_desc!(
-    enabled: bool,
-    model: WaveModel,
-    sine_count: u32,
-    displacement_fade: [f32; 2],
-    absorption: [f32; 3],
-    scatter_color: [f32; 3],
-    crest_scatter: f32,
-    soft_depth: f32,
-    refraction: bool,
-    refraction_strength: f32,
-    dispersion: bool,
-    dispersion_amount: f32,
-    reflection_distortion: f32,
-    reflection: bool,
-    reflection_scale: f32,
-    reflection_blur: f32,
-    reflection_max_age: f32,
-    reflection_move: f32,
-    reflection_turn: f32,
-    reflection_min_size: f32,
-    reflection_clip_offset: f32,
-    foam_waves: bool,
-    foam_shore: bool,
-    foam_height: f32,
-    foam_jacobian: f32,
-    foam_shore_width: f32,
-    foam_strength: f32,
-    detail: bool,
-    detail_strength: f32,
-    glitter_roughness: f32,
-    caustics: bool,
-    caustics_intensity: f32,
-    caustics_scale: f32,
-    caustics_depth_fade: f32,
-    caustics_dispersion: f32,
-    wet_height: f32,
-    wet_darkening: f32,
-);
+impl WaterDesc {
+    /// Write the given keys over `s`. Fails only on an ocean key that does not fit the
+    /// chosen spectrum (see [`OceanDesc::apply`]); ranges are [`WaterSettings::validate`]'s
+    /// job.
+    pub fn apply(&self, s: &mut WaterSettings) -> Result<(), String> {
+        self.settings.apply(s);
+        if let Some(g) = &self.grid {
+            g.apply(&mut s.grid);
+        }
+        if let Some(layers) = &self.detail_layers {
+            for (d, l) in layers.iter().zip(s.detail_layers.iter_mut()) {
+                d.apply(l);
+            }
+        }
+        if let Some(o) = &self.ocean {
+            o.apply(&mut s.ocean)?;
+        }
+        Ok(())
+    }
+
+    /// Every key, from `s` (for writing a scene file out).
+    pub fn from_settings(s: &WaterSettings) -> WaterDesc {
+        WaterDesc {
+            settings: Overrides::from_settings(s),
+            ocean: Some(OceanDesc::from_params(&s.ocean)),
+            grid: Some(GridDesc::from_settings(&s.grid)),
+            detail_layers: Some(
+                s.detail_layers
+                    .each_ref()
+                    .map(DetailLayerDesc::from_settings),
+            ),
+        }
+    }
+}
+
+impl Serialize for WaterDesc {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(None)?;
+        self.settings.serialize_entries(&mut m)?;
+        if let Some(o) = &self.ocean {
+            m.serialize_entry("ocean", o)?;
+        }
+        if let Some(g) = &self.grid {
+            m.serialize_entry("grid", g)?;
+        }
+        if let Some(l) = &self.detail_layers {
+            m.serialize_entry("detail_layers", l)?;
+        }
+        m.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for WaterDesc {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<WaterDesc, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = WaterDesc;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a table of `water` settings")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<WaterDesc, A::Error> {
+                let mut w = WaterDesc::default();
+                while let Some(k) = map.next_key_seed(KeySeed::<WaterSettings>::new())? {
+                    match k {
+                        Key::Nested("ocean") => w.ocean = Some(map.next_value()?),
+                        Key::Nested("grid") => w.grid = Some(map.next_value()?),
+                        Key::Nested("detail_layers") => w.detail_layers = Some(map.next_value()?),
+                        k => w.settings.read_entry(k, &mut map)?,
+                    }
+                }
+                Ok(w)
+            }
+        }
+        d.deserialize_map(V)
+    }
+}
 
 #[cfg(test)]
 mod tests {
+    use super::super::WaveModel;
     use super::*;
 
     /// Every field is in `[render.water]`: a value that differs from the default in every

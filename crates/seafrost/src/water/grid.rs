@@ -16,30 +16,20 @@
 //! - **Horizon:** the last ring is at `far_radius` (default 20 km), beyond which the sea meets
 //!   the sky; with the infinite far plane the surface reaches the horizon with no gap.
 
-/// Shape of the grid.
-#[derive(Clone, Debug, PartialEq)]
-pub struct GridShape {
-    /// Columns around the camera (angular resolution).
-    pub columns: u32,
-    /// Rings outward.
-    pub rings: u32,
-    /// Spacing of the innermost ring, metres.
-    pub inner_spacing: f32,
-    /// Radius of the outermost ring, metres.
-    pub far_radius: f32,
-    /// Front bias α in (0, 1]: 1 is uniform; smaller puts more columns in front.
-    pub alpha: f32,
-}
-
-impl Default for GridShape {
-    fn default() -> Self {
-        GridShape {
-            columns: 192,
-            rings: 160,
-            inner_spacing: 0.35,
-            far_radius: 20000.0,
-            alpha: 0.3,
-        }
+crate::settings_struct! {
+    /// Shape of the grid (`[render.water.grid]`).
+    #[derive(Clone, Debug, PartialEq)]
+    pub struct GridShape in "water.grid" {
+        /// Columns around the camera (angular resolution).
+        pub columns: u32 = 192 => "columns", range(8, 1024);
+        /// Rings outward.
+        pub rings: u32 = 160 => "rings", range(8, 1024);
+        /// Spacing of the innermost ring, metres.
+        pub inner_spacing: f32 = 0.35 => "inner spacing (m)", range(0.01, 10.0);
+        /// Radius of the outermost ring, metres.
+        pub far_radius: f32 = 20000.0 => "far radius (m)", range(100.0, 1e6);
+        /// Front bias α in (0, 1]: 1 is uniform; smaller puts more columns in front.
+        pub alpha: f32 = 0.3 => "front bias α", range(0.05, 1.0);
     }
 }
 

@@ -47,164 +47,129 @@ pub enum WaveModel {
     Sines,
 }
 
-/// One detail normal layer: scale (1/m), scroll velocity (texture repeats per second), weight.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct DetailLayer {
-    pub scale: f32,
-    pub velocity: [f32; 2],
-    pub weight: f32,
+crate::settings_choice!(WaveModel {
+    Fft = "fft",
+    Sines = "sines",
+});
+
+crate::settings_struct! {
+    /// One detail normal layer: scale (1/m), scroll velocity (texture repeats per second),
+    /// weight. In the scene file, one of the 4 `detail_layers` of `[render.water]`.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct DetailLayer in "water.detail_layers" {
+        pub scale: f32 = 1.0 => "scale (1/m)", range(0.001, 100.0);
+        pub velocity: [f32; 2] = [0.0, 0.0] => "velocity", range(-10.0, 10.0);
+        pub weight: f32 = 0.0 => "weight", range(0.0, 4.0);
+    }
 }
 
-/// Everything a user can tune about the water. Ranges are checked by [`WaterSettings::validate`].
-#[derive(Clone, Debug, PartialEq)]
-pub struct WaterSettings {
-    pub enabled: bool,
-    pub model: WaveModel,
-    /// Number of waves of the sum of sines (`model = "sines"`), 1..=64.
-    pub sine_count: u32,
-    /// The simulation (grid size, patch, wind, spectrum, choppiness, seed, ...).
-    pub ocean: OceanParams,
-    pub grid: grid::GridShape,
-    /// Grid spacing (m) where the vertex displacement starts to fade, and where it is gone.
-    pub displacement_fade: [f32; 2],
-    /// Beer-Lambert absorption per metre, linear RGB (red goes first).
-    pub absorption: [f32; 3],
-    /// Colour of light scattered inside the water (deep colour), linear RGB.
-    pub scatter_color: [f32; 3],
-    /// Strength of sunlight scattered through wave crests, 0..=4.
-    pub crest_scatter: f32,
-    /// Depth over which the water fades in at the shore (soft intersection), metres.
-    pub soft_depth: f32,
-    pub refraction: bool,
-    /// Screen-space refraction offset per unit normal tilt, 0..=0.2.
-    pub refraction_strength: f32,
-    pub dispersion: bool,
-    /// Relative spread of the R/G/B refraction offsets: R = 1 − k, G = 1, B = 1 + k. 0..=1.
-    pub dispersion_amount: f32,
-    /// Planar reflection distortion by the normal, 0..=0.2.
-    pub reflection_distortion: f32,
-    /// The planar reflection (`water.reflection`); off: the sky along the reflected ray.
-    pub reflection: bool,
-    /// Size of the reflection relative to the screen, 0.125..=1 (the seed: half).
-    pub reflection_scale: f32,
-    /// Vertical blur of the reflection, σ in reflection texels, 0..=16 (0: none).
-    pub reflection_blur: f32,
-    /// Update tricks: seconds after which the reflection is re-rendered (with a quarter of the
-    /// screen or more covered by water; up to 4× longer with less), 0..=10. 0: every frame.
-    pub reflection_max_age: f32,
-    /// Update tricks: camera translation (m) since the last update that forces one, 0..=100.
-    pub reflection_move: f32,
-    /// Update tricks: camera rotation (degrees) since the last update that forces one, 0..=180.
-    pub reflection_turn: f32,
-    /// Objects whose bounding sphere's projected radius is below this fraction of the screen
-    /// height are left out of the reflection, 0..=0.5 (0: none left out).
-    pub reflection_min_size: f32,
-    /// The clip plane sits this far below the mean water level (so that wave troughs still
-    /// reflect what stands in the water), metres, 0..=10.
-    pub reflection_clip_offset: f32,
-    pub foam_waves: bool,
-    pub foam_shore: bool,
-    /// Height above sea level where wave foam starts, metres.
-    pub foam_height: f32,
-    /// J below which the surface is foamy (compression), 0..=1.5.
-    pub foam_jacobian: f32,
-    /// Width of the shore foam band (water thickness), metres.
-    pub foam_shore_width: f32,
-    pub foam_strength: f32,
-    pub detail: bool,
-    pub detail_strength: f32,
-    pub detail_layers: [DetailLayer; 4],
-    /// Base GGX roughness of the sun's glitter, 0.01..=0.5.
-    pub glitter_roughness: f32,
-    /// Procedural caustics on underwater geometry (`water.caustics`).
-    pub caustics: bool,
-    /// Caustic brightness (multiplies the lit colour by 1 + c), 0..=8.
-    pub caustics_intensity: f32,
-    /// Caustic pattern frequency, 1/m, 0.01..=10.
-    pub caustics_scale: f32,
-    /// Fade of the caustics with depth below the surface, 1/m, 0..=10.
-    pub caustics_depth_fade: f32,
-    /// Spread of the R/G/B caustic patterns per metre of depth (dispersion), 0..=0.2.
-    pub caustics_dispersion: f32,
-    /// Height of the darkened wet band above the waterline, metres, 0..=5.
-    pub wet_height: f32,
-    /// How much the wet band darkens, 0..=0.9.
-    pub wet_darkening: f32,
+const fn layer(scale: f32, velocity: [f32; 2], weight: f32) -> DetailLayer {
+    DetailLayer {
+        scale,
+        velocity,
+        weight,
+    }
 }
 
-impl Default for WaterSettings {
-    fn default() -> Self {
-        WaterSettings {
-            enabled: true,
-            model: WaveModel::Fft,
-            sine_count: 24,
-            ocean: OceanParams {
-                size: 64,
-                patch: 96.0,
-                wind_speed: 9.0,
-                wind_dir: [0.8, 0.6],
-                choppiness: 1.2,
-                seed: 3,
-                ..Default::default()
-            },
-            grid: grid::GridShape::default(),
-            displacement_fade: [3.0, 12.0],
-            absorption: [0.45, 0.09, 0.06],
-            scatter_color: [0.002, 0.014, 0.022],
-            crest_scatter: 1.0,
-            soft_depth: 0.6,
-            refraction: true,
-            refraction_strength: 0.04,
-            dispersion: true,
-            dispersion_amount: 0.35,
-            reflection_distortion: 0.03,
-            reflection: true,
-            reflection_scale: 0.5,
-            reflection_blur: 1.5,
-            reflection_max_age: 0.12,
-            reflection_move: 0.5,
-            reflection_turn: 2.0,
-            reflection_min_size: 0.03,
-            reflection_clip_offset: 0.15,
-            foam_waves: true,
-            foam_shore: true,
-            foam_height: 0.9,
-            foam_jacobian: 0.35,
-            foam_shore_width: 1.2,
-            foam_strength: 1.0,
-            detail: true,
-            detail_strength: 1.0,
-            detail_layers: [
-                DetailLayer {
-                    scale: 0.19,
-                    velocity: [0.021, 0.013],
-                    weight: 0.35,
-                },
-                DetailLayer {
-                    scale: 0.31,
-                    velocity: [-0.017, 0.029],
-                    weight: 0.25,
-                },
-                DetailLayer {
-                    scale: 0.83,
-                    velocity: [0.041, -0.033],
-                    weight: 0.12,
-                },
-                DetailLayer {
-                    scale: 1.37,
-                    velocity: [-0.052, -0.047],
-                    weight: 0.08,
-                },
-            ],
-            glitter_roughness: 0.08,
-            caustics: true,
-            caustics_intensity: 2.0,
-            caustics_scale: 0.3,
-            caustics_depth_fade: 0.18,
-            caustics_dispersion: 0.015,
-            wet_height: 0.5,
-            wet_darkening: 0.3,
-        }
+crate::settings_struct! {
+    /// Everything a user can tune about the water (`[render.water]`). Ranges are checked by
+    /// [`WaterSettings::validate`].
+    #[derive(Clone, Debug, PartialEq)]
+    pub struct WaterSettings in "water" {
+        pub enabled: bool = true => "enabled (off: a flat sea plane)";
+        pub model: WaveModel = WaveModel::Fft => "wave model";
+        /// Number of waves of the sum of sines (`model = "sines"`), 1..=64.
+        pub sine_count: u32 = 24 => "sines", range(1, seafrost_ocean::SINES_MAX_WAVES);
+        /// Grid spacing (m) where the vertex displacement starts to fade, and where it is gone.
+        pub displacement_fade: [f32; 2] = [3.0, 12.0] => "displacement fade (m spacing)",
+            range(0.0, 1000.0);
+        /// Beer-Lambert absorption per metre, linear RGB (red goes first).
+        pub absorption: [f32; 3] = [0.45, 0.09, 0.06] => "absorption (1/m)", range(0.0, 10.0),
+            log(1e-4);
+        /// Colour of light scattered inside the water (deep colour), linear RGB.
+        pub scatter_color: [f32; 3] = [0.002, 0.014, 0.022] => "deep colour", range(0.0, 10.0),
+            log(1e-4);
+        /// Strength of sunlight scattered through wave crests, 0..=4.
+        pub crest_scatter: f32 = 1.0 => "crest scattering", range(0.0, 4.0);
+        /// Depth over which the water fades in at the shore (soft intersection), metres.
+        pub soft_depth: f32 = 0.6 => "shore soft depth (m)", range(0.0, 10.0);
+        pub refraction: bool = true => "refraction";
+        /// Screen-space refraction offset per unit normal tilt, 0..=0.2.
+        pub refraction_strength: f32 = 0.04 => "strength", range(0.0, 0.2);
+        pub dispersion: bool = true => "chromatic dispersion";
+        /// Relative spread of the R/G/B refraction offsets: R = 1 − k, G = 1, B = 1 + k. 0..=1.
+        pub dispersion_amount: f32 = 0.35 => "dispersion", range(0.0, 1.0);
+        /// Planar reflection distortion by the normal, 0..=0.2.
+        pub reflection_distortion: f32 = 0.03 => "distortion", range(0.0, 0.2);
+        /// The planar reflection (`water.reflection`); off: the sky along the reflected ray.
+        pub reflection: bool = true => "planar reflection (off: sky only)";
+        /// Size of the reflection relative to the screen, 0.125..=1 (the seed: half).
+        pub reflection_scale: f32 = 0.5 => "size (× screen)", range(0.125, 1.0);
+        /// Vertical blur of the reflection, σ in reflection texels, 0..=16 (0: none).
+        pub reflection_blur: f32 = 1.5 => "vertical blur σ (texels)", range(0.0, 16.0);
+        /// Update tricks: seconds after which the reflection is re-rendered (with a quarter of the
+        /// screen or more covered by water; up to 4× longer with less), 0..=10. 0: every frame.
+        pub reflection_max_age: f32 = 0.12 => "update after (s)", range(0.0, 10.0), log(1e-3);
+        /// Update tricks: camera translation (m) since the last update that forces one, 0..=100.
+        pub reflection_move: f32 = 0.5 => "update on move (m)", range(0.0, 100.0), log(1e-3);
+        /// Update tricks: camera rotation (degrees) since the last update that forces one, 0..=180.
+        pub reflection_turn: f32 = 2.0 => "update on turn (°)", range(0.0, 180.0), log(1e-3);
+        /// Objects whose bounding sphere's projected radius is below this fraction of the screen
+        /// height are left out of the reflection, 0..=0.5 (0: none left out).
+        pub reflection_min_size: f32 = 0.03 => "skip objects below (× height)", range(0.0, 0.5);
+        /// The clip plane sits this far below the mean water level (so that wave troughs still
+        /// reflect what stands in the water), metres, 0..=10.
+        pub reflection_clip_offset: f32 = 0.15 => "clip plane below water (m)", range(0.0, 10.0),
+            log(1e-3);
+        pub foam_waves: bool = true => "wave foam";
+        pub foam_shore: bool = true => "shore foam";
+        /// Height above sea level where wave foam starts, metres.
+        pub foam_height: f32 = 0.9 => "wave foam from height (m)", range(-10.0, 50.0);
+        /// J below which the surface is foamy (compression), 0..=1.5.
+        pub foam_jacobian: f32 = 0.35 => "wave foam below J", range(0.0, 1.5);
+        /// Width of the shore foam band (water thickness), metres.
+        pub foam_shore_width: f32 = 1.2 => "shore band width (m)", range(0.0, 20.0);
+        pub foam_strength: f32 = 1.0 => "strength", range(0.0, 4.0);
+        pub detail: bool = true => "detail layers";
+        pub detail_strength: f32 = 1.0 => "strength", range(0.0, 4.0);
+        /// Base GGX roughness of the sun's glitter, 0.01..=0.5.
+        pub glitter_roughness: f32 = 0.08 => "sun glitter roughness", range(0.01, 0.5);
+        /// Procedural caustics on underwater geometry (`water.caustics`).
+        pub caustics: bool = true => "caustics";
+        /// Caustic brightness (multiplies the lit colour by 1 + c), 0..=8.
+        pub caustics_intensity: f32 = 2.0 => "intensity", range(0.0, 8.0);
+        /// Caustic pattern frequency, 1/m, 0.01..=10.
+        pub caustics_scale: f32 = 0.3 => "frequency (1/m)", range(0.01, 10.0), log(1e-3);
+        /// Fade of the caustics with depth below the surface, 1/m, 0..=10.
+        pub caustics_depth_fade: f32 = 0.18 => "depth fade (1/m)", range(0.0, 10.0), log(1e-3);
+        /// Spread of the R/G/B caustic patterns per metre of depth (dispersion), 0..=0.2.
+        pub caustics_dispersion: f32 = 0.015 => "dispersion (per m)", range(0.0, 0.2);
+        /// Height of the darkened wet band above the waterline, metres, 0..=5.
+        pub wet_height: f32 = 0.5 => "wet band height (m)", range(0.0, 5.0);
+        /// How much the wet band darkens, 0..=0.9.
+        pub wet_darkening: f32 = 0.3 => "wet darkening", range(0.0, 0.9);
+    }
+    nested {
+        /// The simulation (grid size, patch, wind, spectrum, choppiness, seed, ...):
+        /// `[render.water.ocean]`, checked by [`OceanParams::validate`].
+        pub ocean: OceanParams = OceanParams {
+            size: 64,
+            patch: 96.0,
+            wind_speed: 9.0,
+            wind_dir: [0.8, 0.6],
+            choppiness: 1.2,
+            seed: 3,
+            ..Default::default()
+        };
+        /// `[render.water.grid]`.
+        pub grid: grid::GridShape = grid::GridShape::default();
+        /// Exactly 4 detail normal layers.
+        pub detail_layers: [DetailLayer; 4] = [
+            layer(0.19, [0.021, 0.013], 0.35),
+            layer(0.31, [-0.017, 0.029], 0.25),
+            layer(0.83, [0.041, -0.033], 0.12),
+            layer(1.37, [-0.052, -0.047], 0.08),
+        ];
     }
 }
 
@@ -218,99 +183,22 @@ impl WaterSettings {
         }
     }
 
+    /// Check every range (the ocean's with [`OceanParams::validate`]); the message names the
+    /// setting (`water.reflection_scale = ...`, `water.detail_layers[2].scale = ...`).
     pub fn validate(&self) -> Result<(), String> {
-        fn range(name: &str, v: f32, lo: f32, hi: f32) -> Result<(), String> {
-            if v.is_finite() && v >= lo && v <= hi {
-                Ok(())
-            } else {
-                Err(format!("water.{name} = {v} is out of range [{lo}, {hi}]"))
-            }
-        }
+        use crate::settings::schema::{check, check_at};
         self.ocean.validate().map_err(|e| ocean_error(&e))?;
-        if !(1..=seafrost_ocean::SINES_MAX_WAVES as u32).contains(&self.sine_count) {
+        check(self)?;
+        let [from, to] = self.displacement_fade;
+        if to < from {
             return Err(format!(
-                "water.sine_count = {} is out of range [1, {}]",
-                self.sine_count,
-                seafrost_ocean::SINES_MAX_WAVES
+                "water.displacement_fade[1] = {to} must be >= water.displacement_fade[0] = {from}"
             ));
         }
-        let g = &self.grid;
-        for (name, v) in [("columns", g.columns), ("rings", g.rings)] {
-            if !(8..=1024).contains(&v) {
-                return Err(format!("water.grid.{name} = {v} is out of range [8, 1024]"));
-            }
-        }
-        range("grid.inner_spacing", g.inner_spacing, 0.01, 10.0)?;
-        range("grid.far_radius", g.far_radius, 100.0, 1e6)?;
-        range("grid.alpha", g.alpha, 0.05, 1.0)?;
-        range(
-            "displacement_fade[0]",
-            self.displacement_fade[0],
-            0.0,
-            1000.0,
-        )?;
-        range(
-            "displacement_fade[1]",
-            self.displacement_fade[1],
-            self.displacement_fade[0],
-            1000.0,
-        )?;
-        for (i, a) in self.absorption.iter().enumerate() {
-            range(&format!("absorption[{i}]"), *a, 0.0, 10.0)?;
-        }
-        for (i, a) in self.scatter_color.iter().enumerate() {
-            range(&format!("scatter_color[{i}]"), *a, 0.0, 10.0)?;
-        }
-        range("crest_scatter", self.crest_scatter, 0.0, 4.0)?;
-        range("soft_depth", self.soft_depth, 0.0, 10.0)?;
-        range("refraction_strength", self.refraction_strength, 0.0, 0.2)?;
-        range("dispersion_amount", self.dispersion_amount, 0.0, 1.0)?;
-        range(
-            "reflection_distortion",
-            self.reflection_distortion,
-            0.0,
-            0.2,
-        )?;
-        range("reflection_scale", self.reflection_scale, 0.125, 1.0)?;
-        range("reflection_blur", self.reflection_blur, 0.0, 16.0)?;
-        range("reflection_max_age", self.reflection_max_age, 0.0, 10.0)?;
-        range("reflection_move", self.reflection_move, 0.0, 100.0)?;
-        range("reflection_turn", self.reflection_turn, 0.0, 180.0)?;
-        range("reflection_min_size", self.reflection_min_size, 0.0, 0.5)?;
-        range(
-            "reflection_clip_offset",
-            self.reflection_clip_offset,
-            0.0,
-            10.0,
-        )?;
-        range("foam_height", self.foam_height, -10.0, 50.0)?;
-        range("foam_jacobian", self.foam_jacobian, 0.0, 1.5)?;
-        range("foam_shore_width", self.foam_shore_width, 0.0, 20.0)?;
-        range("foam_strength", self.foam_strength, 0.0, 4.0)?;
-        range("detail_strength", self.detail_strength, 0.0, 4.0)?;
+        check(&self.grid)?;
         for (i, l) in self.detail_layers.iter().enumerate() {
-            range(&format!("detail_layers[{i}].scale"), l.scale, 0.001, 100.0)?;
-            range(&format!("detail_layers[{i}].weight"), l.weight, 0.0, 4.0)?;
-            range(
-                &format!("detail_layers[{i}].velocity[0]"),
-                l.velocity[0],
-                -10.0,
-                10.0,
-            )?;
-            range(
-                &format!("detail_layers[{i}].velocity[1]"),
-                l.velocity[1],
-                -10.0,
-                10.0,
-            )?;
+            check_at(l, &format!("water.detail_layers[{i}]"))?;
         }
-        range("glitter_roughness", self.glitter_roughness, 0.01, 0.5)?;
-        range("caustics_intensity", self.caustics_intensity, 0.0, 8.0)?;
-        range("caustics_scale", self.caustics_scale, 0.01, 10.0)?;
-        range("caustics_depth_fade", self.caustics_depth_fade, 0.0, 10.0)?;
-        range("caustics_dispersion", self.caustics_dispersion, 0.0, 0.2)?;
-        range("wet_height", self.wet_height, 0.0, 5.0)?;
-        range("wet_darkening", self.wet_darkening, 0.0, 0.9)?;
         Ok(())
     }
 

@@ -13,6 +13,7 @@ mod blit;
 mod fly;
 mod fonts;
 mod panel;
+mod schema_ui;
 
 use super::common;
 use crate::error::{CliError, CliResult};

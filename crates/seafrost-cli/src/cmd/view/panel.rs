@@ -2,11 +2,13 @@
 //!
 //! One function per subsystem, each drawing one collapsing section. A new effect adds its
 //! settings struct to `RenderSettings`, a `fn effect_ui(ui, &mut EffectSettings)` here, and one
-//! line in [`render_settings_ui`]. Every slider uses the range documented (and validated) in
-//! `seafrost::render::settings`, with `SliderClamping::Always`, so the panel cannot produce a
-//! value that `RenderSettings::validate` rejects.
+//! line in [`render_settings_ui`]. The renderer's settings are drawn by their schema
+//! ([`super::schema_ui`]): every slider takes its range, scale, step and label from the
+//! setting's one declaration (`seafrost::settings_struct!`), with `SliderClamping::Always`, so
+//! the panel cannot produce a value that `RenderSettings::validate` rejects.
 
 use super::fly::{self, FlyCamera};
+use super::schema_ui::{ctl, ctl_in, ctls, elem, elem_in, field};
 use egui::{Slider, SliderClamping, Ui};
 use seafrost::render::{
     BloomSettings, ExposureSettings, FrameStats, RenderSettings, ShadowSettings, SkySettings,
@@ -250,86 +252,49 @@ pub fn sun_ui(ui: &mut Ui, sun: &mut Sun, time: f32) {
 
 /// Changing `cascade_resolution` or `point_resolution` makes the viewer re-create the renderer.
 pub fn shadows_ui(ui: &mut Ui, s: &mut ShadowSettings, max_texture: u32) {
-    let mut cascades = s.cascades;
+    let cascades = field::<ShadowSettings>("cascades");
     ui.horizontal(|ui| {
-        ui.radio_value(&mut cascades, 3, "3");
-        ui.radio_value(&mut cascades, 4, "4");
-        ui.label("sun cascades");
+        for n in cascades.int_range() {
+            ui.radio_value(&mut s.cascades, n, n.to_string());
+        }
+        ui.label(cascades.label);
     });
-    s.cascades = cascades;
-    pow2_combo(
-        ui,
-        "cascade_res",
-        &mut s.cascade_resolution,
-        256,
-        4096.min(max_texture),
-        "cascade resolution",
-    );
-    ui.add(
-        Slider::new(&mut s.distance, 1.0..=10000.0)
-            .logarithmic(true)
-            .clamping(SliderClamping::Always)
-            .text("distance (m)"),
-    )
-    .on_hover_text("distance covered by the cascades");
-    slider(ui, &mut s.split_lambda, 0.0, 1.0, "split λ (uniform → log)");
-    ui.add(
-        Slider::new(&mut s.max_point_shadows, 0..=8)
-            .clamping(SliderClamping::Always)
-            .text("point-light shadows"),
-    );
-    pow2_combo(
-        ui,
-        "point_res",
-        &mut s.point_resolution,
-        64,
-        2048.min(max_texture),
-        "cube face resolution",
-    );
-    slider(ui, &mut s.pcf_radius, 0.0, 4.0, "PCF radius (texels)");
-    slider(ui, &mut s.bias, 0.0, 10.0, "depth bias (texels)");
+    let res = |key: &str| {
+        let f = field::<ShadowSettings>(key);
+        (
+            *f.int_range().start(),
+            (*f.int_range().end()).min(max_texture),
+            f.label,
+        )
+    };
+    let (lo, hi, label) = res("cascade_resolution");
+    pow2_combo(ui, "cascade_res", &mut s.cascade_resolution, lo, hi, label);
+    ctls(ui, s, &["distance", "split_lambda", "max_point_shadows"]);
+    let (lo, hi, label) = res("point_resolution");
+    pow2_combo(ui, "point_res", &mut s.point_resolution, lo, hi, label);
+    ctls(ui, s, &["pcf_radius", "bias"]);
 }
 
 pub fn sky_ui(ui: &mut Ui, s: &mut SkySettings) {
-    slider(ui, &mut s.rayleigh, 0.0, 10.0, "Rayleigh");
-    ui.add(
-        Slider::new(&mut s.mie, 0.0..=100.0)
-            .logarithmic(true)
-            .clamping(SliderClamping::Always)
-            .text("Mie (haze)"),
-    );
-    slider(ui, &mut s.ambient, 0.0, 10.0, "sky ambient");
-    ui.add(
-        Slider::new(&mut s.fog_density, 0.0..=1.0)
-            .logarithmic(true)
-            .smallest_positive(1e-5)
-            .clamping(SliderClamping::Always)
-            .text("fog density (1/m)"),
-    );
+    ctls(ui, s, &["rayleigh", "mie", "ambient", "fog_density"]);
 }
 
 pub fn bloom_ui(ui: &mut Ui, s: &mut BloomSettings) {
-    ui.checkbox(&mut s.enabled, "enabled");
-    ui.add_enabled_ui(s.enabled, |ui| {
-        slider(ui, &mut s.intensity, 0.0, 1.0, "intensity");
-        slider(ui, &mut s.radius, 0.1, 2.0, "radius");
-    });
+    ctl(ui, s, "enabled");
+    ui.add_enabled_ui(s.enabled, |ui| ctls(ui, s, &["intensity", "radius"]));
 }
 
 pub fn exposure_ui(ui: &mut Ui, s: &mut ExposureSettings) {
-    ui.checkbox(&mut s.auto, "eye adaptation (auto)");
-    ui.add_enabled_ui(!s.auto, |ui| {
-        slider(ui, &mut s.fixed_ev, -10.0, 20.0, "fixed EV100");
-    });
-    slider(ui, &mut s.compensation, -10.0, 10.0, "compensation (stops)");
+    ctl(ui, s, "auto");
+    ui.add_enabled_ui(!s.auto, |ui| ctl(ui, s, "fixed_ev"));
+    ctl(ui, s, "compensation");
     ui.add_enabled_ui(s.auto, |ui| {
         // min ≤ max is part of validity: each slider's range stops at the other.
         let max_ev = s.max_ev;
-        slider(ui, &mut s.min_ev, -10.0, max_ev, "min EV100");
+        ctl_in(ui, s, "min_ev", f32::NEG_INFINITY, max_ev);
         let min_ev = s.min_ev;
-        slider(ui, &mut s.max_ev, min_ev, 20.0, "max EV100");
-        slider(ui, &mut s.speed_up, 0.0, 100.0, "adapt to brighter (1/s)");
-        slider(ui, &mut s.speed_down, 0.0, 100.0, "adapt to darker (1/s)");
+        ctl_in(ui, s, "max_ev", min_ev, f32::INFINITY);
+        ctls(ui, s, &["speed_up", "speed_down"]);
     });
 }
 
@@ -339,104 +304,69 @@ pub fn tonemap_ui(ui: &mut Ui, t: &mut Tonemapper) {
     ui.radio_value(t, Tonemapper::Reinhard, "Reinhard (extended, luminance)");
 }
 
-/// An integer slider over `lo..=hi`.
-fn slider_u(ui: &mut Ui, v: &mut u32, lo: u32, hi: u32, text: &str) -> egui::Response {
-    ui.add(
-        Slider::new(v, lo..=hi)
-            .clamping(SliderClamping::Always)
-            .text(text),
-    )
-}
-
 /// `seafrost::post::motion_blur::CameraBlurSettings` (ranges as validated there).
 pub fn camera_blur_ui(ui: &mut Ui, s: &mut seafrost::post::motion_blur::CameraBlurSettings) {
-    ui.checkbox(&mut s.enabled, "enabled");
-    slider(
-        ui,
-        &mut s.shutter,
-        0.0,
-        1.0,
-        "shutter (× frame time; both blurs)",
-    );
+    ctls(ui, s, &["enabled", "shutter"]);
     ui.add_enabled_ui(s.enabled, |ui| {
-        slider(ui, &mut s.near_mask, 0.0, 10.0, "first-person mask (m)");
-        slider(ui, &mut s.mask_ramp, 0.0, 100.0, "mask ramp (m)");
-        slider(
+        ctls(
             ui,
-            &mut s.rotation_override,
-            0.0,
-            1.0,
-            "rotation overrides mask",
+            s,
+            &[
+                "near_mask",
+                "mask_ramp",
+                "rotation_override",
+                "samples",
+                "max_passes",
+                "iterative",
+                "max_length",
+                "skip_below_px",
+                "jitter",
+            ],
         );
-        slider_u(ui, &mut s.samples, 2, 16, "taps per pass");
-        slider_u(ui, &mut s.max_passes, 1, 3, "most passes");
-        ui.checkbox(
-            &mut s.iterative,
-            "iterative (off: one pass, same virtual taps)",
-        );
-        slider(ui, &mut s.max_length, 0.001, 0.5, "longest blur (× height)");
-        slider(ui, &mut s.skip_below_px, 0.0, 16.0, "skip below (px)");
-        slider(ui, &mut s.jitter, 0.0, 1.0, "jitter");
     });
 }
 
 /// `seafrost::post::motion_blur::ObjectBlurSettings`.
 pub fn object_blur_ui(ui: &mut Ui, s: &mut seafrost::post::motion_blur::ObjectBlurSettings) {
-    ui.checkbox(&mut s.enabled, "enabled");
+    ctl(ui, s, "enabled");
     ui.add_enabled_ui(s.enabled, |ui| {
-        slider_u(ui, &mut s.samples, 2, 32, "taps per pass");
-        slider_u(ui, &mut s.max_passes, 1, 2, "most passes");
-        ui.checkbox(
-            &mut s.iterative,
-            "iterative (off: one pass, same virtual taps)",
-        );
-        slider(ui, &mut s.threshold_px, 0.0, 8.0, "velocity threshold (px)");
-        slider(
+        ctls(
             ui,
-            &mut s.max_length,
-            0.001,
-            0.5,
-            "velocity clamp (× height)",
+            s,
+            &[
+                "samples",
+                "max_passes",
+                "iterative",
+                "threshold_px",
+                "max_length",
+                "jitter",
+            ],
         );
-        slider(ui, &mut s.jitter, 0.0, 1.0, "jitter");
     });
 }
 
 /// `seafrost::post::sun_shafts::SunShaftsSettings`.
 pub fn sun_shafts_ui(ui: &mut Ui, s: &mut seafrost::post::sun_shafts::SunShaftsSettings) {
-    ui.checkbox(&mut s.enabled, "enabled");
+    ctl(ui, s, "enabled");
     ui.add_enabled_ui(s.enabled, |ui| {
-        slider(ui, &mut s.intensity, 0.0, 10.0, "intensity");
-        slider(ui, &mut s.density, 0.001, 0.99, "reach toward the sun");
-        slider(ui, &mut s.decay, 0.001, 1.0, "decay (far / near weight)");
-        ui.add(
-            Slider::new(&mut s.mask_distance, 1.0..=100000.0)
-                .logarithmic(true)
-                .clamping(SliderClamping::Always)
-                .text("mask distance (m)"),
-        );
-        slider(
+        ctls(
             ui,
-            &mut s.lobe_sharpness,
-            0.0,
-            256.0,
-            "scattering lobe exponent",
+            s,
+            &[
+                "intensity",
+                "density",
+                "decay",
+                "mask_distance",
+                "lobe_sharpness",
+                "max_luminance",
+                "fog_shadow",
+                "downsample",
+                "samples",
+                "passes",
+                "iterative",
+                "fade_margin",
+            ],
         );
-        ui.add(
-            Slider::new(&mut s.max_luminance, 0.0..=1e6)
-                .logarithmic(true)
-                .clamping(SliderClamping::Always)
-                .text("source luminance clamp"),
-        );
-        slider(ui, &mut s.fog_shadow, 0.0, 1.0, "fog shadow");
-        slider_u(ui, &mut s.downsample, 1, 8, "resolution divisor");
-        slider_u(ui, &mut s.samples, 2, 16, "taps per pass");
-        slider_u(ui, &mut s.passes, 1, 3, "passes");
-        ui.checkbox(
-            &mut s.iterative,
-            "iterative (off: one pass, same virtual taps)",
-        );
-        slider(ui, &mut s.fade_margin, 0.01, 4.0, "fade margin (NDC)");
     });
 }
 
@@ -592,205 +522,138 @@ fn rgb_sliders(ui: &mut Ui, v: &mut [f32; 3], lo: f32, hi: f32, text: &str, log:
 /// `seafrost::water::WaterSettings` (ranges as validated there). The simulation
 /// (`water.ocean`) and the grid need a new water: they are left to the scene file.
 pub fn water_ui(ui: &mut Ui, s: &mut seafrost::water::WaterSettings) {
-    ui.checkbox(&mut s.enabled, "enabled (off: a flat sea plane)");
+    ctl(ui, s, "enabled");
     ui.label("ocean and grid: scene file only ([render.water.ocean], [render.water.grid])");
     ui.add_enabled_ui(s.enabled, |ui| {
         ui.strong("Refraction");
-        ui.checkbox(&mut s.refraction, "refraction");
+        ctl(ui, s, "refraction");
         ui.add_enabled_ui(s.refraction, |ui| {
-            slider(ui, &mut s.refraction_strength, 0.0, 0.2, "strength");
-            ui.checkbox(&mut s.dispersion, "chromatic dispersion");
-            ui.add_enabled_ui(s.dispersion, |ui| {
-                slider(ui, &mut s.dispersion_amount, 0.0, 1.0, "dispersion");
-            });
+            ctls(ui, s, &["refraction_strength", "dispersion"]);
+            ui.add_enabled_ui(s.dispersion, |ui| ctl(ui, s, "dispersion_amount"));
         });
-        rgb_sliders(ui, &mut s.absorption, 0.0, 10.0, "absorption (1/m)", true);
-        rgb_sliders(ui, &mut s.scatter_color, 0.0, 10.0, "deep colour", true);
-        slider(ui, &mut s.crest_scatter, 0.0, 4.0, "crest scattering");
-        slider(ui, &mut s.soft_depth, 0.0, 10.0, "shore soft depth (m)");
-
-        ui.strong("Reflection");
-        ui.checkbox(&mut s.reflection, "planar reflection (off: sky only)");
-        slider(ui, &mut s.reflection_distortion, 0.0, 0.2, "distortion");
-        ui.add_enabled_ui(s.reflection, |ui| {
-            slider(ui, &mut s.reflection_scale, 0.125, 1.0, "size (× screen)");
-            slider(
-                ui,
-                &mut s.reflection_blur,
-                0.0,
-                16.0,
-                "vertical blur σ (texels)",
-            );
-            log_slider(ui, &mut s.reflection_max_age, 0.0, 10.0, "update after (s)");
-            log_slider(ui, &mut s.reflection_move, 0.0, 100.0, "update on move (m)");
-            log_slider(ui, &mut s.reflection_turn, 0.0, 180.0, "update on turn (°)");
-            slider(
-                ui,
-                &mut s.reflection_min_size,
-                0.0,
-                0.5,
-                "skip objects below (× height)",
-            );
-            log_slider(
-                ui,
-                &mut s.reflection_clip_offset,
-                0.0,
-                10.0,
-                "clip plane below water (m)",
-            );
-        });
-        slider(
+        ctls(
             ui,
-            &mut s.glitter_roughness,
-            0.01,
-            0.5,
-            "sun glitter roughness",
+            s,
+            &["absorption", "scatter_color", "crest_scatter", "soft_depth"],
         );
 
+        ui.strong("Reflection");
+        ctls(ui, s, &["reflection", "reflection_distortion"]);
+        ui.add_enabled_ui(s.reflection, |ui| {
+            ctls(
+                ui,
+                s,
+                &[
+                    "reflection_scale",
+                    "reflection_blur",
+                    "reflection_max_age",
+                    "reflection_move",
+                    "reflection_turn",
+                    "reflection_min_size",
+                    "reflection_clip_offset",
+                ],
+            );
+        });
+        ctl(ui, s, "glitter_roughness");
+
         ui.strong("Caustics");
-        ui.checkbox(&mut s.caustics, "caustics");
+        ctl(ui, s, "caustics");
         ui.add_enabled_ui(s.caustics, |ui| {
-            slider(ui, &mut s.caustics_intensity, 0.0, 8.0, "intensity");
-            log_slider(ui, &mut s.caustics_scale, 0.01, 10.0, "frequency (1/m)");
-            log_slider(
+            ctls(
                 ui,
-                &mut s.caustics_depth_fade,
-                0.0,
-                10.0,
-                "depth fade (1/m)",
+                s,
+                &[
+                    "caustics_intensity",
+                    "caustics_scale",
+                    "caustics_depth_fade",
+                    "caustics_dispersion",
+                    "wet_height",
+                    "wet_darkening",
+                ],
             );
-            slider(
-                ui,
-                &mut s.caustics_dispersion,
-                0.0,
-                0.2,
-                "dispersion (per m)",
-            );
-            slider(ui, &mut s.wet_height, 0.0, 5.0, "wet band height (m)");
-            slider(ui, &mut s.wet_darkening, 0.0, 0.9, "wet darkening");
         });
 
         ui.strong("Foam");
-        ui.checkbox(&mut s.foam_waves, "wave foam");
-        ui.checkbox(&mut s.foam_shore, "shore foam");
+        ctls(ui, s, &["foam_waves", "foam_shore"]);
         ui.add_enabled_ui(s.foam_waves || s.foam_shore, |ui| {
-            slider(
+            ctls(
                 ui,
-                &mut s.foam_height,
-                -10.0,
-                50.0,
-                "wave foam from height (m)",
+                s,
+                &[
+                    "foam_height",
+                    "foam_jacobian",
+                    "foam_shore_width",
+                    "foam_strength",
+                ],
             );
-            slider(ui, &mut s.foam_jacobian, 0.0, 1.5, "wave foam below J");
-            slider(
-                ui,
-                &mut s.foam_shore_width,
-                0.0,
-                20.0,
-                "shore band width (m)",
-            );
-            slider(ui, &mut s.foam_strength, 0.0, 4.0, "strength");
         });
 
         ui.strong("Detail normals");
-        ui.checkbox(&mut s.detail, "detail layers");
+        ctl(ui, s, "detail");
         ui.add_enabled_ui(s.detail, |ui| {
-            slider(ui, &mut s.detail_strength, 0.0, 4.0, "strength");
+            ctl(ui, s, "detail_strength");
             for (i, l) in s.detail_layers.iter_mut().enumerate() {
-                slider(ui, &mut l.weight, 0.0, 4.0, &format!("layer {i} weight"));
+                let f = field::<seafrost::water::DetailLayer>("weight");
+                ui.add(
+                    Slider::new(&mut l.weight, f.range())
+                        .clamping(SliderClamping::Always)
+                        .text(format!("layer {i} {}", f.label)),
+                );
             }
         });
 
         ui.strong("Surface");
         // fade start ≤ fade end is part of validity: each slider's range stops at the other.
         let end = s.displacement_fade[1];
-        slider(
-            ui,
-            &mut s.displacement_fade[0],
-            0.0,
-            end,
-            "displacement fade from (m spacing)",
-        );
+        elem_in(ui, s, "displacement_fade", 0, f32::NEG_INFINITY, end, |l| {
+            format!("{l} from")
+        });
         let start = s.displacement_fade[0];
-        slider(
-            ui,
-            &mut s.displacement_fade[1],
-            start,
-            1000.0,
-            "displacement gone at (m spacing)",
-        );
+        elem_in(ui, s, "displacement_fade", 1, start, f32::INFINITY, |l| {
+            format!("{l} gone at")
+        });
     });
 }
 
 /// `seafrost::frozen::FrostSettings` (ranges as validated there).
 pub fn frost_ui(ui: &mut Ui, s: &mut seafrost::frozen::FrostSettings) {
-    ui.checkbox(&mut s.enabled, "enabled");
+    ctl(ui, s, "enabled");
     ui.add_enabled_ui(s.enabled, |ui| {
-        slider(ui, &mut s.freeze_all, 0.0, 1.0, "freeze everything");
+        ctl(ui, s, "freeze_all");
         ui.strong("Snow");
-        rgb_sliders(ui, &mut s.snow_color, 0.0, 1.0, "snow", false);
-        slider(ui, &mut s.snow_roughness, 0.02, 1.0, "snow roughness");
-        slider(ui, &mut s.snow_level, -1.0, 1.0, "snow above up =");
-        slider(ui, &mut s.snow_softness, 0.01, 1.0, "snow edge softness");
-        slider(ui, &mut s.snow_variation, 0.0, 1.0, "snow line variation");
+        ctls(
+            ui,
+            s,
+            &[
+                "snow_color",
+                "snow_roughness",
+                "snow_level",
+                "snow_softness",
+                "snow_variation",
+            ],
+        );
         ui.strong("Ice");
-        rgb_sliders(ui, &mut s.ice_color, 0.0, 1.0, "ice", false);
-        slider(ui, &mut s.ice_roughness, 0.02, 1.0, "ice roughness");
-        slider(ui, &mut s.rime, 0.0, 1.0, "rime");
+        ctls(ui, s, &["ice_color", "ice_roughness", "rime"]);
         ui.strong("Droplets");
         for i in 0..2 {
-            ui.add(
-                Slider::new(&mut s.droplet_scale[i], 0.1..=100.0)
-                    .logarithmic(true)
-                    .clamping(SliderClamping::Always)
-                    .text(format!("layer {i} repeats per m")),
-            );
-            slider(
-                ui,
-                &mut s.droplet_depth[i],
-                0.0,
-                0.1,
-                &format!("layer {i} depth (m)"),
-            );
+            elem(ui, s, "droplet_scale", i, |l| format!("layer {i} {l}"));
+            elem(ui, s, "droplet_depth", i, |l| format!("layer {i} {l}"));
         }
-        slider(ui, &mut s.droplet_amount, 0.0, 1.0, "droplet cover");
-        slider(ui, &mut s.droplet_normal, 0.0, 4.0, "droplet bump");
+        ctls(ui, s, &["droplet_amount", "droplet_normal"]);
         ui.strong("Variation and freeze front");
-        ui.add(
-            Slider::new(&mut s.noise_scale, 0.01..=100.0)
-                .logarithmic(true)
-                .clamping(SliderClamping::Always)
-                .text("noise size (m)"),
-        );
-        slider(ui, &mut s.noise_warp, 0.0, 4.0, "noise warp");
-        slider(ui, &mut s.front_width, 0.01, 1.0, "freeze front width");
+        ctls(ui, s, &["noise_scale", "noise_warp", "front_width"]);
         ui.strong("Glitter");
-        ui.add(
-            Slider::new(&mut s.glitter_exponent, 1.0..=4096.0)
-                .logarithmic(true)
-                .clamping(SliderClamping::Always)
-                .text("exponent"),
-        );
-        slider(ui, &mut s.glitter_threshold, 0.0, 1.0, "threshold");
-        ui.add(
-            Slider::new(&mut s.glitter_boost, 1.0..=1000.0)
-                .logarithmic(true)
-                .clamping(SliderClamping::Always)
-                .text("HDR boost"),
-        );
-        slider(ui, &mut s.glitter_strength, 0.0, 10.0, "strength");
-        ui.add(
-            Slider::new(&mut s.glitter_cell, 0.001..=1.0)
-                .logarithmic(true)
-                .clamping(SliderClamping::Always)
-                .text("cell size (m)"),
-        );
-        slider(
+        ctls(
             ui,
-            &mut s.glitter_min_pixels,
-            1.0,
-            32.0,
-            "smallest cell (px)",
+            s,
+            &[
+                "glitter_exponent",
+                "glitter_threshold",
+                "glitter_boost",
+                "glitter_strength",
+                "glitter_cell",
+                "glitter_min_pixels",
+            ],
         );
     });
 }
@@ -1005,6 +868,29 @@ mod tests {
         }
         g.validate().unwrap();
         assert_eq!(g.look.as_ref().unwrap().adjust.contrast, 1.3);
+    }
+
+    /// Every renderer section (collapsed in the panel test above) runs, so every key the
+    /// panel names is in its settings' schema, and leaves valid settings.
+    #[test]
+    fn every_settings_section_runs() {
+        let ctx = egui::Context::default();
+        let mut s = RenderSettings::default();
+        for _ in 0..2 {
+            let out = ctx.run_ui(egui::RawInput::default(), |ui| {
+                shadows_ui(ui, &mut s.shadows, 2048);
+                sky_ui(ui, &mut s.sky);
+                camera_blur_ui(ui, &mut s.camera_blur);
+                object_blur_ui(ui, &mut s.object_blur);
+                sun_shafts_ui(ui, &mut s.sun_shafts);
+                bloom_ui(ui, &mut s.bloom);
+                exposure_ui(ui, &mut s.exposure);
+                tonemap_ui(ui, &mut s.tonemapper);
+            });
+            out.drop_without_applying_deltas();
+        }
+        s.validate().unwrap();
+        assert_eq!(s, RenderSettings::default());
     }
 
     /// The water and frost sections (collapsed in the panel test above) run and leave valid

@@ -85,199 +85,83 @@ pub fn shaders() -> Vec<(&'static str, String)> {
     ]
 }
 
-/// Camera motion blur settings. The shutter lives here because it is the camera's: object
-/// blur and `--motion-reference` use the same value.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CameraBlurSettings {
-    /// Camera motion blur on/off (object blur is separate).
-    pub enabled: bool,
-    /// Shutter ratio: exposure time / frame delta, in [0, 1]. 0.5 is a "180°" film shutter;
-    /// 0 turns both blurs into no-ops. Used by object blur and `--motion-reference` too.
-    pub shutter: f32,
-    /// First-person mask: pixels nearer than this view depth (metres) get no camera blur,
-    /// [0, 10]. The seed used 1 m (`saturate(fDepth - 1.0)`). Artifact: real geometry nearer
-    /// than this stays sharp too.
-    pub near_mask: f32,
-    /// Depth (metres) over which the mask ramps from 0 to 1 beyond `near_mask`, [0, 100].
-    pub mask_ramp: f32,
-    /// How far camera rotation overrides the depth ramp, [0, 1]: 1 = rotation blurs at full
-    /// strength from `near_mask` on (rotation blur does not depend on depth).
-    pub rotation_override: f32,
-    /// Taps per pass, 2..=16 (the seed: 8).
-    pub samples: u32,
-    /// Most passes, 1..=3: 8 → 64 → 512 virtual taps with 8 samples.
-    pub max_passes: u32,
-    /// Iterative passes (the seed) or, when false, one pass with the same number of virtual
-    /// taps (samples^passes, at most 4096) — the comparison baseline of `docs/QUALITY.md`.
-    pub iterative: bool,
-    /// Longest blur, as a fraction of the image height, [0.001, 0.5]. Camera motion is smooth,
-    /// so this only bounds the cost; 512 virtual taps cover 0.25 of 720 p at a tap per 0.35 px.
-    pub max_length: f32,
-    /// Skip the effect when the estimated longest blur is under this many pixels, [0, 16].
-    pub skip_below_px: f32,
-    /// Per-pixel jitter of the taps, [0, 1] (0 = taps at fixed offsets: banding).
-    pub jitter: f32,
-}
-
-impl Default for CameraBlurSettings {
-    fn default() -> Self {
-        CameraBlurSettings {
-            enabled: true,
-            shutter: 0.5,
-            near_mask: 1.0,
-            mask_ramp: 1.0,
-            rotation_override: 1.0,
-            samples: 8,
-            max_passes: 3,
-            iterative: true,
-            max_length: 0.25,
-            skip_below_px: 0.5,
-            jitter: 1.0,
-        }
+crate::settings_struct! {
+    /// Camera motion blur settings (`[render.camera_blur]`). The shutter lives here because it
+    /// is the camera's: object blur and `--motion-reference` use the same value.
+    #[derive(Clone, Debug, PartialEq)]
+    pub struct CameraBlurSettings in "camera_blur" {
+        /// Camera motion blur on/off (object blur is separate).
+        pub enabled: bool = true => "enabled";
+        /// Shutter ratio: exposure time / frame delta, in [0, 1]. 0.5 is a "180°" film shutter;
+        /// 0 turns both blurs into no-ops. Used by object blur and `--motion-reference` too.
+        pub shutter: f32 = 0.5 => "shutter (× frame time; both blurs)", range(0.0, 1.0);
+        /// First-person mask: pixels nearer than this view depth (metres) get no camera blur,
+        /// [0, 10]. The seed used 1 m (`saturate(fDepth - 1.0)`). Artifact: real geometry nearer
+        /// than this stays sharp too.
+        pub near_mask: f32 = 1.0 => "first-person mask (m)", range(0.0, 10.0);
+        /// Depth (metres) over which the mask ramps from 0 to 1 beyond `near_mask`, [0, 100].
+        pub mask_ramp: f32 = 1.0 => "mask ramp (m)", range(0.0, 100.0);
+        /// How far camera rotation overrides the depth ramp, [0, 1]: 1 = rotation blurs at full
+        /// strength from `near_mask` on (rotation blur does not depend on depth).
+        pub rotation_override: f32 = 1.0 => "rotation overrides mask", range(0.0, 1.0);
+        /// Taps per pass, 2..=16 (the seed: 8).
+        pub samples: u32 = 8 => "taps per pass", range(2, 16);
+        /// Most passes, 1..=3: 8 → 64 → 512 virtual taps with 8 samples.
+        pub max_passes: u32 = 3 => "most passes", range(1, 3);
+        /// Iterative passes (the seed) or, when false, one pass with the same number of virtual
+        /// taps (samples^passes, at most 4096) — the comparison baseline of `docs/QUALITY.md`.
+        pub iterative: bool = true => "iterative (off: one pass, same virtual taps)";
+        /// Longest blur, as a fraction of the image height, [0.001, 0.5]. Camera motion is smooth,
+        /// so this only bounds the cost; 512 virtual taps cover 0.25 of 720 p at a tap per 0.35 px.
+        pub max_length: f32 = 0.25 => "longest blur (× height)", range(0.001, 0.5);
+        /// Skip the effect when the estimated longest blur is under this many pixels, [0, 16].
+        pub skip_below_px: f32 = 0.5 => "skip below (px)", range(0.0, 16.0);
+        /// Per-pixel jitter of the taps, [0, 1] (0 = taps at fixed offsets: banding).
+        pub jitter: f32 = 1.0 => "jitter", range(0.0, 1.0);
     }
 }
 
-/// Object motion blur settings.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ObjectBlurSettings {
-    /// Object motion blur on/off.
-    pub enabled: bool,
-    /// Taps per gather pass, 2..=32.
-    pub samples: u32,
-    /// Most gather passes, 1..=2 (the second refines where the first's taps are over a pixel
-    /// apart).
-    pub max_passes: u32,
-    /// Iterative passes, or one pass with samples^passes taps (comparison baseline).
-    pub iterative: bool,
-    /// Velocities under this many pixels are written as 0 by the velocity pass, [0, 8].
-    pub threshold_px: f32,
-    /// Velocity clamp, as a fraction of the image height, [0.001, 0.5] (the seed's
-    /// `vMaxRange`: jerky animation would otherwise smear across the screen).
-    pub max_length: f32,
-    /// Per-pixel jitter of the taps, [0, 1].
-    pub jitter: f32,
-}
-
-impl Default for ObjectBlurSettings {
-    fn default() -> Self {
-        ObjectBlurSettings {
-            enabled: true,
-            samples: 8,
-            max_passes: 2,
-            iterative: true,
-            threshold_px: 0.5,
-            max_length: 0.1,
-            jitter: 1.0,
-        }
-    }
-}
-
-fn range(name: &str, v: f32, lo: f32, hi: f32) -> Result<(), String> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(())
-    } else {
-        Err(format!("{name} = {v} is out of range [{lo}, {hi}]"))
-    }
-}
-
-fn range_u(name: &str, v: u32, lo: u32, hi: u32) -> Result<(), String> {
-    if (lo..=hi).contains(&v) {
-        Ok(())
-    } else {
-        Err(format!("{name} = {v} is out of range [{lo}, {hi}]"))
+crate::settings_struct! {
+    /// Object motion blur settings (`[render.object_blur]`).
+    #[derive(Clone, Debug, PartialEq)]
+    pub struct ObjectBlurSettings in "object_blur" {
+        /// Object motion blur on/off.
+        pub enabled: bool = true => "enabled";
+        /// Taps per gather pass, 2..=32.
+        pub samples: u32 = 8 => "taps per pass", range(2, 32);
+        /// Most gather passes, 1..=2 (the second refines where the first's taps are over a pixel
+        /// apart).
+        pub max_passes: u32 = 2 => "most passes", range(1, 2);
+        /// Iterative passes, or one pass with samples^passes taps (comparison baseline).
+        pub iterative: bool = true => "iterative (off: one pass, same virtual taps)";
+        /// Velocities under this many pixels are written as 0 by the velocity pass, [0, 8].
+        pub threshold_px: f32 = 0.5 => "velocity threshold (px)", range(0.0, 8.0);
+        /// Velocity clamp, as a fraction of the image height, [0.001, 0.5] (the seed's
+        /// `vMaxRange`: jerky animation would otherwise smear across the screen).
+        pub max_length: f32 = 0.1 => "velocity clamp (× height)", range(0.001, 0.5);
+        /// Per-pixel jitter of the taps, [0, 1].
+        pub jitter: f32 = 1.0 => "jitter", range(0.0, 1.0);
     }
 }
 
 impl CameraBlurSettings {
     /// Check every range; the message names the setting.
     pub fn validate(&self) -> Result<(), String> {
-        range("camera_blur.shutter", self.shutter, 0.0, 1.0)?;
-        range("camera_blur.near_mask", self.near_mask, 0.0, 10.0)?;
-        range("camera_blur.mask_ramp", self.mask_ramp, 0.0, 100.0)?;
-        range(
-            "camera_blur.rotation_override",
-            self.rotation_override,
-            0.0,
-            1.0,
-        )?;
-        range_u("camera_blur.samples", self.samples, 2, 16)?;
-        range_u("camera_blur.max_passes", self.max_passes, 1, 3)?;
-        range("camera_blur.max_length", self.max_length, 0.001, 0.5)?;
-        range("camera_blur.skip_below_px", self.skip_below_px, 0.0, 16.0)?;
-        range("camera_blur.jitter", self.jitter, 0.0, 1.0)?;
-        Ok(())
+        crate::settings::schema::check(self)
     }
 }
 
 impl ObjectBlurSettings {
     /// Check every range; the message names the setting.
     pub fn validate(&self) -> Result<(), String> {
-        range_u("object_blur.samples", self.samples, 2, 32)?;
-        range_u("object_blur.max_passes", self.max_passes, 1, 2)?;
-        range("object_blur.threshold_px", self.threshold_px, 0.0, 8.0)?;
-        range("object_blur.max_length", self.max_length, 0.001, 0.5)?;
-        range("object_blur.jitter", self.jitter, 0.0, 1.0)?;
-        Ok(())
+        crate::settings::schema::check(self)
     }
 }
 
-/// A scene-file table whose keys mirror a settings struct's fields, each optional: absent keys
-/// keep the settings' values. `desc_table!(Name for Settings { field: Type, ... })`.
-#[macro_export]
-#[doc(hidden)]
-macro_rules! desc_table {
-    ($(#[$m:meta])* $name:ident for $settings:ty { $($f:ident: $t:ty),* $(,)? }) => {
-        $(#[$m])*
-        #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-        #[serde(deny_unknown_fields, default)]
-        pub struct $name {
-            $(
-                #[serde(skip_serializing_if = "Option::is_none")]
-                pub $f: Option<$t>,
-            )*
-        }
-        impl $name {
-            /// Write the given keys over `s`.
-            pub fn apply(&self, s: &mut $settings) {
-                $( if let Some(v) = self.$f { s.$f = v; } )*
-            }
-            /// Every key, from `s` (for writing a scene file out).
-            pub fn from_settings(s: &$settings) -> Self {
-                $name { $( $f: Some(s.$f) ),* }
-            }
-        }
-    };
-}
-
-desc_table!(
-    /// `[render.camera_blur]` of a scene file, see [`CameraBlurSettings`].
-    CameraBlurDesc for CameraBlurSettings {
-        enabled: bool,
-        shutter: f32,
-        near_mask: f32,
-        mask_ramp: f32,
-        rotation_override: f32,
-        samples: u32,
-        max_passes: u32,
-        iterative: bool,
-        max_length: f32,
-        skip_below_px: f32,
-        jitter: f32,
-    }
-);
-
-desc_table!(
-    /// `[render.object_blur]` of a scene file, see [`ObjectBlurSettings`].
-    ObjectBlurDesc for ObjectBlurSettings {
-        enabled: bool,
-        samples: u32,
-        max_passes: u32,
-        iterative: bool,
-        threshold_px: f32,
-        max_length: f32,
-        jitter: f32,
-    }
-);
+/// `[render.camera_blur]` of a scene file, see [`CameraBlurSettings`].
+pub type CameraBlurDesc = crate::settings::schema::Overrides<CameraBlurSettings>;
+/// `[render.object_blur]` of a scene file, see [`ObjectBlurSettings`].
+pub type ObjectBlurDesc = crate::settings::schema::Overrides<ObjectBlurSettings>;
 
 /// Largest number of taps one gather pass takes (single-pass baselines included).
 pub const MAX_TAPS: u32 = 4096;

@@ -43,113 +43,50 @@ pub const WGSL: &str = include_str!("sun_shafts.wgsl");
 /// Format of the reduced-resolution mask and blur targets.
 pub const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
-/// Sun shaft settings.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SunShaftsSettings {
-    pub enabled: bool,
-    /// Multiplier of the added shafts, [0, 10].
-    pub intensity: f32,
-    /// How far toward the sun the blur reaches, as a fraction of the way, [0.001, 0.99].
-    pub density: f32,
-    /// Weight of the farthest tap relative to the nearest, [0.001, 1] (1 = no decay).
-    pub decay: f32,
-    /// View depth (m) from which geometry no longer occludes (mask 1, like the sky); nearer
-    /// geometry occludes in proportion, [1, 100000].
-    pub mask_distance: f32,
-    /// Exponent of the forward-scattering lobe that weights the shafts and fog shadows,
-    /// [0, 256] (0 = everywhere alike).
-    pub lobe_sharpness: f32,
-    /// Luminance clamp of the shaft source (linear HDR, before exposure), [0, 1e6]: keeps the
-    /// sun's disk from dominating.
-    pub max_luminance: f32,
-    /// Strength of the fog-shadow darkening, [0, 1].
-    pub fog_shadow: f32,
-    /// Resolution divisor of the shaft targets, 1..=8.
-    pub downsample: u32,
-    /// Taps per pass, 2..=16 (the seed: 8).
-    pub samples: u32,
-    /// Passes, 1..=3 (the seed: 3 → 512 virtual taps).
-    pub passes: u32,
-    /// Iterative passes, or one pass with samples^passes taps (comparison baseline).
-    pub iterative: bool,
-    /// NDC distance beyond the screen edge over which the shafts fade out, [0.01, 4].
-    pub fade_margin: f32,
-}
-
-impl Default for SunShaftsSettings {
-    fn default() -> Self {
-        SunShaftsSettings {
-            enabled: true,
-            intensity: 0.5,
-            density: 0.9,
-            decay: 0.2,
-            mask_distance: 1000.0,
-            lobe_sharpness: 8.0,
-            max_luminance: 40.0,
-            fog_shadow: 0.25,
-            downsample: 4,
-            samples: 8,
-            passes: 3,
-            iterative: true,
-            fade_margin: 0.6,
-        }
+crate::settings_struct! {
+    /// Sun shaft settings (`[render.sun_shafts]`).
+    #[derive(Clone, Debug, PartialEq)]
+    pub struct SunShaftsSettings in "sun_shafts" {
+        pub enabled: bool = true => "enabled";
+        /// Multiplier of the added shafts, [0, 10].
+        pub intensity: f32 = 0.5 => "intensity", range(0.0, 10.0);
+        /// How far toward the sun the blur reaches, as a fraction of the way, [0.001, 0.99].
+        pub density: f32 = 0.9 => "reach toward the sun", range(0.001, 0.99);
+        /// Weight of the farthest tap relative to the nearest, [0.001, 1] (1 = no decay).
+        pub decay: f32 = 0.2 => "decay (far / near weight)", range(0.001, 1.0);
+        /// View depth (m) from which geometry no longer occludes (mask 1, like the sky); nearer
+        /// geometry occludes in proportion, [1, 100000].
+        pub mask_distance: f32 = 1000.0 => "mask distance (m)", range(1.0, 100000.0), log(1e-6);
+        /// Exponent of the forward-scattering lobe that weights the shafts and fog shadows,
+        /// [0, 256] (0 = everywhere alike).
+        pub lobe_sharpness: f32 = 8.0 => "scattering lobe exponent", range(0.0, 256.0);
+        /// Luminance clamp of the shaft source (linear HDR, before exposure), [0, 1e6]: keeps the
+        /// sun's disk from dominating.
+        pub max_luminance: f32 = 40.0 => "source luminance clamp", range(0.0, 1e6), log(1e-6);
+        /// Strength of the fog-shadow darkening, [0, 1].
+        pub fog_shadow: f32 = 0.25 => "fog shadow", range(0.0, 1.0);
+        /// Resolution divisor of the shaft targets, 1..=8.
+        pub downsample: u32 = 4 => "resolution divisor", range(1, 8);
+        /// Taps per pass, 2..=16 (the seed: 8).
+        pub samples: u32 = 8 => "taps per pass", range(2, 16);
+        /// Passes, 1..=3 (the seed: 3 → 512 virtual taps).
+        pub passes: u32 = 3 => "passes", range(1, 3);
+        /// Iterative passes, or one pass with samples^passes taps (comparison baseline).
+        pub iterative: bool = true => "iterative (off: one pass, same virtual taps)";
+        /// NDC distance beyond the screen edge over which the shafts fade out, [0.01, 4].
+        pub fade_margin: f32 = 0.6 => "fade margin (NDC)", range(0.01, 4.0);
     }
 }
 
 impl SunShaftsSettings {
     /// Check every range; the message names the setting.
     pub fn validate(&self) -> Result<(), String> {
-        let r = |name: &str, v: f32, lo: f32, hi: f32| {
-            if v.is_finite() && v >= lo && v <= hi {
-                Ok(())
-            } else {
-                Err(format!(
-                    "sun_shafts.{name} = {v} is out of range [{lo}, {hi}]"
-                ))
-            }
-        };
-        let ru = |name: &str, v: u32, lo: u32, hi: u32| {
-            if (lo..=hi).contains(&v) {
-                Ok(())
-            } else {
-                Err(format!(
-                    "sun_shafts.{name} = {v} is out of range [{lo}, {hi}]"
-                ))
-            }
-        };
-        r("intensity", self.intensity, 0.0, 10.0)?;
-        r("density", self.density, 0.001, 0.99)?;
-        r("decay", self.decay, 0.001, 1.0)?;
-        r("mask_distance", self.mask_distance, 1.0, 100000.0)?;
-        r("lobe_sharpness", self.lobe_sharpness, 0.0, 256.0)?;
-        r("max_luminance", self.max_luminance, 0.0, 1e6)?;
-        r("fog_shadow", self.fog_shadow, 0.0, 1.0)?;
-        ru("downsample", self.downsample, 1, 8)?;
-        ru("samples", self.samples, 2, 16)?;
-        ru("passes", self.passes, 1, 3)?;
-        r("fade_margin", self.fade_margin, 0.01, 4.0)?;
-        Ok(())
+        crate::settings::schema::check(self)
     }
 }
 
-crate::desc_table!(
-    /// `[render.sun_shafts]` of a scene file, see [`SunShaftsSettings`].
-    SunShaftsDesc for SunShaftsSettings {
-        enabled: bool,
-        intensity: f32,
-        density: f32,
-        decay: f32,
-        mask_distance: f32,
-        lobe_sharpness: f32,
-        max_luminance: f32,
-        fog_shadow: f32,
-        downsample: u32,
-        samples: u32,
-        passes: u32,
-        iterative: bool,
-        fade_margin: f32,
-    }
-);
+/// `[render.sun_shafts]` of a scene file, see [`SunShaftsSettings`].
+pub type SunShaftsDesc = crate::settings::schema::Overrides<SunShaftsSettings>;
 
 /// Keep in sync with `ShaftsUniform` in sun_shafts.wgsl.
 #[repr(C)]

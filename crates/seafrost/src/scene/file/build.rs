@@ -1,0 +1,496 @@
+//! Building a description into a scene: procedural meshes and textures generated, glTF files
+//! imported, names resolved to indices, every value range-checked.
+
+use super::super::procedural;
+use super::super::{
+    Camera, CameraKey, CameraPath, Material, MeshData, Object, PointLight, Scene, SceneError, Sea,
+    Sun, TextureData, Transform,
+};
+use super::check::*;
+use super::*;
+use glam::Vec3;
+
+/// Build one mesh description (a shape or parts) into mesh data.
+pub fn build_mesh(d: &MeshDesc, path: &str) -> Result<MeshData, DescError> {
+    let shapes = [
+        d.cuboid.is_some(),
+        d.plane.is_some(),
+        d.sphere.is_some(),
+        d.cylinder.is_some(),
+        d.rock.is_some(),
+        d.palm_trunk.is_some(),
+        d.palm_fronds.is_some(),
+        d.hull.is_some(),
+        !d.parts.is_empty(),
+    ]
+    .iter()
+    .filter(|&&b| b)
+    .count();
+    if shapes != 1 {
+        return Err(derr(
+            path,
+            format!(
+                "a mesh needs exactly one of box, plane, sphere, cylinder, rock, palm_trunk, palm_fronds, hull or parts (found {shapes})"
+            ),
+        ));
+    }
+    let name = d.name.as_str();
+    let mut m = if let Some(b) = &d.cuboid {
+        for (i, v) in b.size.iter().enumerate() {
+            positive(&format!("{path}.box"), &format!("size[{i}]"), *v)
+                .map_err(|e| derr(format!("{path}.box.size"), e.message))?;
+        }
+        MeshData::cuboid(name, Vec3::from(b.size) * 0.5)
+    } else if let Some(p) = &d.plane {
+        let q = format!("{path}.plane");
+        positive(&q, "size", p.size)?;
+        count_range(&q, "subdivisions", p.subdivisions, 1, 512)?;
+        MeshData::plane(name, p.size, p.subdivisions)
+    } else if let Some(s) = &d.sphere {
+        let q = format!("{path}.sphere");
+        positive(&q, "radius", s.radius)?;
+        count_range(&q, "segments", s.segments, 3, 256)?;
+        count_range(&q, "rings", s.rings, 2, 256)?;
+        MeshData::sphere(name, s.radius, s.segments, s.rings)
+    } else if let Some(c) = &d.cylinder {
+        let q = format!("{path}.cylinder");
+        positive(&q, "radius", c.radius)?;
+        positive(&q, "height", c.height)?;
+        count_range(&q, "segments", c.segments, 3, 256)?;
+        match c.top_radius {
+            Some(t) => {
+                in_range(&q, "top_radius", t, 0.0, 1e4)?;
+                procedural::frustum(name, c.radius, t, c.height, c.segments)
+            }
+            None => MeshData::cylinder(name, c.radius, c.height, c.segments),
+        }
+    } else if let Some(r) = &d.rock {
+        let q = format!("{path}.rock");
+        positive(&q, "radius", r.radius)?;
+        count_range(&q, "subdivisions", r.subdivisions, 0, 5)?;
+        in_range(&q, "roughness", r.roughness, 0.0, 1.0)?;
+        in_range(&q, "flatten", r.flatten, 0.0, 0.95)?;
+        for v in r.stretch {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(derr(format!("{q}.stretch"), "stretch must be > 0"));
+            }
+        }
+        procedural::rock(name, r)
+    } else if let Some(t) = &d.palm_trunk {
+        let q = format!("{path}.palm_trunk");
+        positive(&q, "height", t.height)?;
+        positive(&q, "radius", t.radius)?;
+        in_range(&q, "bend", t.bend, -1e3, 1e3)?;
+        count_range(&q, "segments", t.segments, 3, 64)?;
+        count_range(&q, "rings", t.rings, 2, 128)?;
+        procedural::palm_trunk(name, t)
+    } else if let Some(f) = &d.palm_fronds {
+        let q = format!("{path}.palm_fronds");
+        count_range(&q, "count", f.count, 1, 64)?;
+        positive(&q, "length", f.length)?;
+        in_range(&q, "droop", f.droop, 0.0, 4.0)?;
+        count_range(&q, "leaflets", f.leaflets, 2, 64)?;
+        procedural::palm_fronds(name, f)
+    } else if let Some(h) = &d.hull {
+        let q = format!("{path}.hull");
+        positive(&q, "length", h.length)?;
+        positive(&q, "beam", h.beam)?;
+        positive(&q, "depth", h.depth)?;
+        procedural::hull(name, h)
+    } else {
+        let mut all = MeshData {
+            name: name.into(),
+            ..Default::default()
+        };
+        for (i, p) in d.parts.iter().enumerate() {
+            let part = build_mesh(p, &format!("{path}.parts.{i}"))?;
+            all.append(&part);
+        }
+        all
+    };
+    let t = transform(path, &d.translation, &d.rotation_deg, &d.rotation, &d.scale)?;
+    if t != Transform::default() {
+        m.transform(t.matrix());
+    }
+    m.name = name.into();
+    Ok(m)
+}
+
+/// Build a scene description into a scene. Errors carry the dotted path of the bad value.
+pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Scene, DescError> {
+    if let Some(v) = f.version
+        && v != FORMAT_VERSION
+    {
+        return Err(derr(
+            "version",
+            format!("version = {v} is not supported (this build reads version {FORMAT_VERSION})"),
+        ));
+    }
+    let mut s = Scene {
+        name: f.name.clone(),
+        looks: grade(&f.grade, &assets)?,
+        ..Default::default()
+    };
+    let mut tex_names = Names::new("texture");
+    let mut mesh_names = Names::new("mesh");
+    let mut mat_names = Names::new("material");
+    let mut obj_names = Names::new("object");
+
+    for (i, t) in f.textures.iter().enumerate() {
+        let p = format!("textures.{i}");
+        if t.name.is_empty() {
+            return Err(derr(&p, "a texture needs a name"));
+        }
+        let data = match (&t.procedural, &t.path) {
+            (Some(kind), None) => {
+                count_range(&p, "size", t.size, 4, 1024)?;
+                let mut d = procedural::texture(&t.name, *kind, t.size, t.seed);
+                if let Some(srgb) = t.srgb {
+                    d.srgb = srgb;
+                }
+                d
+            }
+            (None, Some(file)) => {
+                let bytes = match assets {
+                    Assets::Dir(dir) => std::fs::read(dir.join(file)).map_err(|e| {
+                        derr(
+                            format!("{p}.path"),
+                            format!("cannot read '{}': {e}", dir.join(file).display()),
+                        )
+                    })?,
+                    Assets::Embedded => embedded_asset(file.rsplit('/').next().unwrap_or(file))
+                        .ok_or_else(|| {
+                            derr(
+                                format!("{p}.path"),
+                                format!("'{file}' is not an embedded asset"),
+                            )
+                        })?
+                        .to_vec(),
+                };
+                let img = image::load_from_memory(&bytes)
+                    .map_err(|e| derr(format!("{p}.path"), format!("cannot decode '{file}': {e}")))?
+                    .to_rgba8();
+                let (w, h) = img.dimensions();
+                TextureData {
+                    name: t.name.clone(),
+                    width: w,
+                    height: h,
+                    rgba8: img.into_raw(),
+                    srgb: t.srgb.unwrap_or(true),
+                }
+            }
+            _ => {
+                return Err(derr(
+                    &p,
+                    "a texture needs exactly one of `procedural` or `path`",
+                ));
+            }
+        };
+        tex_names.add(&t.name, s.textures.len(), &p)?;
+        s.textures.push(data);
+    }
+
+    for (i, tp) in f.terrain.iter().enumerate() {
+        let p = format!("terrain.{i}");
+        if tp.name.is_empty() {
+            return Err(derr(&p, "a terrain needs a name"));
+        }
+        tp.validate()
+            .map_err(|(field, msg)| derr(format!("{p}.{field}"), msg))?;
+        let (c, n) = tp.textures();
+        tex_names.add(&c.name.clone(), s.textures.len(), &p)?;
+        s.textures.push(c);
+        tex_names.add(&n.name.clone(), s.textures.len(), &p)?;
+        s.textures.push(n);
+        for m in tp.meshes().into_iter().chain(tp.reflection_mesh()) {
+            mesh_names.add(&m.name.clone(), s.meshes.len(), &p)?;
+            s.meshes.push(m);
+        }
+    }
+
+    for (i, m) in f.meshes.iter().enumerate() {
+        let p = format!("meshes.{i}");
+        if m.name.is_empty() {
+            return Err(derr(&p, "a mesh needs a name"));
+        }
+        let md = build_mesh(m, &p)?;
+        mesh_names.add(&m.name, s.meshes.len(), &p)?;
+        s.meshes.push(md);
+    }
+
+    for (i, m) in f.materials.iter().enumerate() {
+        let p = format!("materials.{i}");
+        if m.name.is_empty() {
+            return Err(derr(&p, "a material needs a name"));
+        }
+        if !(m.base_color.len() == 3 || m.base_color.len() == 4) {
+            return Err(derr(
+                format!("{p}.base_color"),
+                format!(
+                    "base_color needs 3 or 4 numbers, not {}",
+                    m.base_color.len()
+                ),
+            ));
+        }
+        color(&p, "base_color", &m.base_color, 1.0)?;
+        color(&p, "emissive", &m.emissive, 1e6)?;
+        in_range(&p, "roughness", m.roughness, 0.0, 1.0)?;
+        in_range(&p, "metallic", m.metallic, 0.0, 1.0)?;
+        in_range(&p, "f0", m.f0, 0.0, 1.0)?;
+        in_range(&p, "translucency", m.translucency, 0.0, 1.0)?;
+        in_range(&p, "wrap", m.wrap, 0.0, 1.0)?;
+        in_range(&p, "normal_scale", m.normal_scale, 0.0, 10.0)?;
+        in_range(&p, "frozen", m.frozen, 0.0, 1.0)?;
+        let tex = |r: &Option<Ref>, key: &str| -> Result<Option<usize>, DescError> {
+            r.as_ref()
+                .map(|r| tex_names.resolve(r, &format!("{p}.{key}")))
+                .transpose()
+        };
+        let mut bc = [1.0; 4];
+        bc[..m.base_color.len()].copy_from_slice(&m.base_color);
+        let mat = Material {
+            name: m.name.clone(),
+            model: m.model,
+            base_color: bc,
+            base_color_texture: tex(&m.base_color_texture, "base_color_texture")?,
+            normal_texture: tex(&m.normal_texture, "normal_texture")?,
+            normal_scale: m.normal_scale,
+            roughness: m.roughness.max(0.02),
+            metallic: m.metallic,
+            f0: m.f0,
+            translucency: m.translucency,
+            wrap: m.wrap,
+            emissive: m.emissive,
+            double_sided: m.double_sided,
+            frozen: m.frozen,
+        };
+        mat_names.add(&m.name, s.materials.len(), &p)?;
+        s.materials.push(mat);
+    }
+
+    for (i, o) in f.objects.iter().enumerate() {
+        let p = format!("objects.{i}");
+        if o.name.is_empty() {
+            return Err(derr(&p, "an object needs a name"));
+        }
+        let mesh = mesh_names.resolve(&o.mesh, &format!("{p}.mesh"))?;
+        let material = mat_names.resolve(&o.material, &format!("{p}.material"))?;
+        let parent = match &o.parent {
+            Some(r) => {
+                let later = match r {
+                    Ref::Name(n) => f.objects[i..]
+                        .iter()
+                        .position(|x| &x.name == n)
+                        .map(|k| k + i),
+                    Ref::Index(k) => (*k >= s.objects.len()
+                        && *k < s.objects.len() + f.objects.len() - i)
+                        .then_some(*k),
+                };
+                if let Some(k) = later {
+                    return Err(derr(
+                        format!("{p}.parent"),
+                        format!("the parent (objects.{k}) must come before the child in the file"),
+                    ));
+                }
+                let pi = obj_names.resolve(r, &format!("{p}.parent"))?;
+                if pi >= s.objects.len() {
+                    return Err(derr(
+                        format!("{p}.parent"),
+                        "the parent must come before the child",
+                    ));
+                }
+                Some(pi)
+            }
+            None => None,
+        };
+        let obj = Object {
+            name: o.name.clone(),
+            mesh,
+            material,
+            transform: transform(&p, &o.translation, &o.rotation_deg, &o.rotation, &o.scale)?,
+            animation: animation(&p, &o.animation)?,
+            skin: None,
+            cast_shadows: o.cast_shadows,
+            first_person: o.first_person,
+            parent,
+            frost: frost(&p, &o.frost)?,
+            floating: floating(&p, &o.floating)?,
+            in_reflection: o.in_reflection,
+        };
+        obj_names.add(&o.name, s.objects.len(), &p)?;
+        s.objects.push(obj);
+    }
+
+    for (i, g) in f.gltf.iter().enumerate() {
+        let p = format!("gltf.{i}");
+        let root = transform(&p, &g.translation, &g.rotation_deg, &g.rotation, &g.scale)?;
+        let file_name = g
+            .path
+            .rsplit(['/', '\\'])
+            .next()
+            .unwrap_or(&g.path)
+            .to_string();
+        let stem = g.name.clone().unwrap_or_else(|| {
+            file_name
+                .rsplit_once('.')
+                .map(|(a, _)| a.to_string())
+                .unwrap_or(file_name.clone())
+        });
+        let parent = match &g.parent {
+            Some(r) => Some(obj_names.resolve(r, &format!("{p}.parent"))?),
+            None => None,
+        };
+        let result = match assets {
+            Assets::Dir(dir) => {
+                let full = dir.join(&g.path);
+                match std::fs::read(&full) {
+                    Ok(bytes) => super::super::gltf_import::import_gltf_slice(
+                        &bytes,
+                        &g.path,
+                        &stem,
+                        full.parent(),
+                        &mut s,
+                        root,
+                    ),
+                    Err(e) => Err(SceneError::Gltf {
+                        path: g.path.clone(),
+                        message: format!("cannot read '{}': {e}", full.display()),
+                    }),
+                }
+            }
+            Assets::Embedded => match embedded_asset(&file_name) {
+                Some(bytes) => super::super::gltf_import::import_gltf_slice(
+                    bytes, &g.path, &stem, None, &mut s, root,
+                ),
+                None => Err(SceneError::Gltf {
+                    path: g.path.clone(),
+                    message: "not an embedded asset".into(),
+                }),
+            },
+        };
+        let added =
+            result.map_err(|e| derr(format!("{p}.path"), format!("glTF import failed: {e}")))?;
+        let gltf_frost = frost(&p, &g.frost)?;
+        for &oi in &added {
+            let o = &mut s.objects[oi];
+            o.cast_shadows = g.cast_shadows;
+            if g.frost.is_some() {
+                o.frost = gltf_frost;
+            }
+            if o.parent.is_none() {
+                o.parent = parent;
+            }
+            // Imported names may repeat (several primitives per node): the first one wins.
+            obj_names.map.entry(o.name.clone()).or_insert(oi);
+        }
+        obj_names.count = s.objects.len();
+    }
+
+    for (i, l) in f.lights.iter().enumerate() {
+        let p = format!("lights.{i}");
+        finite(&p, "position", &l.position)?;
+        color(&p, "color", &l.color, 1e3)?;
+        in_range(&p, "intensity", l.intensity, 0.0, 1e9)?;
+        positive(&p, "radius", l.radius)?;
+        in_range(&p, "radius", l.radius, 0.0, 1e5)?;
+        let parent = l
+            .parent
+            .as_ref()
+            .map(|r| obj_names.resolve(r, &format!("{p}.parent")))
+            .transpose()?;
+        s.point_lights.push(PointLight {
+            name: l.name.clone(),
+            position: Vec3::from(l.position),
+            color: l.color,
+            intensity: l.intensity,
+            radius: l.radius,
+            cast_shadows: l.cast_shadows,
+            animation: animation(&p, &l.animation)?,
+            parent,
+        });
+    }
+
+    if let Some(sun) = &f.sun {
+        let p = "sun";
+        in_range(p, "time_of_day", sun.time_of_day, 0.0, 24.0)?;
+        in_range(p, "hours_per_second", sun.hours_per_second, -100.0, 100.0)?;
+        in_range(p, "azimuth_deg", sun.azimuth_deg, -360.0, 360.0)?;
+        in_range(p, "max_elevation_deg", sun.max_elevation_deg, 0.0, 90.0)?;
+        in_range(p, "intensity", sun.intensity, 0.0, 1e6)?;
+        s.sun = Sun {
+            time_of_day: sun.time_of_day,
+            hours_per_second: sun.hours_per_second,
+            azimuth_deg: sun.azimuth_deg,
+            max_elevation_deg: sun.max_elevation_deg,
+            intensity: sun.intensity,
+        };
+    }
+    if let Some(c) = &f.camera {
+        let p = "camera";
+        in_range(p, "fov_y_deg", c.fov_y_deg, 1.0, 179.0)?;
+        positive(p, "near", c.near)?;
+        if !(c.far.is_finite() && c.far > c.near) {
+            return Err(derr(
+                "camera.far",
+                format!("far = {} must be greater than near = {}", c.far, c.near),
+            ));
+        }
+        positive(p, "duration", c.duration)?;
+        if c.keys.is_empty() {
+            return Err(derr("camera.keys", "the camera needs at least one key"));
+        }
+        for (i, k) in c.keys.iter().enumerate() {
+            let kp = format!("camera.keys.{i}");
+            finite(&kp, "position", &k.position)?;
+            finite(&kp, "target", &k.target)?;
+            if Vec3::from(k.position).distance(Vec3::from(k.target)) < 1e-4 {
+                return Err(derr(kp, "position and target must differ"));
+            }
+        }
+        s.camera = Camera {
+            fov_y_deg: c.fov_y_deg,
+            near: c.near,
+            far: c.far,
+            path: CameraPath {
+                keys: c
+                    .keys
+                    .iter()
+                    .map(|k| CameraKey {
+                        position: k.position.into(),
+                        target: k.target.into(),
+                    })
+                    .collect(),
+                duration: c.duration,
+            },
+        };
+    }
+    if let Some(sea) = &f.sea {
+        finite("sea", "level", &[sea.level])?;
+        color("sea", "color", &sea.color, 1.0)?;
+        s.sea = Sea {
+            enabled: sea.enabled,
+            level: sea.level,
+            color: sea.color,
+        };
+    }
+    if let Some(r) = &f.render {
+        // Messages start with the setting's name (`water.reflection_scale = 3 is ...`,
+        // `water.detail_layers[2].scale = ...`, `water.ocean.fetch: ...`): its dotted path
+        // under `render`, with indices as path segments, locates the line.
+        let at_key = |msg: String| {
+            let key = msg
+                .split_whitespace()
+                .next()
+                .unwrap_or("")
+                .trim_end_matches(':')
+                .replace('[', ".")
+                .replace(']', "");
+            derr(format!("render.{key}"), msg)
+        };
+        let settings = r.try_apply().map_err(at_key)?;
+        settings.validate().map_err(at_key)?;
+        s.render = Some(settings);
+    }
+    s.validate().map_err(|e| derr("", e.to_string()))?;
+    Ok(s)
+}

@@ -1,0 +1,380 @@
+//! Range checks and conversions of the description's parts (transforms, animations, frost,
+//! floating, looks), with errors that carry the dotted path of the bad value.
+
+use super::super::procedural;
+use super::super::{Animation, Transform};
+use super::*;
+use glam::{Quat, Vec3};
+use std::collections::HashMap;
+use std::path::Path;
+
+pub(super) fn grade(
+    g: &Option<GradeDesc>,
+    assets: &Assets,
+) -> Result<Option<crate::post::grade::LookSchedule>, DescError> {
+    use crate::post::grade::{Look, LookSchedule};
+    let Some(g) = g else { return Ok(None) };
+    let msg = |e: crate::post::grade::GradeError| e.to_string();
+    let embedded = |p: &Path| -> Result<&'static str, String> {
+        let name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+        embedded_look(name).ok_or_else(|| {
+            format!(
+                "'{}' is not one of the built-in looks (day-cycle, day, night, sunset, crysis)",
+                p.display()
+            )
+        })
+    };
+    match (&g.looks, &g.look) {
+        (Some(p), None) => match assets {
+            Assets::Dir(d) => LookSchedule::load(&d.join(p))
+                .map(Some)
+                .map_err(|e| derr("grade.looks", msg(e))),
+            Assets::Embedded => {
+                let src = embedded(p).map_err(|m| derr("grade.looks", m))?;
+                let load = |f: &Path| -> Result<Look, crate::post::grade::GradeError> {
+                    let s = embedded(f).map_err(|m| crate::post::grade::GradeError::Look {
+                        file: None,
+                        line: None,
+                        message: m,
+                    })?;
+                    Look::from_toml_str(s, Path::new("."))
+                };
+                LookSchedule::from_toml_str_with(src, Path::new("."), &load)
+                    .map(Some)
+                    .map_err(|e| derr("grade.looks", msg(e)))
+            }
+        },
+        (None, Some(p)) => {
+            let look = match assets {
+                Assets::Dir(d) => Look::load(&d.join(p)),
+                Assets::Embedded => Look::from_toml_str(
+                    embedded(p).map_err(|m| derr("grade.look", m))?,
+                    Path::new("."),
+                ),
+            };
+            look.map(|l| Some(LookSchedule::constant(l)))
+                .map_err(|e| derr("grade.look", msg(e)))
+        }
+        _ => Err(derr(
+            "grade",
+            "give exactly one of `looks` (a schedule by hour) or `look` (one look)",
+        )),
+    }
+}
+
+pub(super) fn floating(
+    p: &str,
+    f: &Option<FloatingDesc>,
+) -> Result<Option<super::super::Floating>, DescError> {
+    let Some(fd) = f else { return Ok(None) };
+    let fp = format!("{p}.floating");
+    for v in fd.half_extents {
+        if !(v.is_finite() && v > 0.0 && v <= 1e4) {
+            return Err(derr(
+                format!("{fp}.half_extents"),
+                format!("half_extents must be in (0, 10000], not {v}"),
+            ));
+        }
+    }
+    in_range(&fp, "draft", fd.draft, -100.0, 100.0)?;
+    in_range(&fp, "tilt", fd.tilt, 0.0, 1.0)?;
+    Ok(Some(super::super::Floating {
+        half_extents: fd.half_extents,
+        draft: fd.draft,
+        tilt: fd.tilt,
+    }))
+}
+
+pub(super) fn frost(p: &str, f: &Option<FrostDesc>) -> Result<crate::frozen::Frost, DescError> {
+    let Some(fd) = f else {
+        return Ok(crate::frozen::Frost::default());
+    };
+    let fp = format!("{p}.frost");
+    in_range(&fp, "amount", fd.amount, 0.0, 1.0)?;
+    let schedule = match &fd.schedule {
+        Some(sd) => {
+            let sp = format!("{fp}.schedule");
+            in_range(&sp, "start", sd.start, -1e6, 1e6)?;
+            in_range(&sp, "duration", sd.duration, 0.01, 1e5)?;
+            in_range(&sp, "hold", sd.hold, 0.0, 1e5)?;
+            Some(crate::frozen::FreezeSchedule {
+                mode: sd.mode,
+                start: sd.start,
+                duration: sd.duration,
+                hold: sd.hold,
+            })
+        }
+        None => None,
+    };
+    Ok(crate::frozen::Frost {
+        amount: fd.amount,
+        snow_space: fd.snow_space,
+        schedule,
+    })
+}
+
+pub(super) fn finite(path: &str, name: &str, v: &[f32]) -> Result<(), DescError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(derr(
+            format!("{path}.{name}"),
+            format!("{name} must be finite"),
+        ))
+    }
+}
+
+pub(super) fn in_range(path: &str, name: &str, v: f32, lo: f32, hi: f32) -> Result<(), DescError> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(())
+    } else {
+        Err(derr(
+            format!("{path}.{name}"),
+            format!("{name} = {v} is out of range [{lo}, {hi}]"),
+        ))
+    }
+}
+
+pub(super) fn positive(path: &str, name: &str, v: f32) -> Result<(), DescError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(derr(
+            format!("{path}.{name}"),
+            format!("{name} = {v} must be > 0"),
+        ))
+    }
+}
+
+pub(super) fn count_range(
+    path: &str,
+    name: &str,
+    v: u32,
+    lo: u32,
+    hi: u32,
+) -> Result<(), DescError> {
+    if (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        Err(derr(
+            format!("{path}.{name}"),
+            format!("{name} = {v} must be in {lo}..={hi}"),
+        ))
+    }
+}
+
+/// Levenshtein distance, for "did you mean" hints.
+pub(super) fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + (ca != *cb) as usize)
+                .min(prev[j + 1] + 1)
+                .min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+/// Names of one kind of entry, for resolving [`Ref`]s.
+pub(super) struct Names {
+    pub(super) kind: &'static str,
+    pub(super) map: HashMap<String, usize>,
+    pub(super) count: usize,
+}
+
+impl Names {
+    pub(super) fn new(kind: &'static str) -> Names {
+        Names {
+            kind,
+            map: HashMap::new(),
+            count: 0,
+        }
+    }
+    pub(super) fn add(&mut self, name: &str, index: usize, path: &str) -> Result<(), DescError> {
+        if !name.is_empty() && self.map.insert(name.to_string(), index).is_some() {
+            return Err(derr(
+                format!("{path}.name"),
+                format!("there is already a {} named '{name}'", self.kind),
+            ));
+        }
+        self.count = self.count.max(index + 1);
+        Ok(())
+    }
+    pub(super) fn resolve(&self, r: &Ref, path: &str) -> Result<usize, DescError> {
+        match r {
+            Ref::Index(i) if *i < self.count => Ok(*i),
+            Ref::Index(i) => Err(derr(
+                path,
+                format!(
+                    "{} index {i} is out of range (there are {})",
+                    self.kind, self.count
+                ),
+            )),
+            Ref::Name(n) => self.map.get(n).copied().ok_or_else(|| {
+                let hint = self
+                    .map
+                    .keys()
+                    .map(|k| (edit_distance(k, n), k))
+                    .filter(|(d, _)| *d <= 3.max(n.len() / 3))
+                    .min()
+                    .map(|(_, k)| format!("; did you mean '{k}'?"))
+                    .unwrap_or_default();
+                derr(path, format!("no {} named '{n}'{hint}", self.kind))
+            }),
+        }
+    }
+}
+
+pub(super) fn rotation(
+    path: &str,
+    euler: &Option<[f32; 3]>,
+    quat: &Option<[f32; 4]>,
+) -> Result<Quat, DescError> {
+    match (euler, quat) {
+        (Some(_), Some(_)) => Err(derr(
+            format!("{path}.rotation"),
+            "give rotation_deg or rotation, not both",
+        )),
+        (Some(e), None) => {
+            finite(path, "rotation_deg", e)?;
+            Ok(procedural::euler_quat(Vec3::from(*e)))
+        }
+        (None, Some(q)) => {
+            finite(path, "rotation", q)?;
+            let q = Quat::from_array(*q);
+            if q.length() < 1e-6 {
+                return Err(derr(
+                    format!("{path}.rotation"),
+                    "rotation quaternion must not be zero",
+                ));
+            }
+            Ok(q.normalize())
+        }
+        (None, None) => Ok(Quat::IDENTITY),
+    }
+}
+
+pub(super) fn transform(
+    path: &str,
+    t: &[f32; 3],
+    e: &Option<[f32; 3]>,
+    q: &Option<[f32; 4]>,
+    s: &Scale,
+) -> Result<Transform, DescError> {
+    finite(path, "translation", t)?;
+    let scale = s.vec();
+    if !scale.is_finite() || scale.cmple(Vec3::ZERO).any() {
+        return Err(derr(
+            format!("{path}.scale"),
+            format!("scale {scale} must be finite and > 0"),
+        ));
+    }
+    Ok(Transform {
+        translation: Vec3::from(*t),
+        rotation: rotation(path, e, q)?,
+        scale,
+    })
+}
+
+pub(super) fn animation(path: &str, a: &Option<AnimDesc>) -> Result<Animation, DescError> {
+    let p = format!("{path}.animation");
+    let axis = |v: &[f32; 3]| -> Result<Vec3, DescError> {
+        finite(&p, "axis", v)?;
+        let a = Vec3::from(*v);
+        if a.length() < 1e-6 {
+            return Err(derr(format!("{p}.axis"), "axis must not be zero"));
+        }
+        Ok(a.normalize())
+    };
+    Ok(match a {
+        None => Animation::None,
+        Some(AnimDesc::Spin {
+            axis: ax,
+            speed_deg,
+        }) => {
+            in_range(&p, "speed_deg", *speed_deg, -1e5, 1e5)?;
+            Animation::Spin {
+                axis: axis(ax)?,
+                speed: speed_deg.to_radians(),
+            }
+        }
+        Some(AnimDesc::Swing {
+            axis: ax,
+            amplitude_deg,
+            period,
+            phase_deg,
+        }) => {
+            in_range(&p, "amplitude_deg", *amplitude_deg, -360.0, 360.0)?;
+            positive(&p, "period", *period)?;
+            in_range(&p, "phase_deg", *phase_deg, -1e5, 1e5)?;
+            Animation::Swing {
+                axis: axis(ax)?,
+                amplitude: amplitude_deg.to_radians(),
+                period: *period,
+                phase: phase_deg.to_radians(),
+            }
+        }
+        Some(AnimDesc::Bob {
+            amplitude,
+            period,
+            phase_deg,
+        }) => {
+            in_range(&p, "amplitude", *amplitude, -1e4, 1e4)?;
+            positive(&p, "period", *period)?;
+            in_range(&p, "phase_deg", *phase_deg, -1e5, 1e5)?;
+            Animation::Bob {
+                amplitude: *amplitude,
+                period: *period,
+                phase: phase_deg.to_radians(),
+            }
+        }
+        Some(AnimDesc::Path {
+            points,
+            duration,
+            face,
+        }) => {
+            if points.len() < 2 {
+                return Err(derr(
+                    format!("{p}.points"),
+                    "a path needs at least 2 points",
+                ));
+            }
+            for (i, q) in points.iter().enumerate() {
+                finite(&format!("{p}.points"), &i.to_string(), q)?;
+            }
+            positive(&p, "duration", *duration)?;
+            Animation::Path {
+                points: points.iter().map(|q| Vec3::from(*q)).collect(),
+                duration: *duration,
+                face: *face,
+            }
+        }
+    })
+}
+
+pub(super) fn color(path: &str, name: &str, c: &[f32], max: f32) -> Result<(), DescError> {
+    for (i, v) in c.iter().enumerate() {
+        if !(v.is_finite() && *v >= 0.0 && *v <= max) {
+            return Err(derr(
+                format!("{path}.{name}"),
+                format!("{name}[{i}] = {v} must be in [0, {max}]"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edit_distance_works() {
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(edit_distance("", "ab"), 2);
+    }
+}

@@ -1,0 +1,122 @@
+//! The TOML scene file format.
+//!
+//! A scene file is a TOML document that deserialises into [`SceneFile`] (every table rejects
+//! unknown keys) and is then *built* into a [`Scene`] by [`build_scene`]: procedural meshes and
+//! textures are generated, glTF files imported, names resolved to indices, and every value
+//! range-checked. The embedded default scene is built through the same path
+//! ([`super::island::island_desc`]), which is how `scenes/island.toml` and
+//! [`super::island::island`] stay the same scene. See `scenes/README.md` for the format by
+//! example.
+//!
+//! Errors say where: syntax, unknown keys and wrong types come from the TOML parser with the
+//! byte span of the offending text; range errors, unknown names and failed imports carry the
+//! dotted path of the value (`objects.3.scale`), which is looked up in the document's span
+//! tree ([`toml::de::DeTable`]). Both become [`SceneError::Parse`] with a 1-based line and
+//! column.
+//!
+//! Growth: each subsystem owns one top-level table (`[sun]`, `[camera]`, `[sea]`, `[render]`,
+//! ...). A later effect adds its table as one more `Option<...>` field of [`SceneFile`] (for
+//! example `water: Option<WaterDesc>`), or one more field in [`RenderDesc`] for renderer
+//! settings, without touching the others. `version = 1` may be given; any other version is
+//! rejected, so an incompatible change can bump it.
+
+mod build;
+mod check;
+mod desc;
+mod locate;
+mod render;
+mod write;
+
+pub use build::{build_mesh, build_scene};
+pub use desc::*;
+pub use locate::{line_col, span_of};
+pub use render::*;
+pub use write::to_toml;
+
+use super::{Scene, SceneError};
+use locate::located;
+use std::path::{Path, PathBuf};
+
+/// The scene file format version this code reads.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// The project's looks (`looks/*.toml`) compiled into the binary, by file name.
+pub fn embedded_look(file_name: &str) -> Option<&'static str> {
+    match file_name {
+        "day-cycle.toml" => Some(include_str!("../../../../../looks/day-cycle.toml")),
+        "day.toml" => Some(include_str!("../../../../../looks/day.toml")),
+        "night.toml" => Some(include_str!("../../../../../looks/night.toml")),
+        "sunset.toml" => Some(include_str!("../../../../../looks/sunset.toml")),
+        "crysis.toml" => Some(include_str!("../../../../../looks/crysis.toml")),
+        _ => None,
+    }
+}
+
+/// A build error: the dotted path of the offending value (`objects.3.scale`) and a message.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DescError {
+    pub path: String,
+    pub message: String,
+}
+
+pub(super) fn derr(path: impl Into<String>, message: impl Into<String>) -> DescError {
+    DescError {
+        path: path.into(),
+        message: message.into(),
+    }
+}
+
+/// Where glTF files and images come from while building.
+#[derive(Clone, Copy)]
+pub enum Assets<'a> {
+    /// Files relative to this folder (the scene file's).
+    Dir(&'a Path),
+    /// Only the project's embedded assets, looked up by file name (for the built-in scene).
+    Embedded,
+}
+
+/// The project's own assets compiled into the binary, by file name.
+pub fn embedded_asset(file_name: &str) -> Option<&'static [u8]> {
+    match file_name {
+        "flag.glb" => Some(include_bytes!("../../../../../assets/flag.glb")),
+        _ => None,
+    }
+}
+
+/// Read and build a scene file. Relative paths inside it are relative to its folder.
+pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
+        path: name.clone(),
+        source: e,
+    })?;
+    let base = path
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."));
+    parse_scene(&text, &name, &base)
+}
+
+/// Parse and build scene-file text. `path_for_messages` names the file in errors; relative
+/// paths resolve against `base_dir`.
+pub fn parse_scene(
+    text: &str,
+    path_for_messages: &str,
+    base_dir: &Path,
+) -> Result<Scene, SceneError> {
+    let file = parse_scene_file(text, path_for_messages)?;
+    build_scene(&file, Assets::Dir(base_dir)).map_err(|e| located(text, path_for_messages, &e))
+}
+
+/// Parse scene-file text into its description without building it.
+pub fn parse_scene_file(text: &str, path_for_messages: &str) -> Result<SceneFile, SceneError> {
+    toml::from_str::<SceneFile>(text).map_err(|e| {
+        let (line, column) = e.span().map(|s| line_col(text, s.start)).unwrap_or((1, 1));
+        SceneError::Parse {
+            path: path_for_messages.into(),
+            line,
+            column,
+            message: e.message().trim().to_string(),
+        }
+    })
+}

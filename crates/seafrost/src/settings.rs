@@ -1,2 +1,0 @@
-//! Renderer settings: what users tune. Kept apart from the `#[repr(C)]` GPU uniforms.
-pub use crate::render::RenderSettings;
