@@ -4,7 +4,8 @@
 //! dynamic HDR renderer, water and underwater, frozen surfaces, and post-effects.
 //!
 //! Layers, bottom up (a module uses only the ones below it; see `docs/ARCHITECTURE.md`):
-//! 1. [`gpu`] (device, formats, helpers), [`shaders`], [`camera`] (projection and culling math);
+//! 1. [`gpu`] (device, formats, helpers), [`shaders`], [`camera`] (projection and culling math),
+//!    [`schema`] (how settings declare their keys, ranges and defaults);
 //! 2. [`scene`]: what is drawn;
 //! 3. [`frame`]: what every pass of a frame reads (context, targets, the scene on the GPU);
 //! 4. the effects: [`noise`], [`frozen`], [`sky`], [`skin`], [`shadow`], [`scene_pass`],
@@ -20,6 +21,7 @@ pub mod post;
 pub mod render;
 pub mod scene;
 pub mod scene_pass;
+pub mod schema;
 pub mod settings;
 pub mod shaders;
 pub mod shadow;

@@ -35,52 +35,18 @@ pub struct RenderSettings {
 impl RenderSettings {
     /// Check every range. The message names the setting.
     pub fn validate(&self) -> Result<(), String> {
-        fn range(name: &str, v: f32, lo: f32, hi: f32) -> Result<(), String> {
-            if v.is_finite() && v >= lo && v <= hi {
-                Ok(())
-            } else {
-                Err(format!("{name} = {v} is out of range [{lo}, {hi}]"))
-            }
-        }
-        let s = &self.shadows;
-        if !(3..=4).contains(&s.cascades) {
-            return Err(format!("shadows.cascades = {} must be 3 or 4", s.cascades));
-        }
-        if !(256..=4096).contains(&s.cascade_resolution) {
-            return Err(format!(
-                "shadows.cascade_resolution = {} must be in 256..=4096",
-                s.cascade_resolution
-            ));
-        }
-        if !(64..=2048).contains(&s.point_resolution) {
-            return Err(format!(
-                "shadows.point_resolution = {} must be in 64..=2048",
-                s.point_resolution
-            ));
-        }
-        if s.max_point_shadows > 8 {
-            return Err(format!(
-                "shadows.max_point_shadows = {} must be at most 8",
-                s.max_point_shadows
-            ));
-        }
-        range("shadows.distance", s.distance, 1.0, 10000.0)?;
-        range("shadows.split_lambda", s.split_lambda, 0.0, 1.0)?;
-        range("shadows.pcf_radius", s.pcf_radius, 0.0, 4.0)?;
-        range("shadows.bias", s.bias, 0.0, 10.0)?;
-        range("bloom.intensity", self.bloom.intensity, 0.0, 1.0)?;
-        range("bloom.radius", self.bloom.radius, 0.1, 2.0)?;
+        use crate::schema::check;
+        check(&self.shadows)?;
+        check(&self.bloom)?;
         let e = &self.exposure;
-        range("exposure.fixed_ev", e.fixed_ev, -10.0, 20.0)?;
-        range("exposure.compensation", e.compensation, -10.0, 10.0)?;
-        range("exposure.min_ev", e.min_ev, -10.0, 20.0)?;
-        range("exposure.max_ev", e.max_ev, e.min_ev, 20.0)?;
-        range("exposure.speed_up", e.speed_up, 0.0, 100.0)?;
-        range("exposure.speed_down", e.speed_down, 0.0, 100.0)?;
-        range("sky.rayleigh", self.sky.rayleigh, 0.0, 10.0)?;
-        range("sky.mie", self.sky.mie, 0.0, 100.0)?;
-        range("sky.ambient", self.sky.ambient, 0.0, 10.0)?;
-        range("sky.fog_density", self.sky.fog_density, 0.0, 1.0)?;
+        check(e)?;
+        if e.max_ev < e.min_ev {
+            return Err(format!(
+                "exposure.max_ev = {} must be >= exposure.min_ev = {}",
+                e.max_ev, e.min_ev
+            ));
+        }
+        check(&self.sky)?;
         self.frost.validate()?;
         self.water.validate()?;
         self.grade.validate()?;
@@ -88,5 +54,60 @@ impl RenderSettings {
         self.object_blur.validate()?;
         self.sun_shafts.validate()?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::schema::{Settings, check};
+
+    fn schema_is_sound<S: Settings>() {
+        let mut keys: Vec<&str> = S::KEYS.to_vec();
+        keys.sort();
+        keys.dedup();
+        assert_eq!(keys.len(), S::KEYS.len(), "{}: a key twice", S::PATH);
+        for f in S::FIELDS {
+            assert!(!f.label.is_empty(), "{}.{} has no label", S::PATH, f.key);
+            assert!(f.min <= f.max, "{}.{}: empty range", S::PATH, f.key);
+            assert!(f.log.is_none_or(|p| p > 0.0), "{}.{}", S::PATH, f.key);
+        }
+        check(&S::default()).unwrap_or_else(|e| panic!("default out of range: {e}"));
+    }
+
+    /// Every settings struct: keys once, a label and a range each, defaults in range.
+    #[test]
+    fn every_schema_is_sound() {
+        schema_is_sound::<ShadowSettings>();
+        schema_is_sound::<BloomSettings>();
+        schema_is_sound::<ExposureSettings>();
+        schema_is_sound::<SkySettings>();
+        schema_is_sound::<crate::frozen::FrostSettings>();
+        schema_is_sound::<crate::water::WaterSettings>();
+        schema_is_sound::<crate::water::grid::GridShape>();
+        schema_is_sound::<crate::water::DetailLayer>();
+        schema_is_sound::<crate::post::motion_blur::CameraBlurSettings>();
+        schema_is_sound::<crate::post::motion_blur::ObjectBlurSettings>();
+        schema_is_sound::<crate::post::sun_shafts::SunShaftsSettings>();
+        RenderSettings::default().validate().unwrap();
+    }
+
+    /// Cross-field rules run after the per-field ranges, naming both settings.
+    #[test]
+    fn cross_field_rules_name_both_settings() {
+        let mut r = RenderSettings::default();
+        r.exposure.min_ev = 5.0;
+        r.exposure.max_ev = 2.0;
+        let e = r.validate().unwrap_err();
+        assert!(
+            e.starts_with("exposure.max_ev = 2") && e.contains("min_ev = 5"),
+            "{e}"
+        );
+        let mut r = RenderSettings::default();
+        r.shadows.cascades = 9;
+        assert_eq!(
+            r.validate().unwrap_err(),
+            "shadows.cascades = 9 is out of range [3, 4]"
+        );
     }
 }

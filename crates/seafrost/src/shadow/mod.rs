@@ -12,38 +12,26 @@ use crate::frame::{FrameContext, Recorder, names};
 use crate::gpu::Gpu;
 use crate::gpu::formats::SHADOW_FORMAT;
 
-#[derive(Clone, Debug, PartialEq)]
-pub struct ShadowSettings {
-    /// Number of sun cascades, 3..=4.
-    pub cascades: u32,
-    /// Resolution of each cascade, 256..=4096.
-    pub cascade_resolution: u32,
-    /// Distance covered by the cascades, metres, > near.
-    pub distance: f32,
-    /// Split blend between uniform (0) and logarithmic (1) cascade splits.
-    pub split_lambda: f32,
-    /// Shadow-casting point lights, 0..=8 (the first lights flagged `cast_shadows`).
-    pub max_point_shadows: u32,
-    /// Resolution of each cube face, 64..=2048.
-    pub point_resolution: u32,
-    /// PCF kernel radius in texels, 0..=4.
-    pub pcf_radius: f32,
-    /// Depth bias in texels.
-    pub bias: f32,
-}
-
-impl Default for ShadowSettings {
-    fn default() -> Self {
-        ShadowSettings {
-            cascades: 4,
-            cascade_resolution: 1024,
-            distance: 250.0,
-            split_lambda: 0.8,
-            max_point_shadows: 4,
-            point_resolution: 256,
-            pcf_radius: 1.5,
-            bias: 1.0,
-        }
+crate::settings_struct! {
+    /// `[render.shadows]`: sun cascades and point-light cube shadows.
+    #[derive(Clone, Debug, PartialEq)]
+    pub struct ShadowSettings in "shadows" {
+        /// Number of sun cascades, 3..=4.
+        pub cascades: u32 = 4 => "sun cascades", range(3, 4);
+        /// Resolution of each cascade, 256..=4096.
+        pub cascade_resolution: u32 = 1024 => "cascade resolution", range(256, 4096);
+        /// Distance covered by the cascades, metres, > near.
+        pub distance: f32 = 250.0 => "distance (m)", range(1.0, 10000.0), log(1e-6);
+        /// Split blend between uniform (0) and logarithmic (1) cascade splits.
+        pub split_lambda: f32 = 0.8 => "split λ (uniform → log)", range(0.0, 1.0);
+        /// Shadow-casting point lights, 0..=8 (the first lights flagged `cast_shadows`).
+        pub max_point_shadows: u32 = 4 => "point-light shadows", range(0, 8);
+        /// Resolution of each cube face, 64..=2048.
+        pub point_resolution: u32 = 256 => "cube face resolution", range(64, 2048);
+        /// PCF kernel radius in texels, 0..=4.
+        pub pcf_radius: f32 = 1.5 => "PCF radius (texels)", range(0.0, 4.0);
+        /// Depth bias in texels.
+        pub bias: f32 = 1.0 => "depth bias (texels)", range(0.0, 10.0);
     }
 }
 

@@ -9,26 +9,18 @@
 
 use glam::Vec3;
 
-#[derive(Clone, Debug, PartialEq)]
-pub struct SkySettings {
-    /// Rayleigh scattering scale (1 = Earth).
-    pub rayleigh: f32,
-    /// Mie scattering scale (haze; 1 = clear day).
-    pub mie: f32,
-    /// Scale of sky light used as ambient on surfaces.
-    pub ambient: f32,
-    /// Distance fog density (1/m) along the view ray, tinted by the sky.
-    pub fog_density: f32,
-}
-
-impl Default for SkySettings {
-    fn default() -> Self {
-        SkySettings {
-            rayleigh: 1.0,
-            mie: 1.0,
-            ambient: 1.0,
-            fog_density: 0.0015,
-        }
+crate::settings_struct! {
+    /// `[render.sky]`.
+    #[derive(Clone, Debug, PartialEq)]
+    pub struct SkySettings in "sky" {
+        /// Rayleigh scattering scale (1 = Earth).
+        pub rayleigh: f32 = 1.0 => "Rayleigh", range(0.0, 10.0);
+        /// Mie scattering scale (haze; 1 = clear day).
+        pub mie: f32 = 1.0 => "Mie (haze)", range(0.0, 100.0), log(1e-6);
+        /// Scale of sky light used as ambient on surfaces.
+        pub ambient: f32 = 1.0 => "sky ambient", range(0.0, 10.0);
+        /// Distance fog density (1/m) along the view ray, tinted by the sky.
+        pub fog_density: f32 = 0.0015 => "fog density (1/m)", range(0.0, 1.0), log(1e-5);
     }
 }
 

@@ -6,22 +6,15 @@
 use crate::gpu::Gpu;
 use crate::gpu::util;
 
-#[derive(Clone, Debug, PartialEq)]
-pub struct BloomSettings {
-    pub enabled: bool,
-    /// Amount of the blurred image added back, 0..=1.
-    pub intensity: f32,
-    /// Blur radius as a fraction of the image height per mip, 0.1..=2.
-    pub radius: f32,
-}
-
-impl Default for BloomSettings {
-    fn default() -> Self {
-        BloomSettings {
-            enabled: true,
-            intensity: 0.04,
-            radius: 1.0,
-        }
+crate::settings_struct! {
+    /// `[render.bloom]`.
+    #[derive(Clone, Debug, PartialEq)]
+    pub struct BloomSettings in "bloom" {
+        pub enabled: bool = true => "enabled";
+        /// Amount of the blurred image added back, 0..=1.
+        pub intensity: f32 = 0.04 => "intensity", range(0.0, 1.0);
+        /// Blur radius as a fraction of the image height per mip, 0.1..=2.
+        pub radius: f32 = 1.0 => "radius", range(0.1, 2.0);
     }
 }
 

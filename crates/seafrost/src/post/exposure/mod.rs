@@ -11,33 +11,24 @@
 use crate::gpu::Gpu;
 use crate::gpu::util;
 
-#[derive(Clone, Debug, PartialEq)]
-pub struct ExposureSettings {
-    /// Eye adaptation from a luminance histogram; off = `fixed_ev`.
-    pub auto: bool,
-    /// Exposure value (EV100) used when `auto` is off.
-    pub fixed_ev: f32,
-    /// Added to the metered exposure, in stops.
-    pub compensation: f32,
-    /// Limits of the metered EV100.
-    pub min_ev: f32,
-    pub max_ev: f32,
-    /// Adaptation speed toward brighter / darker scenes, in 1/s.
-    pub speed_up: f32,
-    pub speed_down: f32,
-}
-
-impl Default for ExposureSettings {
-    fn default() -> Self {
-        ExposureSettings {
-            auto: true,
-            fixed_ev: 4.0,
-            compensation: 0.0,
-            min_ev: -8.0,
-            max_ev: 16.0,
-            speed_up: 3.0,
-            speed_down: 1.0,
-        }
+crate::settings_struct! {
+    /// `[render.exposure]`. Also checked: `max_ev >= min_ev`.
+    #[derive(Clone, Debug, PartialEq)]
+    pub struct ExposureSettings in "exposure" {
+        /// Eye adaptation from a luminance histogram; off = `fixed_ev`.
+        pub auto: bool = true => "eye adaptation (auto)";
+        /// Exposure value (EV100) used when `auto` is off.
+        pub fixed_ev: f32 = 4.0 => "fixed EV100", range(-10.0, 20.0);
+        /// Added to the metered exposure, in stops.
+        pub compensation: f32 = 0.0 => "compensation (stops)", range(-10.0, 10.0);
+        /// Limits of the metered EV100.
+        pub min_ev: f32 = -8.0 => "min EV100", range(-10.0, 20.0);
+        /// Upper limit of the metered EV100, at least `min_ev`.
+        pub max_ev: f32 = 16.0 => "max EV100", range(-10.0, 20.0);
+        /// Adaptation speed toward brighter / darker scenes, in 1/s.
+        pub speed_up: f32 = 3.0 => "adapt to brighter (1/s)", range(0.0, 100.0);
+        /// Adaptation speed toward darker scenes, in 1/s.
+        pub speed_down: f32 = 1.0 => "adapt to darker (1/s)", range(0.0, 100.0);
     }
 }
 

@@ -24,6 +24,12 @@ pub enum Tonemapper {
     Reinhard,
 }
 
+crate::settings_choice!(Tonemapper {
+    AcesFitted = "aces_fitted",
+    Hable = "hable",
+    Reinhard = "reinhard",
+});
+
 pub const WGSL: &str = include_str!("tonemap.wgsl");
 
 fn hable_partial(x: f32) -> f32 {
