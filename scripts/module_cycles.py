@@ -31,7 +31,7 @@ for dirpath, _, files in os.walk(root):
         src = re.sub(r"//[^\n]*", "", src)
         src = re.sub(r'"(\\.|[^"\\])*"', '""', src)
         # Test modules count too: a cycle through tests is still a cycle of the build.
-        for m in re.finditer(r"\bcrate::([a-z_][a-z0-9_]*)", src):
+        for m in re.finditer(r"\bcrate::([a-z_][a-z0-9_]*)\b(?!\s*!)", src):
             target = m.group(1)
             if target != module:
                 edges.setdefault(module, set()).add(target)

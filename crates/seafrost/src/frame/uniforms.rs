@@ -85,8 +85,8 @@ mod tests {
     /// Sizes and offsets as naga lays the composed WGSL structs out.
     #[test]
     fn uniform_sizes_match_wgsl() {
-        let scene = compose_module("scene", crate::scene_pass::WGSL).unwrap();
-        let shadow = compose_module("shadow", crate::shadow::WGSL).unwrap();
+        let scene = compose_module("scene", include_str!("../scene_pass/scene.wgsl")).unwrap();
+        let shadow = compose_module("shadow", include_str!("../shadow/shadow.wgsl")).unwrap();
         let frame = rust_layout!(FrameUniform {
             view,
             proj,

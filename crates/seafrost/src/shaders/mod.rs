@@ -47,12 +47,12 @@ pub const MODULES: &[(&str, &str)] = &[
     ("shaders/common.wgsl", include_str!("common.wgsl")),
     ("shaders/frame.wgsl", include_str!("frame.wgsl")),
     ("shaders/lighting.wgsl", include_str!("lighting.wgsl")),
-    ("noise/noise.wgsl", crate::noise::WGSL),
+    ("noise/noise.wgsl", include_str!("../noise/noise.wgsl")),
     (
         "shaders/scene_common.wgsl",
         include_str!("scene_common.wgsl"),
     ),
-    ("frozen/frozen.wgsl", crate::frozen::WGSL),
+    ("frozen/frozen.wgsl", include_str!("../frozen/frozen.wgsl")),
 ];
 
 /// Import path of seafrost-ocean's sum of sines (`seafrost_ocean::SINES_WGSL`).

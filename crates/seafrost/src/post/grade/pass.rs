@@ -549,7 +549,7 @@ mod tests {
 
     /// The WGSL struct's size and offsets, as naga lays the composed shader out. (A mirror
     /// smaller than the WGSL block also fails pipeline creation, through the layout's
-    /// `min_binding_size`; tests/shaders.rs validates the shader itself.) WGSL `pad0`/`pad1`
+    /// `min_binding_size`; tests/render/shaders.rs validates the shader itself.) WGSL `pad0`/`pad1`
     /// hold the region size, which the shader does not read.
     #[test]
     fn uniform_size_matches_wgsl() {

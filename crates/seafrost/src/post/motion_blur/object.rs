@@ -699,7 +699,7 @@ mod tests {
 
     #[test]
     fn uniform_sizes_match_wgsl() {
-        use crate::render::frame::ObjectUniform;
+        use crate::frame::uniforms::ObjectUniform;
         use crate::shaders::{check_layout, compose_module, rust_layout};
         let m = compose_module("post.object_blur", super::super::OBJECT_WGSL).unwrap();
         let checks = [
