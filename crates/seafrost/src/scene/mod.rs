@@ -12,6 +12,7 @@ pub mod animation;
 pub mod file;
 pub mod gltf_export;
 pub mod gltf_import;
+mod gltf_uri;
 pub mod island;
 pub mod mesh;
 pub mod noise;
