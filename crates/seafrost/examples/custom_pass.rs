@@ -182,8 +182,7 @@ fn main() {
 fn run(out: &str, size: (u32, u32)) -> Result<(), Box<dyn std::error::Error>> {
     use seafrost::render::{FrameInput, Renderer};
     let gpu = Gpu::headless()?;
-    let scene = seafrost::scene::island::island();
-    let settings = scene.render.clone().unwrap_or_default();
+    let seafrost::scene_file::Loaded { scene, settings } = seafrost::scene_file::island::island();
     let mut renderer = Renderer::new(&gpu, &scene, size, settings)?;
     renderer.insert_pass(names::TONEMAP, Box::new(Vignette::new(0.6, 0.35, 1.0)))?;
     let input = FrameInput::from_scene(&scene, 0.0, 0, 30.0, false);

@@ -9,7 +9,7 @@ use seafrost::render::{FrameInput, Renderer};
 use seafrost::scene::Scene;
 
 fn shot(gpu: &Gpu, scene: &Scene, time: f32, size: (u32, u32), path: &std::path::Path) {
-    let settings = scene.render.clone().unwrap_or_default();
+    let settings = seafrost::render::RenderSettings::default();
     let mut r = Renderer::new(gpu, scene, size, settings).expect("renderer");
     let input = FrameInput::from_scene(scene, time, 0, 30.0, false);
     r.render(gpu, scene, &input).expect("render");

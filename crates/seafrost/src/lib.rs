@@ -10,7 +10,9 @@
 //! 3. [`frame`]: what every pass of a frame reads (context, targets, the scene on the GPU);
 //! 4. the effects: [`noise`], [`frozen`], [`sky`], [`skin`], [`shadow`], [`scene_pass`],
 //!    [`water`], [`post`];
-//! 5. [`render`]: the renderer, its prepare step and its schedule.
+//! 5. [`render`]: the renderer, its prepare step and its schedule;
+//! 6. [`scene_file`]: the scene file format (a scene and its render settings) and the
+//!    embedded default scene.
 
 pub mod camera;
 pub mod frame;
@@ -20,6 +22,7 @@ pub mod noise;
 pub mod post;
 pub mod render;
 pub mod scene;
+pub mod scene_file;
 pub mod scene_pass;
 pub mod schema;
 pub mod settings;

@@ -4,6 +4,7 @@
 use super::common;
 use crate::error::{CliError, CliResult};
 use seafrost::render::{FrameInput, Renderer};
+use seafrost::scene_file::Loaded;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -70,9 +71,8 @@ pub fn run(a: &BenchArgs) -> CliResult {
             a.fps
         )));
     }
-    let scene = common::load_scene(a.scene.as_deref())?;
+    let Loaded { scene, settings } = common::load_scene(a.scene.as_deref())?;
     let gpu = common::gpu()?;
-    let settings = scene.render.clone().unwrap_or_default();
     let mut renderer =
         Renderer::new(&gpu, &scene, (a.width, a.height), settings).map_err(common::render_error)?;
     let mut passes: BTreeMap<String, PassAcc> = BTreeMap::new();

@@ -3,20 +3,28 @@
 use crate::error::{CliError, CliResult};
 use anyhow::Context;
 use seafrost::gpu::{Gpu, GpuError};
-use seafrost::scene::{Scene, SceneError};
+use seafrost::scene::SceneError;
+use seafrost::scene_file::Loaded;
 use std::path::{Path, PathBuf};
 
 /// Largest image side the commands accept (the renderer also checks the adapter's limit).
 pub const MAX_SIDE: u32 = 16384;
 
-/// The embedded island, a built-in test scene (`@courtyard`), or a TOML scene file.
-pub fn load_scene(path: Option<&Path>) -> CliResult<Scene> {
+/// The embedded island, a built-in test scene (`@courtyard`), or a TOML scene file, with the
+/// render settings it gives (the defaults for the test scenes).
+pub fn load_scene(path: Option<&Path>) -> CliResult<Loaded> {
+    let test_scene = |scene| Loaded {
+        scene,
+        settings: Default::default(),
+    };
     match path {
-        None => Ok(seafrost::scene::island::island()),
-        Some(p) if p.to_str() == Some("@island") => Ok(seafrost::scene::island::island()),
-        Some(p) if p.to_str() == Some("@courtyard") => Ok(seafrost::testbed::courtyard(9)),
-        Some(p) if p.to_str() == Some("@harbour") => Ok(seafrost::testbed::harbour()),
-        Some(p) => seafrost::scene::file::load_scene(p).map_err(|e| match e {
+        None => Ok(seafrost::scene_file::island::island()),
+        Some(p) if p.to_str() == Some("@island") => Ok(seafrost::scene_file::island::island()),
+        Some(p) if p.to_str() == Some("@courtyard") => {
+            Ok(test_scene(seafrost::testbed::courtyard(9)))
+        }
+        Some(p) if p.to_str() == Some("@harbour") => Ok(test_scene(seafrost::testbed::harbour())),
+        Some(p) => seafrost::scene_file::load_scene(p).map_err(|e| match e {
             SceneError::Io { .. }
             | SceneError::Parse { .. }
             | SceneError::Gltf { .. }

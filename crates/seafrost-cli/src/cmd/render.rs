@@ -3,6 +3,7 @@
 use super::common::{self, OutKind};
 use crate::error::{CliError, CliResult};
 use seafrost::render::{FrameInput, Renderer};
+use seafrost::scene_file::Loaded;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -64,7 +65,7 @@ pub fn run(a: &RenderArgs) -> CliResult {
             "--motion-reference must be in 1..=4096, got {k}"
         )));
     }
-    let scene = common::load_scene(a.scene.as_deref())?;
+    let Loaded { scene, settings } = common::load_scene(a.scene.as_deref())?;
     // The output folder, before any rendering (a sequence into a new folder just works).
     if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| {
@@ -72,7 +73,6 @@ pub fn run(a: &RenderArgs) -> CliResult {
         })?;
     }
     let gpu = common::gpu()?;
-    let settings = scene.render.clone().unwrap_or_default();
     let mut renderer =
         Renderer::new(&gpu, &scene, (a.width, a.height), settings).map_err(common::render_error)?;
     // Warm-up frames: the eye adapts as it would have in a running game.

@@ -36,131 +36,7 @@ use bytemuck::{Pod, Zeroable};
 /// `seafrost::lighting` and `seafrost::noise`; see [`crate::shaders`]).
 pub const WGSL: &str = include_str!("frozen.wgsl");
 
-/// Which "up" the snow follows.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum SnowSpace {
-    /// World +y: snow stays on top whatever the object does.
-    #[default]
-    World,
-    /// The object's own +y: snow rides on a rotating object's top.
-    Object,
-}
-
-/// How a [`FreezeSchedule`] drives the frost amount over time.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum FreezeMode {
-    /// Clear until `start`, frozen after `start + duration`.
-    #[default]
-    Freeze,
-    /// Frozen until `start`, clear after `start + duration`.
-    Thaw,
-    /// From `start`: freeze for `duration`, hold frozen for `hold`, thaw for `duration`, hold
-    /// clear for `hold`, and again.
-    Loop,
-}
-
-/// A dynamic freeze: scales an object's frost amount by a factor in [0, 1] over scene time.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FreezeSchedule {
-    pub mode: FreezeMode,
-    /// Scene time (s) when the transition starts.
-    pub start: f32,
-    /// Seconds a freeze (or thaw) takes, in [0.01, 1e5].
-    pub duration: f32,
-    /// Loop only: seconds held frozen and held clear, in [0, 1e5].
-    pub hold: f32,
-}
-
-impl Default for FreezeSchedule {
-    fn default() -> Self {
-        FreezeSchedule {
-            mode: FreezeMode::Freeze,
-            start: 0.0,
-            duration: 4.0,
-            hold: 2.0,
-        }
-    }
-}
-
-impl FreezeSchedule {
-    /// The factor at scene time `t`: 0 clear, 1 fully frozen, linear during a transition.
-    pub fn factor(&self, t: f32) -> f32 {
-        let d = self.duration.max(1e-3);
-        let ramp = ((t - self.start) / d).clamp(0.0, 1.0);
-        match self.mode {
-            FreezeMode::Freeze => ramp,
-            FreezeMode::Thaw => 1.0 - ramp,
-            FreezeMode::Loop => {
-                if t <= self.start {
-                    return 0.0;
-                }
-                let h = self.hold.max(0.0);
-                let u = (t - self.start).rem_euclid(2.0 * (d + h));
-                if u < d {
-                    u / d
-                } else if u < d + h {
-                    1.0
-                } else if u < 2.0 * d + h {
-                    1.0 - (u - d - h) / d
-                } else {
-                    0.0
-                }
-            }
-        }
-    }
-
-    pub fn validate(&self) -> Result<(), String> {
-        range("freeze.start", self.start, -1e6, 1e6)?;
-        range("freeze.duration", self.duration, 0.01, 1e5)?;
-        range("freeze.hold", self.hold, 0.0, 1e5)
-    }
-}
-
-/// An object's frost: the one switch ([`Frost::amount`]), and optionally how it changes.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct Frost {
-    /// Frost amount in [0, 1]: 0 = not frozen, 1 = fully frozen. With a schedule, the amount
-    /// when the schedule's factor is 1.
-    pub amount: f32,
-    /// Which up the snow follows.
-    pub snow_space: SnowSpace,
-    /// A dynamic freeze or thaw; `None` = constant `amount`.
-    pub schedule: Option<FreezeSchedule>,
-}
-
-impl Frost {
-    /// Fully frozen, world-space snow, no animation.
-    pub fn frozen() -> Frost {
-        Frost {
-            amount: 1.0,
-            ..Default::default()
-        }
-    }
-
-    /// Frozen by `schedule` (amount 1 when its factor is 1).
-    pub fn scheduled(schedule: FreezeSchedule) -> Frost {
-        Frost {
-            amount: 1.0,
-            schedule: Some(schedule),
-            ..Default::default()
-        }
-    }
-
-    /// The amount at scene time `t` (before the material's and the global settings).
-    pub fn amount_at(&self, t: f32) -> f32 {
-        self.amount * self.schedule.map_or(1.0, |s| s.factor(t))
-    }
-
-    pub fn validate(&self) -> Result<(), String> {
-        range("frozen", self.amount, 0.0, 1.0)?;
-        if let Some(s) = &self.schedule {
-            s.validate()?;
-        }
-        Ok(())
-    }
-}
+pub use crate::scene::frost::{FreezeMode, FreezeSchedule, Frost, SnowSpace};
 
 /// Object flag bit (in `ObjectUniform::params.y`): snow follows the object's up axis.
 pub const FLAG_SNOW_OBJECT_SPACE: u32 = 2;
@@ -184,14 +60,6 @@ pub fn object_amount(
         a.clamp(0.0, 1.0)
     } else {
         0.0
-    }
-}
-
-fn range(name: &str, v: f32, lo: f32, hi: f32) -> Result<(), String> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(())
-    } else {
-        Err(format!("{name} = {v} is out of range [{lo}, {hi}]"))
     }
 }
 

@@ -444,8 +444,7 @@ pub fn frame<'a>(
     effects.look = if f.reference_subframe {
         None
     } else {
-        s.grade
-            .effective(scene.looks.as_ref(), scene.sun.hour_at(t))
+        s.grade.effective(scene.sun.hour_at(t))
     };
     if let Some(w) = &mut effects.water {
         w.begin_frame();
@@ -479,9 +478,7 @@ pub fn display<'a>(
 ) -> FrameContext<'a> {
     let t = f.input.time;
     let s = f.settings;
-    effects.look = s
-        .grade
-        .effective(f.scene.looks.as_ref(), f.scene.sun.hour_at(t));
+    effects.look = s.grade.effective(f.scene.sun.hour_at(t));
     FrameContext {
         gpu: f.gpu,
         scene: f.scene,

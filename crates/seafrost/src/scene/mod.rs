@@ -9,11 +9,10 @@
 //! sea level is y = 0.
 
 pub mod animation;
-pub mod file;
+pub mod frost;
 pub mod gltf_export;
 pub mod gltf_import;
 mod gltf_uri;
-pub mod island;
 pub mod mesh;
 pub mod noise;
 pub mod procedural;
@@ -225,7 +224,7 @@ pub struct Object {
     /// Optional parent object: this object's matrix is parent * own.
     pub parent: Option<usize>,
     /// The frost layer: amount (the one switch), snow space, freeze schedule.
-    pub frost: crate::frozen::Frost,
+    pub frost: frost::Frost,
     /// Rides the waves: when the scene has water, the renderer places the object on the
     /// plane that best fits its footprint on the simulated surface (physics queries of
     /// `seafrost-ocean`, the same data the water is drawn from).
@@ -271,7 +270,7 @@ impl Default for Object {
             cast_shadows: true,
             first_person: false,
             parent: None,
-            frost: crate::frozen::Frost::default(),
+            frost: frost::Frost::default(),
             floating: None,
             in_reflection: InReflection::Drawn,
         }
@@ -443,12 +442,6 @@ pub struct Scene {
     pub sun: Sun,
     pub camera: Camera,
     pub sea: Sea,
-    /// Renderer settings (shadows, exposure, bloom, tonemapper, ...) as given by the scene
-    /// file; `None` keeps the renderer's defaults.
-    pub render: Option<crate::settings::RenderSettings>,
-    /// Colour grading looks keyed by hour of day (`[grade]` in the scene file); the renderer
-    /// interpolates between them as the sun moves. `None`: no grade.
-    pub looks: Option<crate::post::grade::LookSchedule>,
 }
 
 impl Scene {

@@ -78,10 +78,11 @@ pub fn assert_no_gpu_errors(gpu: &Gpu) {
     }
 }
 
-/// Settings for deterministic image tests: the defaults (every pass runs, auto exposure
-/// included: its first frame adopts the metered exposure without adaptation).
-pub fn image_settings(scene: &Scene) -> RenderSettings {
-    scene.render.clone().unwrap_or_default()
+/// Settings for deterministic image tests of the built-in test scenes: the defaults (every
+/// pass runs, auto exposure included: its first frame adopts the metered exposure without
+/// adaptation). A scene file's own settings come with it (`seafrost::scene_file::Loaded`).
+pub fn image_settings() -> RenderSettings {
+    RenderSettings::default()
 }
 
 /// Create a renderer for `scene` at `size` and render one frame at scene time `time` with the

@@ -37,31 +37,24 @@ fn look(brightness: f32, contrast: f32, saturation: f32, filter: f32) -> Look {
 fn identity_or_missing_look_skips_the_pass() {
     let gpu = common::gpu();
     let scene = seafrost::testbed::courtyard(2);
-    let settings = common::image_settings(&scene);
+    let settings = common::image_settings();
     let plain = common::render_scene(&gpu, &scene, settings.clone(), 1.0, (common::W, common::H));
     assert!(!ran(&plain, "post.grade"));
     let want = common::read_output_rgb8(&gpu, &plain);
 
-    let mut identity = scene.clone();
-    identity.looks = Some(LookSchedule::constant(Look::default()));
-    let r = common::render_scene(
-        &gpu,
-        &identity,
-        settings.clone(),
-        1.0,
-        (common::W, common::H),
-    );
+    let mut identity = settings.clone();
+    identity.grade.looks = Some(LookSchedule::constant(Look::default()));
+    let r = common::render_scene(&gpu, &scene, identity, 1.0, (common::W, common::H));
     assert!(!ran(&r, "post.grade"), "an identity look ran the pass");
     assert!(
         common::read_output_rgb8(&gpu, &r) == want,
         "an identity look changed the output"
     );
 
-    let mut graded = scene.clone();
-    graded.looks = Some(LookSchedule::constant(look(1.0, 1.4, 0.7, 0.3)));
     let mut off = settings.clone();
+    off.grade.looks = Some(LookSchedule::constant(look(1.0, 1.4, 0.7, 0.3)));
     off.grade.enabled = false;
-    let r = common::render_scene(&gpu, &graded, off, 1.0, (common::W, common::H));
+    let r = common::render_scene(&gpu, &scene, off, 1.0, (common::W, common::H));
     assert!(!ran(&r, "post.grade"), "grading switched off still ran");
     assert!(
         common::read_output_rgb8(&gpu, &r) == want,
@@ -72,16 +65,11 @@ fn identity_or_missing_look_skips_the_pass() {
 #[test]
 fn renderer_grade_matches_the_cpu_reference() {
     let gpu = common::gpu();
-    let mut scene = seafrost::testbed::courtyard(2);
+    let scene = seafrost::testbed::courtyard(2);
     let lk = look(1.1, 1.4, 0.7, 0.3);
-    scene.looks = Some(LookSchedule::constant(lk.clone()));
-    let r = common::render_scene(
-        &gpu,
-        &scene,
-        common::image_settings(&scene),
-        1.0,
-        (common::W, common::H),
-    );
+    let mut settings = common::image_settings();
+    settings.grade.looks = Some(LookSchedule::constant(lk.clone()));
+    let r = common::render_scene(&gpu, &scene, settings, 1.0, (common::W, common::H));
     assert!(ran(&r, "post.grade"));
     let ldr = readback::read_rgba_f32(&gpu, &r.targets().ldr).expect("read ldr");
     let input = cpu::Image::new(common::W, common::H, ldr);
@@ -121,27 +109,16 @@ fn looks_follow_the_hour() {
         (18.0, look(0.8, 1.0, 0.5, 0.5)),
     ])
     .expect("schedule");
-    scene.looks = Some(schedule.clone());
+    let mut by_hour = common::image_settings();
+    by_hour.grade.looks = Some(schedule.clone());
     scene.sun.hours_per_second = 1.0;
     for t in [0.0f32, 3.5, 9.0] {
         let hour = scene.sun.hour_at(t);
-        let r = common::render_scene(
-            &gpu,
-            &scene,
-            common::image_settings(&scene),
-            t,
-            (common::W, common::H),
-        );
+        let r = common::render_scene(&gpu, &scene, by_hour.clone(), t, (common::W, common::H));
         let a = common::read_output_rgb8(&gpu, &r);
-        let mut fixed = scene.clone();
-        fixed.looks = Some(LookSchedule::constant(schedule.sample(hour)));
-        let r = common::render_scene(
-            &gpu,
-            &fixed,
-            common::image_settings(&fixed),
-            t,
-            (common::W, common::H),
-        );
+        let mut fixed = common::image_settings();
+        fixed.grade.looks = Some(LookSchedule::constant(schedule.sample(hour)));
+        let r = common::render_scene(&gpu, &scene, fixed, t, (common::W, common::H));
         assert!(
             common::read_output_rgb8(&gpu, &r) == a,
             "frame at {hour} h is not graded with the look of that hour"

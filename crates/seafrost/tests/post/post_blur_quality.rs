@@ -218,8 +218,10 @@ fn cost(
 #[ignore = "minutes on a software rasterizer; produces docs/QUALITY.md's numbers"]
 fn island_shots_against_the_motion_reference() {
     let gpu = common::gpu();
-    let scene = seafrost::scene::island::island();
-    let base = scene.render.clone().unwrap_or_default();
+    let seafrost::scene_file::Loaded {
+        scene,
+        settings: base,
+    } = seafrost::scene_file::island::island();
     eprintln!("adapter: {} ({:?})", gpu.info.name, gpu.info.backend);
     let images = docs_images();
     let mut quality = Vec::new();
@@ -338,11 +340,13 @@ fn island_shots_against_the_motion_reference() {
 #[ignore = "writes docs/images/post_shafts_*.png"]
 fn island_sun_shafts_pictures() {
     let gpu = common::gpu();
-    let scene = seafrost::scene::island::island();
-    let base = scene.render.clone().unwrap_or_default();
+    let seafrost::scene_file::Loaded {
+        scene,
+        settings: base,
+    } = seafrost::scene_file::island::island();
     let time = 12.0;
     let sun = scene.sun.direction_at(time);
-    let terrain = seafrost::scene::island::island_terrain();
+    let terrain = seafrost::scene_file::island::island_terrain();
     let (crown, position) = scene
         .objects
         .iter()

@@ -3,12 +3,12 @@
 //! errors that name the file, the line and the setting.
 
 use seafrost::scene::SceneError;
-use seafrost::scene::file::parse_scene;
+use seafrost::scene_file::{Loaded, parse_scene};
 use std::path::Path;
 
 const HEAD: &str = "version = 1\nname = \"settings\"\n\n";
 
-fn parse(body: &str) -> Result<seafrost::scene::Scene, SceneError> {
+fn parse(body: &str) -> Result<Loaded, SceneError> {
     parse_scene(&format!("{HEAD}{body}"), "test.toml", Path::new("."))
 }
 
@@ -40,7 +40,7 @@ fn the_tables_set_every_effect() {
          [render.sun_shafts]\nintensity = 0.8\ndownsample = 2\n",
     )
     .expect("valid settings");
-    let r = s.render.expect("a [render] table");
+    let r = s.settings;
     assert_eq!(
         (
             r.camera_blur.shutter,

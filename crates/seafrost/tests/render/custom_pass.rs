@@ -15,7 +15,7 @@ use seafrost::render::{FrameInput, RenderError, Renderer};
 use seafrost::scene::Scene;
 
 fn render(gpu: &Gpu, scene: &Scene, pass: Option<(&str, Vignette)>) -> Renderer {
-    let settings = common::image_settings(scene);
+    let settings = common::image_settings();
     let mut r = Renderer::new(gpu, scene, (W, H), settings).expect("renderer");
     if let Some((after, p)) = pass {
         r.insert_pass(after, Box::new(p))
@@ -34,8 +34,8 @@ fn vignette_after_tonemap_matches_its_cpu_twin() {
     let gpu = common::gpu();
     let scene = seafrost::testbed::courtyard(4);
     assert!(
-        scene.looks.is_none(),
-        "the courtyard has no grade: tonemap writes the output"
+        common::image_settings().grade.looks.is_none(),
+        "the courtyard is rendered without a grade: tonemap writes the output"
     );
     let plain = render(&gpu, &scene, None);
     let v = Vignette::new(0.6, 0.35, 1.0);
@@ -141,7 +141,7 @@ fn a_skipped_pass_changes_nothing() {
 fn unknown_insertion_point_is_an_error() {
     let gpu = common::gpu();
     let scene = seafrost::testbed::courtyard(1);
-    let mut r = Renderer::new(&gpu, &scene, (64, 36), common::image_settings(&scene)).unwrap();
+    let mut r = Renderer::new(&gpu, &scene, (64, 36), common::image_settings()).unwrap();
     let e = r
         .insert_pass("post.nothing", Box::new(Vignette::new(0.5, 0.3, 1.0)))
         .unwrap_err();

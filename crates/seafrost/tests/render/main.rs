@@ -6,6 +6,7 @@
 mod common;
 
 mod custom_pass;
+mod layers;
 mod noise_perlin;
 mod render_errors;
 mod render_images;

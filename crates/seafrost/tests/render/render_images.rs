@@ -8,12 +8,17 @@
 
 use crate::common;
 
+use seafrost::render::RenderSettings;
 use seafrost::scene::Scene;
 
 fn image_test(name: &str, scene: &Scene, time: f32) {
+    image_test_with(name, scene, common::image_settings(), time)
+}
+
+fn image_test_with(name: &str, scene: &Scene, settings: RenderSettings, time: f32) {
     let gpu = common::gpu();
     let size = (common::W, common::H);
-    let r = common::render_scene(&gpu, scene, common::image_settings(scene), time, size);
+    let r = common::render_scene(&gpu, scene, settings, time, size);
     let rgb = common::read_output_rgb8(&gpu, &r);
     common::assert_no_gpu_errors(&gpu);
     // Always leave the latest render for a person to look at.
@@ -51,9 +56,9 @@ fn courtyard_night() {
 /// The embedded default scene, from the start of its camera flight.
 #[test]
 fn island() {
-    let scene = seafrost::scene::island::island();
+    let seafrost::scene_file::Loaded { scene, settings } = seafrost::scene_file::island::island();
     assert!(!scene.objects.is_empty(), "the island scene is empty");
-    image_test("island_t0", &scene, 0.0);
+    image_test_with("island_t0", &scene, settings, 0.0);
 }
 
 /// The thresholds are not vacuous: visible changes of a reference fail them (an 8×8 block of

@@ -35,7 +35,7 @@ fn measure(gpu: &seafrost::gpu::Gpu, model: ShadingModel) -> [(f64, f64, f64); 3
     let mut rs: Vec<Renderer> = scenes
         .iter()
         .map(|scene| {
-            let mut settings = common::image_settings(scene);
+            let mut settings = common::image_settings();
             // Only the scene passes matter here; keep the rest cheap and constant.
             settings.bloom.enabled = false;
             settings.exposure.auto = false;

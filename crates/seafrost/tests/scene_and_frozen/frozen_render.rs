@@ -58,7 +58,7 @@ fn zero_amount_is_bit_identical_to_unfrozen() {
     let gpu = common::gpu();
     for hour in [NOON, NIGHT] {
         let plain = scenes::props(hour, 0.0);
-        let r = common::render_scene(&gpu, &plain, common::image_settings(&plain), 0.0, (W, H));
+        let r = common::render_scene(&gpu, &plain, common::image_settings(), 0.0, (W, H));
         let (hdr0, out0) = (hdr_bits(&gpu, &r), common::read_output_rgb8(&gpu, &r));
 
         // Fully frozen objects whose freeze starts later: amount 0 now.
@@ -71,7 +71,7 @@ fn zero_amount_is_bit_identical_to_unfrozen() {
                 hold: 0.0,
             });
         }
-        let r = common::render_scene(&gpu, &later, common::image_settings(&later), 0.0, (W, H));
+        let r = common::render_scene(&gpu, &later, common::image_settings(), 0.0, (W, H));
         assert!(
             hdr_bits(&gpu, &r) == hdr0,
             "amount 0 (scheduled) changed the HDR image at {hour} h"
@@ -83,7 +83,7 @@ fn zero_amount_is_bit_identical_to_unfrozen() {
 
         // Frozen, with frost disabled in the settings.
         let frozen = scenes::props(hour, 1.0);
-        let mut off = common::image_settings(&frozen);
+        let mut off = common::image_settings();
         off.frost.enabled = false;
         let r = common::render_scene(&gpu, &frozen, off, 0.0, (W, H));
         assert!(
@@ -96,7 +96,7 @@ fn zero_amount_is_bit_identical_to_unfrozen() {
         );
 
         // And frozen for real differs.
-        let r = common::render_scene(&gpu, &frozen, common::image_settings(&frozen), 0.0, (W, H));
+        let r = common::render_scene(&gpu, &frozen, common::image_settings(), 0.0, (W, H));
         let out1 = common::read_output_rgb8(&gpu, &r);
         let changed = out0
             .chunks(3)
@@ -120,12 +120,12 @@ fn frozen_props_images() {
         ("frozen_night", NIGHT),
     ] {
         let scene = scenes::props(hour, 1.0);
-        let r = common::render_scene(&gpu, &scene, common::image_settings(&scene), 0.0, (W, H));
+        let r = common::render_scene(&gpu, &scene, common::image_settings(), 0.0, (W, H));
         common::check_reference(name, W, H, &common::read_output_rgb8(&gpu, &r));
     }
     // The looping freeze half-way (t = 1 s of a 2 s freeze).
     let scene = scenes::freeze_loop();
-    let r = common::render_scene(&gpu, &scene, common::image_settings(&scene), 1.0, (W, H));
+    let r = common::render_scene(&gpu, &scene, common::image_settings(), 1.0, (W, H));
     common::check_reference("frozen_half", W, H, &common::read_output_rgb8(&gpu, &r));
 }
 
@@ -136,10 +136,10 @@ fn every_shading_model_freezes_and_stays_finite() {
     for hour in [NOON, SUNSET, NIGHT] {
         let plain = scenes::props(hour, 0.0);
         let frozen = scenes::props(hour, 1.0);
-        let r0 = common::render_scene(&gpu, &plain, common::image_settings(&plain), 0.0, (W, H));
+        let r0 = common::render_scene(&gpu, &plain, common::image_settings(), 0.0, (W, H));
         let h0 = common::read_hdr(&gpu, &r0);
         let id = ids(&gpu, &r0);
-        let r1 = common::render_scene(&gpu, &frozen, common::image_settings(&frozen), 0.0, (W, H));
+        let r1 = common::render_scene(&gpu, &frozen, common::image_settings(), 0.0, (W, H));
         let h1 = common::read_hdr(&gpu, &r1);
         assert!(
             h1.iter()
@@ -221,7 +221,7 @@ fn glitter_is_stable_under_subpixel_camera_motion() {
     let dist = (base.target - base.position).length();
     let pixel = 2.0 * dist * (scene.camera.fov_y_deg.to_radians() * 0.5).tan() / H as f32;
     let render = |pose: CameraPose, glitter: bool| {
-        let mut s: RenderSettings = common::image_settings(&scene);
+        let mut s: RenderSettings = common::image_settings();
         if !glitter {
             s.frost.glitter_strength = 0.0;
         }
@@ -311,7 +311,7 @@ fn freeze_spreads_through_the_noise() {
     let oid = object_id(&scene, "box");
     // The loop: freeze over [0, 2] s, hold frozen [2, 3].
     let frame = |t: f32| {
-        let r = common::render_scene(&gpu, &scene, common::image_settings(&scene), t, (W, H));
+        let r = common::render_scene(&gpu, &scene, common::image_settings(), t, (W, H));
         (common::read_hdr(&gpu, &r), ids(&gpu, &r))
     };
     let (clear, id) = frame(0.0);

@@ -50,6 +50,6 @@ fn flag_glb_is_reproducible() {
 
 #[test]
 fn island_toml_is_reproducible() {
-    let text = seafrost::scene::island::island_toml();
+    let text = seafrost::scene_file::island::island_toml();
     check("scenes/island.toml", text.as_bytes());
 }

@@ -1,9 +1,9 @@
 //! The TOML scene format: scenes/island.toml is the built-in island, bad files give located
 //! errors, and no input panics.
 
-use seafrost::scene::file::{load_scene, parse_scene, parse_scene_file, to_toml};
-use seafrost::scene::island::{island, island_desc};
 use seafrost::scene::{Scene, SceneError};
+use seafrost::scene_file::island::{island, island_desc};
+use seafrost::scene_file::{Loaded, load_scene, parse_scene, parse_scene_file, to_toml};
 use std::path::{Path, PathBuf};
 
 fn repo_root() -> PathBuf {
@@ -104,7 +104,13 @@ cast_shadows = true
 parent = "post"
 "#;
 
+/// The scene of a scene file.
 fn parse(text: &str, dir: &Path) -> Result<Scene, SceneError> {
+    parse_loaded(text, dir).map(|l| l.scene)
+}
+
+/// The scene of a scene file, and its render settings.
+fn parse_loaded(text: &str, dir: &Path) -> Result<Loaded, SceneError> {
     parse_scene(text, "test.toml", dir)
 }
 
@@ -148,16 +154,13 @@ fn expect_error(text: &str, dir: &Path, needle: &str, words: &[&str]) {
 
 #[test]
 fn base_scene_builds() {
-    let s = parse(BASE, Path::new(".")).unwrap();
+    let Loaded { scene: s, settings } = parse_loaded(BASE, Path::new(".")).unwrap();
     assert_eq!(s.objects.len(), 3);
     assert_eq!(s.objects[2].parent, Some(1));
     assert!(!s.objects[2].cast_shadows);
     assert_eq!(s.point_lights[0].parent, Some(1));
-    assert_eq!(s.render.as_ref().unwrap().shadows.cascades, 3);
-    assert_eq!(
-        s.render.as_ref().unwrap().tonemapper,
-        seafrost::render::Tonemapper::Hable
-    );
+    assert_eq!(settings.shadows.cascades, 3);
+    assert_eq!(settings.tonemapper, seafrost::render::Tonemapper::Hable);
     assert_eq!(
         s.materials[1].model,
         seafrost::scene::ShadingModel::BlinnPhong
@@ -480,12 +483,18 @@ fn island_toml_is_the_island() {
     if std::env::var_os("SEAFROST_UPDATE_REFERENCES").is_some() {
         std::fs::write(
             repo_root().join("scenes/island.toml"),
-            seafrost::scene::island::island_toml(),
+            seafrost::scene_file::island::island_toml(),
         )
         .unwrap();
     }
-    let from_file = load_scene(&repo_root().join("scenes/island.toml")).unwrap();
-    let built_in = island();
+    let Loaded {
+        scene: from_file,
+        settings: file_settings,
+    } = load_scene(&repo_root().join("scenes/island.toml")).unwrap();
+    let Loaded {
+        scene: built_in,
+        settings: built_in_settings,
+    } = island();
     assert_eq!(from_file.name, built_in.name);
     assert_eq!(from_file.objects.len(), built_in.objects.len());
     for (a, b) in from_file.objects.iter().zip(&built_in.objects) {
@@ -539,7 +548,7 @@ fn island_toml_is_the_island() {
         format!("{:?}", from_file.sea),
         format!("{:?}", built_in.sea)
     );
-    assert_eq!(from_file.render, built_in.render);
+    assert_eq!(file_settings, built_in_settings);
     assert_eq!(
         format!("{:?}", from_file.skins),
         format!("{:?}", built_in.skins)
@@ -556,7 +565,8 @@ fn readme_example_loads() {
         "README.md",
         &repo_root().join("scenes"),
     )
-    .unwrap();
+    .unwrap()
+    .scene;
     assert!(
         s.objects
             .iter()
@@ -658,8 +668,9 @@ fn water_with(from: &str, to: &str) -> String {
 
 #[test]
 fn water_and_frost_tables_arrive_in_the_render_settings() {
-    let s = parse(&format!("{BASE}{WATER_FROST}"), Path::new(".")).unwrap();
-    let r = s.render.as_ref().unwrap();
+    let r = &parse_loaded(&format!("{BASE}{WATER_FROST}"), Path::new("."))
+        .unwrap()
+        .settings;
     let defaults = seafrost::render::RenderSettings::default();
     let w = &r.water;
     assert_eq!(
@@ -906,7 +917,7 @@ fn water_and_frost_round_trip_through_toml() {
     let back = parse_scene_file(&text, "round-trip.toml").unwrap();
     assert_eq!(back, desc);
     let scene = parse_scene(&text, "round-trip.toml", &repo_root().join("scenes")).unwrap();
-    assert_eq!(scene.render.unwrap().water, water);
+    assert_eq!(scene.settings.water, water);
 }
 
 /// The `[render.water]` example of scenes/README.md loads.
@@ -918,8 +929,9 @@ fn readme_water_example_loads() {
         .expect("a [render.water] section");
     let start = at + readme[at..].find("```toml\n").expect("a toml example") + 8;
     let end = start + readme[start..].find("```").unwrap();
-    let s = parse(&format!("{BASE}{}", &readme[start..end]), Path::new(".")).unwrap();
-    let r = s.render.unwrap();
+    let r = parse_loaded(&format!("{BASE}{}", &readme[start..end]), Path::new("."))
+        .unwrap()
+        .settings;
     assert_ne!(r.water, seafrost::render::RenderSettings::default().water);
     assert_ne!(r.frost, seafrost::frozen::FrostSettings::default());
 }
@@ -934,8 +946,8 @@ fn grade_looks_load_and_bad_ones_are_located() {
         "{BASE}\n[grade]\nlooks = \"{}\"\n",
         looks.join("day-cycle.toml").display()
     );
-    let s = parse(&text, &dir).expect("scene with looks");
-    let sched = s.looks.expect("looks");
+    let s = parse_loaded(&text, &dir).expect("scene with looks");
+    let sched = s.settings.grade.looks.expect("looks");
     assert_eq!(sched.keys().len(), 6);
     assert_ne!(
         sched.sample(12.0),
@@ -1017,8 +1029,9 @@ fn readme_small_example_loads() {
     let at = readme.find("## A small example").expect("a small example");
     let start = at + readme[at..].find("```toml\n").expect("a toml example") + 8;
     let end = start + readme[start..].find("```").unwrap();
-    let s = parse(&readme[start..end], &repo_root().join("scenes")).unwrap();
-    let r = s.render.unwrap();
+    let r = parse_loaded(&readme[start..end], &repo_root().join("scenes"))
+        .unwrap()
+        .settings;
     assert_eq!(r.exposure.compensation, 0.5);
     assert_eq!(r.shadows.max_point_shadows, 4);
 }

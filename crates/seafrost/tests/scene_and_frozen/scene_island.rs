@@ -2,13 +2,13 @@
 //! never enters the ground or any object.
 
 use glam::{Mat4, Vec3};
-use seafrost::scene::island::{island, island_terrain};
 use seafrost::scene::{Animation, Scene, ShadingModel};
+use seafrost::scene_file::island::{island, island_terrain};
 use std::sync::OnceLock;
 
 fn scene() -> &'static Scene {
     static S: OnceLock<Scene> = OnceLock::new();
-    S.get_or_init(island)
+    S.get_or_init(|| island().scene)
 }
 
 #[test]
@@ -16,7 +16,7 @@ fn island_validates_and_is_deterministic() {
     let s = scene();
     s.validate().unwrap();
     assert_eq!(s.name, "island");
-    let again = island();
+    let again = island().scene;
     assert_eq!(again.objects.len(), s.objects.len());
     for (a, b) in s.meshes.iter().zip(&again.meshes) {
         assert_eq!(
@@ -368,6 +368,10 @@ fn island_has_a_frozen_corner_and_looks() {
             && amounts[3] < 0.01,
         "loop amounts {amounts:?}"
     );
-    let looks = s.looks.as_ref().expect("the island has looks by hour");
+    let looks = island()
+        .settings
+        .grade
+        .looks
+        .expect("the island has looks by hour");
     assert!(looks.keys().len() >= 4);
 }

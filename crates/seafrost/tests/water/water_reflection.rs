@@ -42,8 +42,7 @@ fn draws(r: &Renderer, pass: &str) -> u64 {
 #[test]
 fn reflection_updates_static_and_moving_camera() {
     let gpu = common::gpu();
-    let scene = seafrost::scene::island::island();
-    let settings = common::image_settings(&scene);
+    let seafrost::scene_file::Loaded { scene, settings } = seafrost::scene_file::island::island();
     // Still camera (the scene still animates: the boat, the waves).
     let mut r = Renderer::new(&gpu, &scene, SMALL, settings.clone()).expect("renderer");
     let mut updates = Vec::new();
@@ -100,9 +99,8 @@ fn reflection_updates_static_and_moving_camera() {
 #[test]
 fn reflection_draw_calls_are_a_fifth_of_the_main_view() {
     let gpu = common::gpu();
-    let scene = seafrost::scene::island::island();
-    let mut r =
-        Renderer::new(&gpu, &scene, SMALL, common::image_settings(&scene)).expect("renderer");
+    let seafrost::scene_file::Loaded { scene, settings } = seafrost::scene_file::island::island();
+    let mut r = Renderer::new(&gpu, &scene, SMALL, settings).expect("renderer");
     let (mut refl, mut opaque, mut ran) = (0u64, 0u64, 0);
     for start in [0.0f32, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0] {
         for i in 0..8u64 {
@@ -131,7 +129,7 @@ fn reflection_draw_calls_are_a_fifth_of_the_main_view() {
 fn reflection_changes_the_water() {
     let gpu = common::gpu();
     let scene = seafrost::testbed::harbour();
-    let on = common::image_settings(&scene);
+    let on = common::image_settings();
     let mut off = on.clone();
     off.water.reflection = false;
     let a = common::render_scene(&gpu, &scene, on, 0.0, (common::W, common::H));

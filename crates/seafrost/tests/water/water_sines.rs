@@ -128,8 +128,10 @@ fn wgsl_sines_match_the_cpu_twin() {
 #[test]
 fn island_renders_with_sines_and_the_boat_rides_them() {
     let gpu = common::gpu();
-    let scene = seafrost::scene::island::island();
-    let fft = common::image_settings(&scene);
+    let seafrost::scene_file::Loaded {
+        scene,
+        settings: fft,
+    } = seafrost::scene_file::island::island();
     let mut sines = fft.clone();
     sines.water.model = WaveModel::Sines;
     let t = 3.0;

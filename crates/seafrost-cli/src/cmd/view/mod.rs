@@ -23,6 +23,7 @@ use panel::{Clock, PanelState, Timings, ViewerOptions};
 use seafrost::gpu::Gpu;
 use seafrost::render::{FrameInput, RenderSettings, Renderer};
 use seafrost::scene::{CameraPose, Scene};
+use seafrost::scene_file::Loaded;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -124,7 +125,7 @@ struct App {
     args: Options,
     start_time: f32,
     /// Moved into the viewer once the window exists.
-    scene: Option<Scene>,
+    scene: Option<Loaded>,
     instance: Option<wgpu::Instance>,
     viewer: Option<Viewer>,
     result: CliResult,
@@ -277,10 +278,11 @@ impl Viewer {
     fn new(
         event_loop: &ActiveEventLoop,
         instance: wgpu::Instance,
-        scene: Scene,
+        loaded: Loaded,
         args: &Options,
         start_time: f32,
     ) -> CliResult<Viewer> {
+        let Loaded { scene, settings } = loaded;
         let attrs = Window::default_attributes()
             .with_title(format!("seafrost — {}", scene.name))
             .with_inner_size(winit::dpi::LogicalSize::new(
@@ -318,7 +320,6 @@ impl Viewer {
         };
         let max = gpu.limits.max_texture_dimension_2d.min(common::MAX_SIDE);
         let options = ViewerOptions::default();
-        let settings = scene.render.clone().unwrap_or_default();
         let rsize = render_size((config.width, config.height), options.render_scale, max);
         let renderer =
             Renderer::new(&gpu, &scene, rsize, settings.clone()).map_err(common::render_error)?;
@@ -544,7 +545,9 @@ impl Viewer {
             let gpu_available = !gpu_times.is_empty();
             let scene_name = scene.name.clone();
             // The scene's look at the current hour: where a live grade edit starts from.
-            let scheduled_look = scene
+            let scheduled_look = renderer
+                .settings
+                .grade
                 .looks
                 .as_ref()
                 .map(|l| l.sample(scene.sun.hour_at(clock.time)));

@@ -74,8 +74,11 @@ pub use pass::{GradePass, GradeUniforms};
 pub struct GradeSettings {
     /// Run the grade; off, the tonemapped image is the output.
     pub enabled: bool,
-    /// A look that replaces the scene's looks by hour (the viewer's live edits go here).
+    /// A look that replaces [`GradeSettings::looks`] (the viewer's live edits go here).
     pub look: Option<Look>,
+    /// Looks keyed by hour of day (the scene file's `[grade]` table); the renderer
+    /// interpolates between them as the sun moves. `None`: no grade unless `look` is set.
+    pub looks: Option<LookSchedule>,
 }
 
 impl Default for GradeSettings {
@@ -83,6 +86,7 @@ impl Default for GradeSettings {
         GradeSettings {
             enabled: true,
             look: None,
+            looks: None,
         }
     }
 }
@@ -97,14 +101,14 @@ impl GradeSettings {
         }
     }
 
-    /// The look to apply at `hour`: the override, else the scene's schedule sampled at that
-    /// hour; None when grading is off, there is no look, or the look is the identity (then the
-    /// pass is skipped).
-    pub fn effective(&self, looks: Option<&LookSchedule>, hour: f32) -> Option<Look> {
+    /// The look to apply at `hour`: the override, else the schedule sampled at that hour;
+    /// None when grading is off, there is no look, or the look is the identity (then the pass
+    /// is skipped).
+    pub fn effective(&self, hour: f32) -> Option<Look> {
         if !self.enabled {
             return None;
         }
-        let look = match (&self.look, looks) {
+        let look = match (&self.look, &self.looks) {
             (Some(l), _) => l.clone(),
             (None, Some(s)) => s.sample(hour),
             (None, None) => return None,

@@ -1,12 +1,12 @@
 //! The scene file's description types: what a scene file deserialises into ([`SceneFile`]),
-//! before it is built into a [`super::super::Scene`]. Every table rejects unknown keys.
+//! before it is built into a [`crate::scene::Scene`]. Every table rejects unknown keys.
 
-use super::super::procedural::{
+use super::render::RenderDesc;
+use crate::scene::procedural::{
     HullParams, PalmFrondParams, PalmTrunkParams, RockParams, TextureKind,
 };
-use super::super::terrain::TerrainParams;
-use super::super::{Camera, Material, PointLight, Sea, ShadingModel, Sun};
-use super::render::RenderDesc;
+use crate::scene::terrain::TerrainParams;
+use crate::scene::{Camera, Material, PointLight, Sea, ShadingModel, Sun};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -484,16 +484,16 @@ pub struct ObjectDesc {
     /// The frost layer (see [`crate::frozen`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub frost: Option<FrostDesc>,
-    /// Ride the waves (see [`super::super::Floating`]).
+    /// Ride the waves (see [`crate::scene::Floating`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub floating: Option<FloatingDesc>,
-    /// `"drawn"` (default), `"hidden"` or `"only"`: see [`super::super::InReflection`].
+    /// `"drawn"` (default), `"hidden"` or `"only"`: see [`crate::scene::InReflection`].
     #[serde(default, skip_serializing_if = "is_default")]
-    pub in_reflection: super::super::InReflection,
+    pub in_reflection: crate::scene::InReflection,
 }
 
 /// `floating = { half_extents = [x, z], draft, tilt }`: the renderer places the object on the
-/// plane that best fits its footprint on the simulated water, see [`super::super::Floating`].
+/// plane that best fits its footprint on the simulated water, see [`crate::scene::Floating`].
 /// `half_extents` are along the object's local x and z; `draft` is how far the origin sits
 /// below the water plane (negative: above); `tilt` in [0, 1].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -561,7 +561,7 @@ impl ObjectDesc {
             first_person: false,
             frost: None,
             floating: None,
-            in_reflection: super::super::InReflection::Drawn,
+            in_reflection: crate::scene::InReflection::Drawn,
         }
     }
 }

@@ -1,13 +1,13 @@
 //! Building a description into a scene: procedural meshes and textures generated, glTF files
 //! imported, names resolved to indices, every value range-checked.
 
-use super::super::procedural;
-use super::super::{
+use super::check::*;
+use super::*;
+use crate::scene::procedural;
+use crate::scene::{
     Camera, CameraKey, CameraPath, Material, MeshData, Object, PointLight, Scene, SceneError, Sea,
     Sun, TextureData, Transform,
 };
-use super::check::*;
-use super::*;
 use glam::Vec3;
 
 /// Build one mesh description (a shape or parts) into mesh data.
@@ -116,8 +116,9 @@ pub fn build_mesh(d: &MeshDesc, path: &str) -> Result<MeshData, DescError> {
     Ok(m)
 }
 
-/// Build a scene description into a scene. Errors carry the dotted path of the bad value.
-pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Scene, DescError> {
+/// Build a scene description into a scene and its render settings. Errors carry the dotted
+/// path of the bad value.
+pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
     if let Some(v) = f.version
         && v != FORMAT_VERSION
     {
@@ -126,9 +127,9 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Scene, DescError> {
             format!("version = {v} is not supported (this build reads version {FORMAT_VERSION})"),
         ));
     }
+    let looks = grade(&f.grade, &assets)?;
     let mut s = Scene {
         name: f.name.clone(),
-        looks: grade(&f.grade, &assets)?,
         ..Default::default()
     };
     let mut tex_names = Names::new("texture");
@@ -344,7 +345,7 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Scene, DescError> {
             Assets::Dir(dir) => {
                 let full = dir.join(&g.path);
                 match std::fs::read(&full) {
-                    Ok(bytes) => super::super::gltf_import::import_gltf_slice(
+                    Ok(bytes) => crate::scene::gltf_import::import_gltf_slice(
                         &bytes,
                         &g.path,
                         &stem,
@@ -359,7 +360,7 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Scene, DescError> {
                 }
             }
             Assets::Embedded => match embedded_asset(&file_name) {
-                Some(bytes) => super::super::gltf_import::import_gltf_slice(
+                Some(bytes) => crate::scene::gltf_import::import_gltf_slice(
                     bytes, &g.path, &stem, None, &mut s, root,
                 ),
                 None => Err(SceneError::Gltf {
@@ -473,6 +474,7 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Scene, DescError> {
             color: sea.color,
         };
     }
+    let mut settings = RenderSettings::default();
     if let Some(r) = &f.render {
         // Messages start with the setting's name (`water.reflection_scale = 3 is ...`,
         // `water.detail_layers[2].scale = ...`, `water.ocean.fetch: ...`): its dotted path
@@ -487,10 +489,10 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Scene, DescError> {
                 .replace(']', "");
             derr(format!("render.{key}"), msg)
         };
-        let settings = r.try_apply().map_err(at_key)?;
+        settings = r.try_apply().map_err(at_key)?;
         settings.validate().map_err(at_key)?;
-        s.render = Some(settings);
     }
+    settings.grade.looks = looks;
     s.validate().map_err(|e| derr("", e.to_string()))?;
-    Ok(s)
+    Ok(Loaded { scene: s, settings })
 }

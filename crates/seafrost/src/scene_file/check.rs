@@ -1,9 +1,9 @@
 //! Range checks and conversions of the description's parts (transforms, animations, frost,
 //! floating, looks), with errors that carry the dotted path of the bad value.
 
-use super::super::procedural;
-use super::super::{Animation, Transform};
 use super::*;
+use crate::scene::procedural;
+use crate::scene::{Animation, Transform};
 use glam::{Quat, Vec3};
 use std::collections::HashMap;
 use std::path::Path;
@@ -65,7 +65,7 @@ pub(super) fn grade(
 pub(super) fn floating(
     p: &str,
     f: &Option<FloatingDesc>,
-) -> Result<Option<super::super::Floating>, DescError> {
+) -> Result<Option<crate::scene::Floating>, DescError> {
     let Some(fd) = f else { return Ok(None) };
     let fp = format!("{p}.floating");
     for v in fd.half_extents {
@@ -78,7 +78,7 @@ pub(super) fn floating(
     }
     in_range(&fp, "draft", fd.draft, -100.0, 100.0)?;
     in_range(&fp, "tilt", fd.tilt, 0.0, 1.0)?;
-    Ok(Some(super::super::Floating {
+    Ok(Some(crate::scene::Floating {
         half_extents: fd.half_extents,
         draft: fd.draft,
         tilt: fd.tilt,

@@ -1,12 +1,16 @@
-//! The TOML scene file format.
+//! The TOML scene file format, and the embedded default scene ([`island`]).
 //!
 //! A scene file is a TOML document that deserialises into [`SceneFile`] (every table rejects
-//! unknown keys) and is then *built* into a [`Scene`] by [`build_scene`]: procedural meshes and
-//! textures are generated, glTF files imported, names resolved to indices, and every value
-//! range-checked. The embedded default scene is built through the same path
-//! ([`super::island::island_desc`]), which is how `scenes/island.toml` and
-//! [`super::island::island`] stay the same scene. See `scenes/README.md` for the format by
-//! example.
+//! unknown keys) and is then *built* by [`build_scene`] into a [`Loaded`]: the [`Scene`] (what is
+//! drawn: procedural meshes and textures generated, glTF files imported, names resolved to
+//! indices, every value range-checked) and the [`RenderSettings`] (how it is rendered: the
+//! `[render]` table, and the looks by hour of `[grade]`). The embedded default scene is built
+//! through the same path ([`island::island_desc`]), which is how `scenes/island.toml` and
+//! [`island::island`] stay the same scene. See `scenes/README.md` for the format by example.
+//!
+//! This module sits above the renderer in the crate's layers (`docs/ARCHITECTURE.md`): a scene
+//! file holds both the scene and render settings, so its loader needs both; [`crate::scene`]
+//! itself knows nothing of rendering.
 //!
 //! Errors say where: syntax, unknown keys and wrong types come from the TOML parser with the
 //! byte span of the offending text; range errors, unknown names and failed imports carry the
@@ -23,6 +27,7 @@
 mod build;
 mod check;
 mod desc;
+pub mod island;
 mod locate;
 mod render;
 mod write;
@@ -33,9 +38,19 @@ pub use locate::{line_col, span_of};
 pub use render::*;
 pub use write::to_toml;
 
-use super::{Scene, SceneError};
+use crate::render::RenderSettings;
+use crate::scene::{Scene, SceneError};
 use locate::located;
 use std::path::{Path, PathBuf};
+
+/// A built scene file: what is drawn, and how the file asks for it to be rendered.
+#[derive(Clone, Debug, Default)]
+pub struct Loaded {
+    pub scene: Scene,
+    /// The `[render]` table over the defaults, with `[grade]`'s looks in
+    /// [`RenderSettings::grade`]; the defaults when the file has neither.
+    pub settings: RenderSettings,
+}
 
 /// The scene file format version this code reads.
 pub const FORMAT_VERSION: u32 = 1;
@@ -43,11 +58,11 @@ pub const FORMAT_VERSION: u32 = 1;
 /// The project's looks (`looks/*.toml`) compiled into the binary, by file name.
 pub fn embedded_look(file_name: &str) -> Option<&'static str> {
     match file_name {
-        "day-cycle.toml" => Some(include_str!("../../../../../looks/day-cycle.toml")),
-        "day.toml" => Some(include_str!("../../../../../looks/day.toml")),
-        "night.toml" => Some(include_str!("../../../../../looks/night.toml")),
-        "sunset.toml" => Some(include_str!("../../../../../looks/sunset.toml")),
-        "crysis.toml" => Some(include_str!("../../../../../looks/crysis.toml")),
+        "day-cycle.toml" => Some(include_str!("../../../../looks/day-cycle.toml")),
+        "day.toml" => Some(include_str!("../../../../looks/day.toml")),
+        "night.toml" => Some(include_str!("../../../../looks/night.toml")),
+        "sunset.toml" => Some(include_str!("../../../../looks/sunset.toml")),
+        "crysis.toml" => Some(include_str!("../../../../looks/crysis.toml")),
         _ => None,
     }
 }
@@ -78,13 +93,13 @@ pub enum Assets<'a> {
 /// The project's own assets compiled into the binary, by file name.
 pub fn embedded_asset(file_name: &str) -> Option<&'static [u8]> {
     match file_name {
-        "flag.glb" => Some(include_bytes!("../../../../../assets/flag.glb")),
+        "flag.glb" => Some(include_bytes!("../../../../assets/flag.glb")),
         _ => None,
     }
 }
 
 /// Read and build a scene file. Relative paths inside it are relative to its folder.
-pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
+pub fn load_scene(path: &Path) -> Result<Loaded, SceneError> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
         path: name.clone(),
@@ -103,7 +118,7 @@ pub fn parse_scene(
     text: &str,
     path_for_messages: &str,
     base_dir: &Path,
-) -> Result<Scene, SceneError> {
+) -> Result<Loaded, SceneError> {
     let file = parse_scene_file(text, path_for_messages)?;
     build_scene(&file, Assets::Dir(base_dir)).map_err(|e| located(text, path_for_messages, &e))
 }

@@ -1,8 +1,8 @@
 //! Error locations: 1-based line and column of a byte offset, and the span of a value at a
 //! dotted path (`objects.3.scale`) in the document's span tree ([`toml::de::DeTable`]).
 
-use super::super::SceneError;
 use super::DescError;
+use crate::scene::SceneError;
 
 /// 1-based line and column (in characters) of a byte offset.
 pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
