@@ -177,17 +177,27 @@ impl Targets {
         gpu: &Gpu,
         slot: Slot,
     ) -> Option<(&wgpu::TextureView, &wgpu::TextureView)> {
-        let i = pair_index(slot)?;
-        if self.alternates[i].is_none() {
-            let format = Self::format(slot)?;
+        self.ensure_pair(gpu, slot);
+        self.pair_views(slot)
+    }
+
+    /// Create the second texture of a pair if it does not exist yet (then
+    /// [`Targets::pair_views`] borrows both without `&mut`).
+    pub fn ensure_pair(&mut self, gpu: &Gpu, slot: Slot) {
+        let Some(i) = pair_index(slot) else { return };
+        if self.alternates[i].is_none()
+            && let Some(format) = Self::format(slot)
+        {
             self.alternates[i] = Some(Target::new(gpu, "pingpong", self.size, format));
         }
+    }
+
+    /// The (read, write) views of a pair whose second texture exists
+    /// ([`Targets::ensure_pair`]); `None` otherwise or for slots that are not pairs.
+    pub fn pair_views(&self, slot: Slot) -> Option<(&wgpu::TextureView, &wgpu::TextureView)> {
+        let i = pair_index(slot)?;
         let alt = &self.alternates[i].as_ref()?.view;
-        let first = match i {
-            0 => &self.hdr_view,
-            1 => &self.ldr_view,
-            _ => &self.output_view,
-        };
+        let first = self.first(i).1;
         Some(if self.swapped[i] {
             (alt, first)
         } else {

@@ -95,14 +95,6 @@ impl<'a> Effect<(&'a CameraBlurSettings, &'a ObjectBlurSettings)> for MotionBlur
                 stats.ran(names::OBJECT_BLUR_VELOCITY);
             });
         }
-        let (hdr, hdr_view) = rec.targets.current(crate::frame::Slot::Hdr).expect("hdr");
-        let targets = super::BlurTargets {
-            hdr,
-            hdr_view,
-            depth: &rec.targets.depth_view,
-            id: &rec.targets.id_view,
-            near: ctx.view.near,
-        };
         MotionBlur::record(
             self,
             ctx.gpu,
@@ -113,7 +105,8 @@ impl<'a> Effect<(&'a CameraBlurSettings, &'a ObjectBlurSettings)> for MotionBlur
             os,
             p.camera.as_ref(),
             p.object.as_ref(),
-            &targets,
+            rec.targets,
+            ctx.view.near,
         );
     }
 }

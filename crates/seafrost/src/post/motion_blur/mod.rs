@@ -66,7 +66,7 @@ pub mod effect;
 pub mod object;
 pub mod reference;
 
-use crate::frame::names;
+use crate::frame::{Slot, Targets, names};
 use crate::gpu::Gpu;
 use crate::gpu::util;
 
@@ -158,47 +158,29 @@ pub type ObjectBlurDesc = crate::schema::Overrides<ObjectBlurSettings>;
 /// Largest number of taps one gather pass takes (single-pass baselines included).
 pub const MAX_TAPS: u32 = 4096;
 
-/// Two full-resolution HDR scratch targets shared by both blurs (ping-pong), plus the layer
-/// target of object blur.
-pub struct Scratch {
-    pub size: (u32, u32),
-    pub textures: [wgpu::Texture; 3],
-    pub views: [wgpu::TextureView; 3],
+/// Object blur's two full-resolution layer targets (the premultiplied smear of the first
+/// gather, and of the refining one), HDR format. They hold a layer, not a copy of the scene:
+/// the scene colour is the schedule's HDR pair ([`crate::frame::Targets::pair`]).
+pub struct Layers {
+    pub views: [wgpu::TextureView; 2],
 }
 
-impl Scratch {
-    pub fn new(gpu: &Gpu, size: (u32, u32)) -> Scratch {
+impl Layers {
+    pub fn new(gpu: &Gpu, size: (u32, u32)) -> Layers {
         let mk = |label| {
             util::render_target(
                 gpu,
                 label,
                 size,
                 crate::gpu::formats::HDR_FORMAT,
-                wgpu::TextureUsages::COPY_SRC,
+                wgpu::TextureUsages::empty(),
             )
+            .create_view(&wgpu::TextureViewDescriptor::default())
         };
-        let textures = [
-            mk("post.blur.scratch0"),
-            mk("post.blur.scratch1"),
-            mk("post.blur.scratch2"),
-        ];
-        let views =
-            [0, 1, 2].map(|i| textures[i].create_view(&wgpu::TextureViewDescriptor::default()));
-        Scratch {
-            size,
-            textures,
-            views,
+        Layers {
+            views: [mk("post.object_blur.layer0"), mk("post.object_blur.layer1")],
         }
     }
-}
-
-/// Which texture holds the image between passes of the HDR chain.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Slot {
-    /// The renderer's HDR target.
-    Hdr,
-    /// Scratch texture `i`.
-    Scratch(usize),
 }
 
 /// A uniform buffer per pass, so that several passes of one frame can have their own values
@@ -309,23 +291,13 @@ mod tests {
     }
 }
 
-/// Both blurs and their shared scratch targets. The renderer records the object velocity pass
-/// itself (it owns the meshes), then [`MotionBlur::record`] runs the rest of the chain and
-/// leaves the result in the HDR target.
+/// Both blurs and object blur's layer targets. The effect records the object velocity pass
+/// ([`effect`]), then [`MotionBlur::record`] runs the rest of the chain on the schedule's HDR
+/// pair and leaves the result as its current texture.
 pub struct MotionBlur {
     pub camera: camera::CameraBlur,
     pub object: object::ObjectBlur,
-    scratch: Scratch,
-}
-
-/// The renderer's targets that the blurs read and write.
-pub struct BlurTargets<'a> {
-    pub hdr: &'a wgpu::Texture,
-    pub hdr_view: &'a wgpu::TextureView,
-    pub depth: &'a wgpu::TextureView,
-    pub id: &'a wgpu::TextureView,
-    /// Camera near plane (m): view depth = near / device depth.
-    pub near: f32,
+    layers: Layers,
 }
 
 impl MotionBlur {
@@ -338,26 +310,25 @@ impl MotionBlur {
         MotionBlur {
             camera: camera::CameraBlur::new(gpu, size),
             object: object::ObjectBlur::new(gpu, size, frame_layout, object_layout),
-            scratch: Scratch::new(gpu, size),
+            layers: Layers::new(gpu, size),
         }
     }
 
     pub fn resize(&mut self, gpu: &Gpu, size: (u32, u32)) {
         self.camera.resize(gpu, size);
         self.object.resize(gpu, size);
-        self.scratch = Scratch::new(gpu, size);
-    }
-
-    fn view<'a>(&'a self, t: &'a BlurTargets, slot: Slot) -> &'a wgpu::TextureView {
-        match slot {
-            Slot::Hdr => t.hdr_view,
-            Slot::Scratch(i) => &self.scratch.views[i],
-        }
+        self.layers = Layers::new(gpu, size);
     }
 
     /// Camera blur (when `cam` is Some), then the object blur mask, dilation and gather (when
     /// `obj` is Some; the velocity pass must have been recorded this frame). Each stage opens
-    /// its GPU timing scope and records its passes in `stats`; the result ends in `t.hdr`.
+    /// its GPU timing scope and records its passes in `stats`.
+    ///
+    /// The scene colour is `tg`'s HDR pair: every camera-blur pass reads its current texture
+    /// and writes the other, and so does object blur's last gather after camera blur. Object
+    /// blur alone works in place: it gathers into its layer targets and composites the layer
+    /// over the current texture (one extra full-screen pass, but the pair's second texture is
+    /// never needed).
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
@@ -369,11 +340,12 @@ impl MotionBlur {
         os: &ObjectBlurSettings,
         cam: Option<&camera::CameraPlan>,
         obj: Option<&object::ObjectPlan>,
-        t: &BlurTargets,
+        tg: &mut Targets,
+        near: f32,
     ) {
-        let gathers = obj.map(|o| o.passes).unwrap_or(0);
-        let mut cur = Slot::Hdr;
+        let mut in_place = true;
         if let Some(cp) = cam {
+            tg.ensure_pair(gpu, Slot::Hdr);
             let scope = profiler.scope(names::CAMERA_BLUR, encoder);
             let enc: &mut wgpu::CommandEncoder = scope.recorder;
             self.camera.record_velocity(
@@ -381,44 +353,17 @@ impl MotionBlur {
                 enc,
                 cs,
                 cp,
-                t.near,
-                t.depth,
+                near,
+                &tg.depth_view,
                 obj.map(|_| self.object.velocity_view()),
             );
             for k in 0..cp.passes {
-                let last = k + 1 == cp.passes;
-                let dst = if last && gathers == 0 && cur != Slot::Hdr {
-                    Slot::Hdr
-                } else {
-                    Slot::Scratch(if cur == Slot::Scratch(0) { 1 } else { 0 })
-                };
-                self.camera.record_gather(
-                    gpu,
-                    enc,
-                    cs,
-                    cp,
-                    t.near,
-                    k,
-                    self.view(t, cur),
-                    self.view(t, dst),
-                );
-                cur = dst;
+                let (src, dst) = tg.pair_views(Slot::Hdr).expect("the HDR pair");
+                self.camera
+                    .record_gather(gpu, enc, cs, cp, near, k, src, dst);
+                tg.swap(Slot::Hdr);
             }
-            if gathers == 0
-                && let Slot::Scratch(i) = cur
-            {
-                let full = wgpu::Extent3d {
-                    width: self.scratch.size.0,
-                    height: self.scratch.size.1,
-                    depth_or_array_layers: 1,
-                };
-                enc.copy_texture_to_texture(
-                    self.scratch.textures[i].as_image_copy(),
-                    t.hdr.as_image_copy(),
-                    full,
-                );
-                cur = Slot::Hdr;
-            }
+            in_place = cp.passes == 0;
             stats.ran(names::CAMERA_BLUR);
             stats.pass(names::CAMERA_BLUR).draw_calls += 1 + cp.passes;
             stats.counter("camera_blur.passes", cp.passes as f64);
@@ -427,13 +372,13 @@ impl MotionBlur {
         }
         let Some(op) = obj else { return };
         let inputs = object::ObjectInputs {
-            depth: t.depth,
-            id: t.id,
-            near: t.near,
+            depth: &tg.depth_view,
+            id: &tg.id_view,
+            near,
         };
         {
             let scope = profiler.scope(names::OBJECT_BLUR_MASK, encoder);
-            let n = self.object.record_mask(gpu, scope.recorder, os, op, t.near);
+            let n = self.object.record_mask(gpu, scope.recorder, os, op, near);
             stats.ran(names::OBJECT_BLUR_MASK);
             stats.pass(names::OBJECT_BLUR_MASK).draw_calls += n;
         }
@@ -447,28 +392,15 @@ impl MotionBlur {
         }
         let scope = profiler.scope(names::OBJECT_BLUR_GATHER, encoder);
         let enc: &mut wgpu::CommandEncoder = scope.recorder;
-        // Scratch textures not holding the scene.
-        let free: Vec<usize> = (0..3).filter(|&i| cur != Slot::Scratch(i)).collect();
-        let scene = self.view(t, cur);
-        let in_place = cur == Slot::Hdr;
-        let mut draws = 0;
-        let layer0 = &self.scratch.views[free[0]];
-        if op.passes == 1 {
-            if in_place {
-                self.object
-                    .record_gather(gpu, enc, os, op, &inputs, 0, scene, None, false, layer0);
-                self.object.record_composite(gpu, enc, layer0, t.hdr_view);
-                draws += 2;
-            } else {
-                self.object
-                    .record_gather(gpu, enc, os, op, &inputs, 0, scene, None, true, t.hdr_view);
-                draws += 1;
-            }
-        } else {
+        let [layer0, layer1] = &self.layers.views;
+        let draws = if in_place {
+            // The scene stays where it is: the layer(s), then the layer over the scene.
+            let scene = tg.hdr_current();
             self.object
                 .record_gather(gpu, enc, os, op, &inputs, 0, scene, None, false, layer0);
-            if in_place {
-                let layer1 = &self.scratch.views[free[1]];
+            let last = if op.passes == 1 {
+                layer0
+            } else {
                 self.object.record_gather(
                     gpu,
                     enc,
@@ -481,9 +413,19 @@ impl MotionBlur {
                     false,
                     layer1,
                 );
-                self.object.record_composite(gpu, enc, layer1, t.hdr_view);
-                draws += 3;
+                layer1
+            };
+            self.object.record_composite(gpu, enc, last, scene);
+            op.passes + 1
+        } else {
+            // The last gather writes the composite into the pair's other texture.
+            let (scene, out) = tg.pair_views(Slot::Hdr).expect("the HDR pair");
+            if op.passes == 1 {
+                self.object
+                    .record_gather(gpu, enc, os, op, &inputs, 0, scene, None, true, out);
             } else {
+                self.object
+                    .record_gather(gpu, enc, os, op, &inputs, 0, scene, None, false, layer0);
                 self.object.record_gather(
                     gpu,
                     enc,
@@ -494,10 +436,13 @@ impl MotionBlur {
                     scene,
                     Some(layer0),
                     true,
-                    t.hdr_view,
+                    out,
                 );
-                draws += 2;
             }
+            op.passes
+        };
+        if !in_place {
+            tg.swap(Slot::Hdr);
         }
         stats.ran(names::OBJECT_BLUR_GATHER);
         stats.pass(names::OBJECT_BLUR_GATHER).draw_calls += draws;
