@@ -215,6 +215,71 @@ pub fn check_at<S: Settings>(s: &S, path: &str) -> Result<(), String> {
 }
 
 // ---------------------------------------------------------------------------------------------
+// The viewer's panel
+
+/// One row of a settings struct's section in the viewer's panel (`seafrost view`). Rows name
+/// settings by key; each widget takes its kind, range, scale and label from the schema. The
+/// library declares the layout beside the settings (no UI code here); the viewer draws it.
+#[derive(Clone, Copy, Debug)]
+pub enum Row {
+    /// These settings, one widget each: a checkbox, a slider, sliders per element, or radio
+    /// buttons for a choice.
+    Keys(&'static [&'static str]),
+    /// `rows`, enabled only while the `bool` setting `key` is `on`.
+    When {
+        key: &'static str,
+        on: bool,
+        rows: &'static [Row],
+    },
+    /// A heading over the rows after it.
+    Heading(&'static str),
+    /// Element `i` of each of these array settings, for every `i` in turn, labelled
+    /// `PREFIX i LABEL` (the two droplet layers' scale and depth).
+    Elements {
+        keys: &'static [&'static str],
+        prefix: &'static str,
+    },
+    /// An integer setting that takes powers of two within its range, capped at the device's
+    /// largest texture.
+    PowerOfTwo(&'static str),
+    /// An integer setting as one radio button per value.
+    Radio(&'static str),
+    /// Two settings with `min <= max`: each slider's range stops at the other's value.
+    Ordered(&'static str, &'static str),
+}
+
+/// A settings struct's section in the viewer's panel: its title and its rows. Declared in the
+/// effect's folder, with its settings.
+pub trait Panel: Settings {
+    const TITLE: &'static str;
+    const ROWS: &'static [Row];
+
+    /// Every key the rows draw a widget for (a `When`'s switch is drawn by its own row).
+    fn row_keys() -> Vec<&'static str> {
+        fn walk(rows: &[Row], out: &mut Vec<&'static str>) {
+            for r in rows {
+                match *r {
+                    Row::Keys(k) | Row::Elements { keys: k, .. } => out.extend_from_slice(k),
+                    Row::When { rows, .. } => walk(rows, out),
+                    Row::PowerOfTwo(k) | Row::Radio(k) => out.push(k),
+                    Row::Ordered(a, b) => out.extend([a, b]),
+                    Row::Heading(_) => {}
+                }
+            }
+        }
+        let mut out = Vec::new();
+        walk(Self::ROWS, &mut out);
+        out
+    }
+}
+
+/// What visits the panel sections of a settings collection in order (the viewer does, with
+/// `RenderSettings::panels`).
+pub trait PanelVisitor {
+    fn section<P: Panel>(&mut self, settings: &mut P);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Scene-file tables
 
 /// One value of an [`Overrides`] table.

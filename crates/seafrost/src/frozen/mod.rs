@@ -119,6 +119,48 @@ crate::settings_struct! {
     }
 }
 
+/// The viewer's section (`seafrost view`), drawn from the schema.
+impl crate::schema::Panel for FrostSettings {
+    const TITLE: &'static str = "Frost";
+    const ROWS: &'static [crate::schema::Row] = &[
+        crate::schema::Row::Keys(&["enabled"]),
+        crate::schema::Row::When {
+            key: "enabled",
+            on: true,
+            rows: &[
+                crate::schema::Row::Keys(&["freeze_all"]),
+                crate::schema::Row::Heading("Snow"),
+                crate::schema::Row::Keys(&[
+                    "snow_color",
+                    "snow_roughness",
+                    "snow_level",
+                    "snow_softness",
+                    "snow_variation",
+                ]),
+                crate::schema::Row::Heading("Ice"),
+                crate::schema::Row::Keys(&["ice_color", "ice_roughness", "rime"]),
+                crate::schema::Row::Heading("Droplets"),
+                crate::schema::Row::Elements {
+                    keys: &["droplet_scale", "droplet_depth"],
+                    prefix: "layer",
+                },
+                crate::schema::Row::Keys(&["droplet_amount", "droplet_normal"]),
+                crate::schema::Row::Heading("Variation and freeze front"),
+                crate::schema::Row::Keys(&["noise_scale", "noise_warp", "front_width"]),
+                crate::schema::Row::Heading("Glitter"),
+                crate::schema::Row::Keys(&[
+                    "glitter_exponent",
+                    "glitter_threshold",
+                    "glitter_boost",
+                    "glitter_strength",
+                    "glitter_cell",
+                    "glitter_min_pixels",
+                ]),
+            ],
+        },
+    ];
+}
+
 impl FrostSettings {
     /// Check every range; the message names the setting (as `frost.NAME`).
     pub fn validate(&self) -> Result<(), String> {

@@ -33,6 +33,20 @@ pub struct RenderSettings {
 }
 
 impl RenderSettings {
+    /// The viewer's sections of the effects that declare one ([`crate::schema::Panel`], in
+    /// each effect's folder), in the panel's order. The water (nested tables), the tonemapper
+    /// (a choice, not a table) and the grade (a look) have sections of their own in the viewer.
+    pub fn panels(&mut self, v: &mut impl crate::schema::PanelVisitor) {
+        v.section(&mut self.shadows);
+        v.section(&mut self.sky);
+        v.section(&mut self.camera_blur);
+        v.section(&mut self.object_blur);
+        v.section(&mut self.sun_shafts);
+        v.section(&mut self.frost);
+        v.section(&mut self.bloom);
+        v.section(&mut self.exposure);
+    }
+
     /// Check every range. The message names the setting.
     pub fn validate(&self) -> Result<(), String> {
         use crate::schema::check;
@@ -73,6 +87,29 @@ mod tests {
             assert!(f.log.is_none_or(|p| p > 0.0), "{}.{}", S::PATH, f.key);
         }
         check(&S::default()).unwrap_or_else(|e| panic!("default out of range: {e}"));
+    }
+
+    /// Every key a panel section names is a field of its settings, and every field is on the
+    /// panel once.
+    #[test]
+    fn every_panel_names_each_field_once() {
+        struct Keys(Vec<String>);
+        impl crate::schema::PanelVisitor for Keys {
+            fn section<P: crate::schema::Panel>(&mut self, _: &mut P) {
+                let mut named = P::row_keys();
+                named.sort();
+                let before = named.len();
+                named.dedup();
+                assert_eq!(named.len(), before, "{}: a key twice on the panel", P::PATH);
+                let mut fields: Vec<&str> = P::FIELDS.iter().map(|f| f.key).collect();
+                fields.sort();
+                assert_eq!(named, fields, "{}: panel keys against fields", P::PATH);
+                self.0.push(P::TITLE.to_string());
+            }
+        }
+        let mut v = Keys(Vec::new());
+        RenderSettings::default().panels(&mut v);
+        assert_eq!(v.0.len(), 8, "{:?}", v.0);
     }
 
     /// Every settings struct: keys once, a label and a range each, defaults in range.

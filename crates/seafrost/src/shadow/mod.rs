@@ -35,6 +35,18 @@ crate::settings_struct! {
     }
 }
 
+/// The viewer's section (`seafrost view`), drawn from the schema.
+impl crate::schema::Panel for ShadowSettings {
+    const TITLE: &'static str = "Shadows";
+    const ROWS: &'static [crate::schema::Row] = &[
+        crate::schema::Row::Radio("cascades"),
+        crate::schema::Row::PowerOfTwo("cascade_resolution"),
+        crate::schema::Row::Keys(&["distance", "split_lambda", "max_point_shadows"]),
+        crate::schema::Row::PowerOfTwo("point_resolution"),
+        crate::schema::Row::Keys(&["pcf_radius", "bias"]),
+    ];
+}
+
 pub use crate::frame::draw::MAX_POINT_SHADOWS;
 pub const WGSL: &str = include_str!("shadow.wgsl");
 

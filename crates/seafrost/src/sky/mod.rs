@@ -24,6 +24,17 @@ crate::settings_struct! {
     }
 }
 
+/// The viewer's section (`seafrost view`), drawn from the schema.
+impl crate::schema::Panel for SkySettings {
+    const TITLE: &'static str = "Sky";
+    const ROWS: &'static [crate::schema::Row] = &[crate::schema::Row::Keys(&[
+        "rayleigh",
+        "mie",
+        "ambient",
+        "fog_density",
+    ])];
+}
+
 pub const WGSL: &str = include_str!("sky.wgsl");
 /// Size of the radiance table (latitude-longitude).
 pub const LUT_SIZE: (u32, u32) = (128, 64);

@@ -1,20 +1,20 @@
 //! The settings panel and the stats overlay.
 //!
-//! One function per subsystem, each drawing one collapsing section. A new effect adds its
-//! settings struct to `RenderSettings`, a `fn effect_ui(ui, &mut EffectSettings)` here, and one
-//! line in [`render_settings_ui`]. The renderer's settings are drawn by their schema
-//! ([`super::schema_ui`]): every slider takes its range, scale, step and label from the
-//! setting's one declaration (`seafrost::settings_struct!`), with `SliderClamping::Always`, so
-//! the panel cannot produce a value that `RenderSettings::validate` rejects.
+//! One collapsing section per subsystem. An effect's section is declared in its own folder,
+//! beside its settings (`seafrost::schema::Panel`: a title and rows of keys), and listed once
+//! in `RenderSettings::panels`; [`render_settings_ui`] draws every such section with
+//! [`super::schema_ui::panel`], so a new effect needs no code here. The water, the tonemapper
+//! and the grade have hand-written sections below. Every slider takes its range, scale, step
+//! and label from the setting's one declaration (`seafrost::settings_struct!`), with
+//! `SliderClamping::Always`, so the panel cannot produce a value that
+//! `RenderSettings::validate` rejects.
 
 use super::fly::{self, FlyCamera};
-use super::schema_ui::{ctl, ctl_in, ctls, elem, elem_in, field};
+use super::schema_ui::{self, ctl, ctls, elem_in, field};
 use egui::{Slider, SliderClamping, Ui};
-use seafrost::render::{
-    BloomSettings, ExposureSettings, FrameStats, RenderSettings, ShadowSettings, SkySettings,
-    Tonemapper,
-};
+use seafrost::render::{FrameStats, RenderSettings, Tonemapper};
 use seafrost::scene::{Camera, CameraPose, Sun};
+use seafrost::schema::{Panel, PanelVisitor};
 
 /// Options of the viewer itself (not of the renderer).
 #[derive(Clone, Debug, PartialEq)]
@@ -120,28 +120,27 @@ pub fn settings_panel(ui: &mut Ui, p: &mut PanelState<'_>) {
         });
 }
 
-/// Every subsystem of `RenderSettings`, one section each. New effects add a line here.
+/// Every subsystem of `RenderSettings`, one section each: the sections the effects declare
+/// (`RenderSettings::panels`), then the water and the tonemapper.
 pub fn render_settings_ui(ui: &mut Ui, s: &mut RenderSettings, max_texture: u32) {
-    section(ui, "Shadows", false, |ui| {
-        shadows_ui(ui, &mut s.shadows, max_texture)
-    });
-    section(ui, "Sky", false, |ui| sky_ui(ui, &mut s.sky));
-    section(ui, "Camera motion blur", false, |ui| {
-        camera_blur_ui(ui, &mut s.camera_blur)
-    });
-    section(ui, "Object motion blur", false, |ui| {
-        object_blur_ui(ui, &mut s.object_blur)
-    });
-    section(ui, "Sun shafts", false, |ui| {
-        sun_shafts_ui(ui, &mut s.sun_shafts)
-    });
+    s.panels(&mut Sections { ui, max_texture });
     section(ui, "Water", false, |ui| water_ui(ui, &mut s.water));
-    section(ui, "Frost", false, |ui| frost_ui(ui, &mut s.frost));
-    section(ui, "Bloom", false, |ui| bloom_ui(ui, &mut s.bloom));
-    section(ui, "Exposure", false, |ui| exposure_ui(ui, &mut s.exposure));
     section(ui, "Tonemapper", false, |ui| {
         tonemap_ui(ui, &mut s.tonemapper)
     });
+}
+
+/// Draws each declared section, collapsed.
+struct Sections<'a> {
+    ui: &'a mut Ui,
+    max_texture: u32,
+}
+
+impl PanelVisitor for Sections<'_> {
+    fn section<P: Panel>(&mut self, s: &mut P) {
+        let max = self.max_texture;
+        section(self.ui, P::TITLE, false, |ui| schema_ui::panel(ui, s, max));
+    }
 }
 
 fn section(ui: &mut Ui, title: &str, open: bool, body: impl FnOnce(&mut Ui)) {
@@ -157,22 +156,6 @@ fn slider(ui: &mut Ui, v: &mut f32, lo: f32, hi: f32, text: &str) -> egui::Respo
             .clamping(SliderClamping::Always)
             .text(text),
     )
-}
-
-/// A choice among powers of two in `lo..=hi` (capped at the device limit).
-fn pow2_combo(ui: &mut Ui, id: &str, v: &mut u32, lo: u32, hi: u32, text: &str) {
-    ui.horizontal(|ui| {
-        egui::ComboBox::from_id_salt(id)
-            .selected_text(format!("{v}²"))
-            .show_ui(ui, |ui| {
-                let mut r = lo;
-                while r <= hi {
-                    ui.selectable_value(v, r, format!("{r}²"));
-                    r *= 2;
-                }
-            });
-        ui.label(text);
-    });
 }
 
 pub fn viewer_ui(ui: &mut Ui, v: &mut ViewerOptions) {
@@ -251,123 +234,10 @@ pub fn sun_ui(ui: &mut Ui, sun: &mut Sun, time: f32) {
 }
 
 /// Changing `cascade_resolution` or `point_resolution` makes the viewer re-create the renderer.
-pub fn shadows_ui(ui: &mut Ui, s: &mut ShadowSettings, max_texture: u32) {
-    let cascades = field::<ShadowSettings>("cascades");
-    ui.horizontal(|ui| {
-        for n in cascades.int_range() {
-            ui.radio_value(&mut s.cascades, n, n.to_string());
-        }
-        ui.label(cascades.label);
-    });
-    let res = |key: &str| {
-        let f = field::<ShadowSettings>(key);
-        (
-            *f.int_range().start(),
-            (*f.int_range().end()).min(max_texture),
-            f.label,
-        )
-    };
-    let (lo, hi, label) = res("cascade_resolution");
-    pow2_combo(ui, "cascade_res", &mut s.cascade_resolution, lo, hi, label);
-    ctls(ui, s, &["distance", "split_lambda", "max_point_shadows"]);
-    let (lo, hi, label) = res("point_resolution");
-    pow2_combo(ui, "point_res", &mut s.point_resolution, lo, hi, label);
-    ctls(ui, s, &["pcf_radius", "bias"]);
-}
-
-pub fn sky_ui(ui: &mut Ui, s: &mut SkySettings) {
-    ctls(ui, s, &["rayleigh", "mie", "ambient", "fog_density"]);
-}
-
-pub fn bloom_ui(ui: &mut Ui, s: &mut BloomSettings) {
-    ctl(ui, s, "enabled");
-    ui.add_enabled_ui(s.enabled, |ui| ctls(ui, s, &["intensity", "radius"]));
-}
-
-pub fn exposure_ui(ui: &mut Ui, s: &mut ExposureSettings) {
-    ctl(ui, s, "auto");
-    ui.add_enabled_ui(!s.auto, |ui| ctl(ui, s, "fixed_ev"));
-    ctl(ui, s, "compensation");
-    ui.add_enabled_ui(s.auto, |ui| {
-        // min ≤ max is part of validity: each slider's range stops at the other.
-        let max_ev = s.max_ev;
-        ctl_in(ui, s, "min_ev", f32::NEG_INFINITY, max_ev);
-        let min_ev = s.min_ev;
-        ctl_in(ui, s, "max_ev", min_ev, f32::INFINITY);
-        ctls(ui, s, &["speed_up", "speed_down"]);
-    });
-}
-
 pub fn tonemap_ui(ui: &mut Ui, t: &mut Tonemapper) {
     ui.radio_value(t, Tonemapper::AcesFitted, "ACES (Narkowicz fit)");
     ui.radio_value(t, Tonemapper::Hable, "Hable (Uncharted 2)");
     ui.radio_value(t, Tonemapper::Reinhard, "Reinhard (extended, luminance)");
-}
-
-/// `seafrost::post::motion_blur::CameraBlurSettings` (ranges as validated there).
-pub fn camera_blur_ui(ui: &mut Ui, s: &mut seafrost::post::motion_blur::CameraBlurSettings) {
-    ctls(ui, s, &["enabled", "shutter"]);
-    ui.add_enabled_ui(s.enabled, |ui| {
-        ctls(
-            ui,
-            s,
-            &[
-                "near_mask",
-                "mask_ramp",
-                "rotation_override",
-                "samples",
-                "max_passes",
-                "iterative",
-                "max_length",
-                "skip_below_px",
-                "jitter",
-            ],
-        );
-    });
-}
-
-/// `seafrost::post::motion_blur::ObjectBlurSettings`.
-pub fn object_blur_ui(ui: &mut Ui, s: &mut seafrost::post::motion_blur::ObjectBlurSettings) {
-    ctl(ui, s, "enabled");
-    ui.add_enabled_ui(s.enabled, |ui| {
-        ctls(
-            ui,
-            s,
-            &[
-                "samples",
-                "max_passes",
-                "iterative",
-                "threshold_px",
-                "max_length",
-                "jitter",
-            ],
-        );
-    });
-}
-
-/// `seafrost::post::sun_shafts::SunShaftsSettings`.
-pub fn sun_shafts_ui(ui: &mut Ui, s: &mut seafrost::post::sun_shafts::SunShaftsSettings) {
-    ctl(ui, s, "enabled");
-    ui.add_enabled_ui(s.enabled, |ui| {
-        ctls(
-            ui,
-            s,
-            &[
-                "intensity",
-                "density",
-                "decay",
-                "mask_distance",
-                "lobe_sharpness",
-                "max_luminance",
-                "fog_shadow",
-                "downsample",
-                "samples",
-                "passes",
-                "iterative",
-                "fade_margin",
-            ],
-        );
-    });
 }
 
 /// `post.grade`: on/off, and a live look that replaces the scene's looks by hour (it starts
@@ -616,48 +486,6 @@ pub fn water_ui(ui: &mut Ui, s: &mut seafrost::water::WaterSettings) {
 }
 
 /// `seafrost::frozen::FrostSettings` (ranges as validated there).
-pub fn frost_ui(ui: &mut Ui, s: &mut seafrost::frozen::FrostSettings) {
-    ctl(ui, s, "enabled");
-    ui.add_enabled_ui(s.enabled, |ui| {
-        ctl(ui, s, "freeze_all");
-        ui.strong("Snow");
-        ctls(
-            ui,
-            s,
-            &[
-                "snow_color",
-                "snow_roughness",
-                "snow_level",
-                "snow_softness",
-                "snow_variation",
-            ],
-        );
-        ui.strong("Ice");
-        ctls(ui, s, &["ice_color", "ice_roughness", "rime"]);
-        ui.strong("Droplets");
-        for i in 0..2 {
-            elem(ui, s, "droplet_scale", i, |l| format!("layer {i} {l}"));
-            elem(ui, s, "droplet_depth", i, |l| format!("layer {i} {l}"));
-        }
-        ctls(ui, s, &["droplet_amount", "droplet_normal"]);
-        ui.strong("Variation and freeze front");
-        ctls(ui, s, &["noise_scale", "noise_warp", "front_width"]);
-        ui.strong("Glitter");
-        ctls(
-            ui,
-            s,
-            &[
-                "glitter_exponent",
-                "glitter_threshold",
-                "glitter_boost",
-                "glitter_strength",
-                "glitter_cell",
-                "glitter_min_pixels",
-            ],
-        );
-    });
-}
-
 /// Frame timings the overlay shows (smoothed by the caller).
 #[derive(Clone, Copy, Debug)]
 pub struct Timings {
@@ -878,13 +706,14 @@ mod tests {
         let mut s = RenderSettings::default();
         for _ in 0..2 {
             let out = ctx.run_ui(egui::RawInput::default(), |ui| {
-                shadows_ui(ui, &mut s.shadows, 2048);
-                sky_ui(ui, &mut s.sky);
-                camera_blur_ui(ui, &mut s.camera_blur);
-                object_blur_ui(ui, &mut s.object_blur);
-                sun_shafts_ui(ui, &mut s.sun_shafts);
-                bloom_ui(ui, &mut s.bloom);
-                exposure_ui(ui, &mut s.exposure);
+                // Open, as the sections collapse by default.
+                struct Open<'a>(&'a mut Ui);
+                impl PanelVisitor for Open<'_> {
+                    fn section<P: Panel>(&mut self, s: &mut P) {
+                        schema_ui::panel(self.0, s, 2048);
+                    }
+                }
+                s.panels(&mut Open(ui));
                 tonemap_ui(ui, &mut s.tonemapper);
             });
             out.drop_without_applying_deltas();
@@ -905,7 +734,7 @@ mod tests {
         for _ in 0..2 {
             let out = ctx.run_ui(egui::RawInput::default(), |ui| {
                 water_ui(ui, &mut settings.water);
-                frost_ui(ui, &mut settings.frost);
+                schema_ui::panel(ui, &mut settings.frost, 2048);
             });
             out.drop_without_applying_deltas();
         }

@@ -6,7 +6,7 @@
 //! programming error (a panic that the panel's tests, which run every section, catch).
 
 use egui::{Slider, SliderClamping, Ui};
-use seafrost::schema::{Field, Mut, Settings};
+use seafrost::schema::{Field, Kind, Mut, Panel, Ref, Row, Settings};
 
 /// The setting `key` of `S`.
 pub fn field<S: Settings>(key: &str) -> &'static Field<S> {
@@ -129,4 +129,91 @@ fn element_name(n: usize, i: usize) -> String {
     } else {
         i.to_string()
     }
+}
+
+/// The section of `P` as its folder declares it ([`seafrost::schema::Panel`]): each row's
+/// widgets from the schema. `max_texture` caps [`Row::PowerOfTwo`] settings.
+pub fn panel<P: Panel>(ui: &mut Ui, s: &mut P, max_texture: u32) {
+    rows(ui, s, P::ROWS, max_texture);
+}
+
+fn rows<S: Settings>(ui: &mut Ui, s: &mut S, rows_: &[Row], max_texture: u32) {
+    for r in rows_ {
+        match *r {
+            Row::Keys(keys) => ctls(ui, s, keys),
+            Row::When {
+                key,
+                on,
+                rows: inner,
+            } => {
+                let enabled = matches!((field::<S>(key).get)(s), Ref::Bool(v) if *v == on);
+                ui.add_enabled_ui(enabled, |ui| rows(ui, s, inner, max_texture));
+            }
+            Row::Heading(text) => {
+                ui.strong(text);
+            }
+            Row::Elements { keys, prefix } => {
+                let n = keys
+                    .iter()
+                    .map(|k| match field::<S>(k).kind {
+                        Kind::Floats(n) => n,
+                        _ => 1,
+                    })
+                    .min()
+                    .unwrap_or(0);
+                for i in 0..n {
+                    for k in keys {
+                        elem(ui, s, k, i, |l| format!("{prefix} {i} {l}"));
+                    }
+                }
+            }
+            Row::PowerOfTwo(key) => {
+                let f = field::<S>(key);
+                let r = f.int_range();
+                let (lo, hi) = (*r.start(), (*r.end()).min(max_texture));
+                if let Mut::Int(v) = (f.get_mut)(s) {
+                    pow2_combo(ui, key, v, lo, hi, f.label);
+                }
+            }
+            Row::Radio(key) => {
+                let f = field::<S>(key);
+                let r = f.int_range();
+                if let Mut::Int(v) = (f.get_mut)(s) {
+                    ui.horizontal(|ui| {
+                        for n in r {
+                            ui.radio_value(v, n, n.to_string());
+                        }
+                        ui.label(f.label);
+                    });
+                }
+            }
+            Row::Ordered(lo_key, hi_key) => {
+                let value = |s: &S, k: &str| match (field::<S>(k).get)(s) {
+                    Ref::Float(v) => *v,
+                    _ => f32::NAN,
+                };
+                // min <= max is part of validity: each slider's range stops at the other.
+                let hi = value(s, hi_key);
+                ctl_in(ui, s, lo_key, f32::NEG_INFINITY, hi);
+                let lo = value(s, lo_key);
+                ctl_in(ui, s, hi_key, lo, f32::INFINITY);
+            }
+        }
+    }
+}
+
+/// A choice among powers of two in `lo..=hi` (capped at the device limit).
+fn pow2_combo(ui: &mut Ui, id: &str, v: &mut u32, lo: u32, hi: u32, text: &str) {
+    ui.horizontal(|ui| {
+        egui::ComboBox::from_id_salt(id)
+            .selected_text(format!("{v}²"))
+            .show_ui(ui, |ui| {
+                let mut r = lo.max(1);
+                while r <= hi {
+                    ui.selectable_value(v, r, format!("{r}²"));
+                    r *= 2;
+                }
+            });
+        ui.label(text);
+    });
 }

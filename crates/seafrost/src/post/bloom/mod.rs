@@ -18,6 +18,19 @@ crate::settings_struct! {
     }
 }
 
+/// The viewer's section (`seafrost view`), drawn from the schema.
+impl crate::schema::Panel for BloomSettings {
+    const TITLE: &'static str = "Bloom";
+    const ROWS: &'static [crate::schema::Row] = &[
+        crate::schema::Row::Keys(&["enabled"]),
+        crate::schema::Row::When {
+            key: "enabled",
+            on: true,
+            rows: &[crate::schema::Row::Keys(&["intensity", "radius"])],
+        },
+    ];
+}
+
 pub const WGSL: &str = include_str!("bloom.wgsl");
 const MAX_LEVELS: u32 = 6;
 

@@ -32,6 +32,28 @@ crate::settings_struct! {
     }
 }
 
+/// The viewer's section (`seafrost view`), drawn from the schema.
+impl crate::schema::Panel for ExposureSettings {
+    const TITLE: &'static str = "Exposure";
+    const ROWS: &'static [crate::schema::Row] = &[
+        crate::schema::Row::Keys(&["auto"]),
+        crate::schema::Row::When {
+            key: "auto",
+            on: false,
+            rows: &[crate::schema::Row::Keys(&["fixed_ev"])],
+        },
+        crate::schema::Row::Keys(&["compensation"]),
+        crate::schema::Row::When {
+            key: "auto",
+            on: true,
+            rows: &[
+                crate::schema::Row::Ordered("min_ev", "max_ev"),
+                crate::schema::Row::Keys(&["speed_up", "speed_down"]),
+            ],
+        },
+    ];
+}
+
 pub const WGSL: &str = include_str!("exposure.wgsl");
 /// Every `STRIDE`-th pixel in x and y votes; enough for a mean and 4× cheaper.
 const STRIDE: u32 = 2;

@@ -113,6 +113,29 @@ crate::settings_struct! {
     }
 }
 
+/// The viewer's section (`seafrost view`), drawn from the schema.
+impl crate::schema::Panel for CameraBlurSettings {
+    const TITLE: &'static str = "Camera motion blur";
+    const ROWS: &'static [crate::schema::Row] = &[
+        crate::schema::Row::Keys(&["enabled", "shutter"]),
+        crate::schema::Row::When {
+            key: "enabled",
+            on: true,
+            rows: &[crate::schema::Row::Keys(&[
+                "near_mask",
+                "mask_ramp",
+                "rotation_override",
+                "samples",
+                "max_passes",
+                "iterative",
+                "max_length",
+                "skip_below_px",
+                "jitter",
+            ])],
+        },
+    ];
+}
+
 crate::settings_struct! {
     /// Object motion blur settings (`[render.object_blur]`).
     #[derive(Clone, Debug, PartialEq)]
@@ -134,6 +157,26 @@ crate::settings_struct! {
         /// Per-pixel jitter of the taps, [0, 1].
         pub jitter: f32 = 1.0 => "jitter", range(0.0, 1.0);
     }
+}
+
+/// The viewer's section (`seafrost view`), drawn from the schema.
+impl crate::schema::Panel for ObjectBlurSettings {
+    const TITLE: &'static str = "Object motion blur";
+    const ROWS: &'static [crate::schema::Row] = &[
+        crate::schema::Row::Keys(&["enabled"]),
+        crate::schema::Row::When {
+            key: "enabled",
+            on: true,
+            rows: &[crate::schema::Row::Keys(&[
+                "samples",
+                "max_passes",
+                "iterative",
+                "threshold_px",
+                "max_length",
+                "jitter",
+            ])],
+        },
+    ];
 }
 
 impl CameraBlurSettings {

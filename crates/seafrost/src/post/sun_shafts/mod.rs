@@ -78,6 +78,32 @@ crate::settings_struct! {
     }
 }
 
+/// The viewer's section (`seafrost view`), drawn from the schema.
+impl crate::schema::Panel for SunShaftsSettings {
+    const TITLE: &'static str = "Sun shafts";
+    const ROWS: &'static [crate::schema::Row] = &[
+        crate::schema::Row::Keys(&["enabled"]),
+        crate::schema::Row::When {
+            key: "enabled",
+            on: true,
+            rows: &[crate::schema::Row::Keys(&[
+                "intensity",
+                "density",
+                "decay",
+                "mask_distance",
+                "lobe_sharpness",
+                "max_luminance",
+                "fog_shadow",
+                "downsample",
+                "samples",
+                "passes",
+                "iterative",
+                "fade_margin",
+            ])],
+        },
+    ];
+}
+
 impl SunShaftsSettings {
     /// Check every range; the message names the setting.
     pub fn validate(&self) -> Result<(), String> {
