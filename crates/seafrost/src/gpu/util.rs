@@ -308,3 +308,38 @@ mod tests {
         }
     }
 }
+
+/// Begin a pass that draws into `color` (loaded, or cleared with `color_load`) over the depth
+/// already in `depth` (loaded and kept): the scene's forward passes, the sky, the water.
+pub fn color_depth_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    label: &str,
+    color: &wgpu::TextureView,
+    color_load: wgpu::LoadOp<wgpu::Color>,
+    depth: &wgpu::TextureView,
+    occlusion_query_set: Option<&wgpu::QuerySet>,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: color,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: color_load,
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: depth,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Load,
+                store: wgpu::StoreOp::Store,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: None,
+        occlusion_query_set,
+        multiview_mask: None,
+    })
+}

@@ -16,6 +16,7 @@ use crate::frame::uniforms::LIGHTS_PER_PASS;
 use crate::frame::{FrameContext, Recorder, names};
 use crate::gpu::Gpu;
 use crate::gpu::formats::*;
+use crate::gpu::util;
 
 pub const WGSL: &str = include_str!("scene.wgsl");
 
@@ -255,29 +256,14 @@ impl ScenePass {
         let lights = ctx.light_spheres();
         let visible: Vec<usize> = ctx.visible().collect();
         rec.scope(names::OPAQUE, |enc, stats, tg| {
-            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some(names::OPAQUE),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: tg.hdr_current(),
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &tg.depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Load,
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = util::color_depth_pass(
+                enc,
+                names::OPAQUE,
+                tg.hdr_current(),
+                wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                &tg.depth_view,
+                None,
+            );
             pass.set_bind_group(0, g.frame_bind(), &[]);
             for b in 0..ctx.light_batches {
                 pass.set_bind_group(3, &g.batch_bind, &[UniformArray::offset(b)]);

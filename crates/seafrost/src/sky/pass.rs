@@ -179,29 +179,14 @@ impl SkyPass {
             return false;
         };
         rec.scope(names::SKY, |enc, stats, tg| {
-            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some(names::SKY),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: tg.hdr_current(),
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Load,
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &tg.depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Load,
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = util::color_depth_pass(
+                enc,
+                names::SKY,
+                tg.hdr_current(),
+                wgpu::LoadOp::Load,
+                &tg.depth_view,
+                None,
+            );
             self.draw_background(&mut pass, bind);
             stats.draw(names::SKY, 1);
         });

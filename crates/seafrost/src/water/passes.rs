@@ -11,6 +11,7 @@ use crate::frame::uniforms::FrameUniform;
 use crate::frame::{FrameContext, FrameStats, MirrorView, Recorder, Targets, View, names};
 use crate::gpu::Gpu;
 use crate::gpu::formats::HDR_FORMAT;
+use crate::gpu::util;
 use crate::sky::SkyPass;
 use glam::Vec3;
 
@@ -140,29 +141,14 @@ impl WaterEffect {
         let refl = &self.reflection;
         rec.scope(names::WATER_SURFACE, |enc, stats, tg| {
             let query = refl.query_set();
-            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some(names::WATER_SURFACE),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: tg.hdr_current(),
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Load,
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &tg.depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Load,
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: query,
-                multiview_mask: None,
-            });
+            let mut pass = util::color_depth_pass(
+                enc,
+                names::WATER_SURFACE,
+                tg.hdr_current(),
+                wgpu::LoadOp::Load,
+                &tg.depth_view,
+                query,
+            );
             // The water's visible pixels, for the reflection's update tricks.
             if query.is_some() {
                 pass.begin_occlusion_query(0);
