@@ -26,26 +26,30 @@ pub enum FreezeMode {
     Loop,
 }
 
-/// A dynamic freeze: scales an object's frost amount by a factor in [0, 1] over scene time.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FreezeSchedule {
-    pub mode: FreezeMode,
-    /// Scene time (s) when the transition starts.
-    pub start: f32,
-    /// Seconds a freeze (or thaw) takes, in [0.01, 1e5].
-    pub duration: f32,
-    /// Loop only: seconds held frozen and held clear, in [0, 1e5].
-    pub hold: f32,
-}
+crate::settings_choice!(SnowSpace {
+    World = "world",
+    Object = "object",
+});
 
-impl Default for FreezeSchedule {
-    fn default() -> Self {
-        FreezeSchedule {
-            mode: FreezeMode::Freeze,
-            start: 0.0,
-            duration: 4.0,
-            hold: 2.0,
-        }
+crate::settings_choice!(FreezeMode {
+    Freeze = "freeze",
+    Thaw = "thaw",
+    Loop = "loop",
+});
+
+crate::settings_struct! {
+    /// A dynamic freeze: scales an object's frost amount by a factor in [0, 1] over scene time
+    /// (`schedule = { mode, start, duration, hold }` of an object's `frost`).
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct FreezeSchedule in "schedule" {
+        /// Freeze, thaw, or loop.
+        pub mode: FreezeMode = FreezeMode::Freeze => "mode";
+        /// Scene time (s) when the transition starts.
+        pub start: f32 = 0.0 => "start (s)", range(-1e6, 1e6);
+        /// Seconds a freeze (or thaw) takes.
+        pub duration: f32 = 4.0 => "duration (s)", range(0.01, 1e5);
+        /// Loop only: seconds held frozen and held clear.
+        pub hold: f32 = 2.0 => "hold (s)", range(0.0, 1e5);
     }
 }
 
@@ -77,22 +81,25 @@ impl FreezeSchedule {
     }
 
     pub fn validate(&self) -> Result<(), String> {
-        range("freeze.start", self.start, -1e6, 1e6)?;
-        range("freeze.duration", self.duration, 0.01, 1e5)?;
-        range("freeze.hold", self.hold, 0.0, 1e5)
+        crate::schema::check_at(self, "freeze")
     }
 }
 
-/// An object's frost: the one switch ([`Frost::amount`]), and optionally how it changes.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct Frost {
-    /// Frost amount in [0, 1]: 0 = not frozen, 1 = fully frozen. With a schedule, the amount
-    /// when the schedule's factor is 1.
-    pub amount: f32,
-    /// Which up the snow follows.
-    pub snow_space: SnowSpace,
-    /// A dynamic freeze or thaw; `None` = constant `amount`.
-    pub schedule: Option<FreezeSchedule>,
+crate::settings_struct! {
+    /// An object's frost: the one switch ([`Frost::amount`]), and optionally how it changes
+    /// (`frost = { amount, snow_space, schedule }` on a scene file's object).
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Frost in "frost" {
+        /// Frost amount: 0 = not frozen, 1 = fully frozen. With a schedule, the amount when the
+        /// schedule's factor is 1.
+        pub amount: f32 = 0.0 => "frozen", range(0.0, 1.0);
+        /// Which up the snow follows.
+        pub snow_space: SnowSpace = SnowSpace::World => "snow follows";
+    }
+    nested {
+        /// A dynamic freeze or thaw; `None` = constant `amount`.
+        pub schedule: Option<FreezeSchedule> = None;
+    }
 }
 
 impl Frost {
@@ -119,18 +126,10 @@ impl Frost {
     }
 
     pub fn validate(&self) -> Result<(), String> {
-        range("frozen", self.amount, 0.0, 1.0)?;
+        crate::schema::check_at(self, "")?;
         if let Some(s) = &self.schedule {
             s.validate()?;
         }
         Ok(())
-    }
-}
-
-fn range(name: &str, v: f32, lo: f32, hi: f32) -> Result<(), String> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(())
-    } else {
-        Err(format!("{name} = {v} is out of range [{lo}, {hi}]"))
     }
 }

@@ -311,30 +311,20 @@ impl Default for PointLight {
     }
 }
 
-/// The sun, driven by a time of day.
-#[derive(Clone, Debug)]
-pub struct Sun {
-    /// Hour of day at t = 0, in [0, 24).
-    pub time_of_day: f32,
-    /// Hours advanced per second of scene time (0 = fixed).
-    pub hours_per_second: f32,
-    /// Compass direction (degrees from +z toward +x) of the sun at noon.
-    pub azimuth_deg: f32,
-    /// Highest elevation of the sun at noon, degrees.
-    pub max_elevation_deg: f32,
-    /// Illuminance scale of the sun at zenith.
-    pub intensity: f32,
-}
-
-impl Default for Sun {
-    fn default() -> Self {
-        Sun {
-            time_of_day: 15.0,
-            hours_per_second: 0.0,
-            azimuth_deg: 180.0,
-            max_elevation_deg: 60.0,
-            intensity: 10.0,
-        }
+crate::settings_struct! {
+    /// The sun, driven by a time of day (`[sun]` in a scene file; the viewer's "Sun" section).
+    #[derive(Clone, Debug, PartialEq)]
+    pub struct Sun in "sun" {
+        /// Hour of day at t = 0.
+        pub time_of_day: f32 = 15.0 => "time of day (h)", range(0.0, 24.0);
+        /// Hours advanced per second of scene time (0 = fixed).
+        pub hours_per_second: f32 = 0.0 => "hours per second", range(-100.0, 100.0);
+        /// Compass direction (degrees from +z toward +x) of the sun at noon.
+        pub azimuth_deg: f32 = 180.0 => "noon azimuth (°)", range(-360.0, 360.0);
+        /// Highest elevation of the sun at noon, degrees.
+        pub max_elevation_deg: f32 = 60.0 => "noon elevation (°)", range(0.0, 90.0);
+        /// Illuminance scale of the sun at zenith.
+        pub intensity: f32 = 10.0 => "intensity", range(0.0, 1e6), log(0.01);
     }
 }
 
@@ -363,24 +353,21 @@ impl Sun {
     }
 }
 
-/// Camera optics and its path.
-#[derive(Clone, Debug)]
-pub struct Camera {
-    /// Vertical field of view in degrees.
-    pub fov_y_deg: f32,
-    pub near: f32,
-    pub far: f32,
-    pub path: CameraPath,
-}
-
-impl Default for Camera {
-    fn default() -> Self {
-        Camera {
-            fov_y_deg: 60.0,
-            near: 0.1,
-            far: 2000.0,
-            path: CameraPath::fixed(Vec3::new(0.0, 5.0, 20.0), Vec3::ZERO),
-        }
+crate::settings_struct! {
+    /// Camera optics and its path (`[camera]` in a scene file; its flight is `keys` and
+    /// `duration` there). `far > near` is checked after the ranges.
+    #[derive(Clone, Debug)]
+    pub struct Camera in "camera" {
+        /// Vertical field of view in degrees.
+        pub fov_y_deg: f32 = 60.0 => "vertical fov (°)", range(1.0, 179.0);
+        /// Near plane distance, metres (reversed-z depth keeps precision far away).
+        pub near: f32 = 0.1 => "near plane (m)", range(0.001, 1000.0), log(0.001);
+        /// Far plane distance, metres: the sky and the culling's reach.
+        pub far: f32 = 2000.0 => "far plane (m)", range(0.01, 1e7), log(0.01);
+    }
+    nested {
+        /// The flight through keyframes.
+        pub path: CameraPath = CameraPath::fixed(Vec3::new(0.0, 5.0, 20.0), Vec3::ZERO);
     }
 }
 

@@ -412,12 +412,6 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
     }
 
     if let Some(sun) = &f.sun {
-        let p = "sun";
-        in_range(p, "time_of_day", sun.time_of_day, 0.0, 24.0)?;
-        in_range(p, "hours_per_second", sun.hours_per_second, -100.0, 100.0)?;
-        in_range(p, "azimuth_deg", sun.azimuth_deg, -360.0, 360.0)?;
-        in_range(p, "max_elevation_deg", sun.max_elevation_deg, 0.0, 90.0)?;
-        in_range(p, "intensity", sun.intensity, 0.0, 1e6)?;
         s.sun = Sun {
             time_of_day: sun.time_of_day,
             hours_per_second: sun.hours_per_second,
@@ -425,11 +419,17 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
             max_elevation_deg: sun.max_elevation_deg,
             intensity: sun.intensity,
         };
+        by_schema("sun", &s.sun)?;
     }
     if let Some(c) = &f.camera {
         let p = "camera";
-        in_range(p, "fov_y_deg", c.fov_y_deg, 1.0, 179.0)?;
-        positive(p, "near", c.near)?;
+        let optics = Camera {
+            fov_y_deg: c.fov_y_deg,
+            near: c.near,
+            far: c.far,
+            ..Default::default()
+        };
+        by_schema(p, &optics)?;
         if !(c.far.is_finite() && c.far > c.near) {
             return Err(derr(
                 "camera.far",

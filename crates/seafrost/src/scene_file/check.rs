@@ -90,26 +90,32 @@ pub(super) fn frost(p: &str, f: &Option<FrostDesc>) -> Result<crate::frozen::Fro
         return Ok(crate::frozen::Frost::default());
     };
     let fp = format!("{p}.frost");
-    in_range(&fp, "amount", fd.amount, 0.0, 1.0)?;
-    let schedule = match &fd.schedule {
-        Some(sd) => {
-            let sp = format!("{fp}.schedule");
-            in_range(&sp, "start", sd.start, -1e6, 1e6)?;
-            in_range(&sp, "duration", sd.duration, 0.01, 1e5)?;
-            in_range(&sp, "hold", sd.hold, 0.0, 1e5)?;
-            Some(crate::frozen::FreezeSchedule {
+    let frost = crate::frozen::Frost {
+        amount: fd.amount,
+        snow_space: fd.snow_space,
+        schedule: fd
+            .schedule
+            .as_ref()
+            .map(|sd| crate::frozen::FreezeSchedule {
                 mode: sd.mode,
                 start: sd.start,
                 duration: sd.duration,
                 hold: sd.hold,
-            })
-        }
-        None => None,
+            }),
     };
-    Ok(crate::frozen::Frost {
-        amount: fd.amount,
-        snow_space: fd.snow_space,
-        schedule,
+    by_schema(&fp, &frost)?;
+    if let Some(s) = &frost.schedule {
+        by_schema(&format!("{fp}.schedule"), s)?;
+    }
+    Ok(frost)
+}
+
+/// Range-check `s` by its schema ([`crate::schema`]) at the dotted path `path` of the scene
+/// file (`sun`, `objects.3.frost`); the error's path is the offending key's, so it is located.
+pub(super) fn by_schema<S: crate::schema::Settings>(path: &str, s: &S) -> Result<(), DescError> {
+    crate::schema::check_at(s, path).map_err(|msg| {
+        let key = msg.split_whitespace().next().unwrap_or(path).to_string();
+        derr(key, msg)
     })
 }
 

@@ -207,6 +207,13 @@ fn frost_and_floating() {
         "floating = {",
         &["half_extents"],
     );
+    // The schedule's ranges, from `FreezeSchedule`'s schema, at the object's line.
+    expect_error(
+        &text.replace("duration = 2.0 }", "duration = 0.0 }"),
+        d,
+        "frost = {",
+        &["frost.schedule.duration", "[0.01, 100000]"],
+    );
     expect_error(
         &text.replace("mode = \"loop\"", "mode = \"melt\""),
         d,
@@ -346,6 +353,23 @@ fn out_of_range_values_are_located() {
         d,
         "fov_y_deg = 500.0",
         &["fov_y_deg"],
+    );
+    // The camera's and the sun's ranges come from their schema (`seafrost::scene::{Camera,
+    // Sun}`): a near plane at 1e-38 (a black frame before) and a sun azimuth of 1e9 are located.
+    expect_error(
+        &base_with("fov_y_deg = 50.0", "fov_y_deg = 50.0\nnear = 1e-38"),
+        d,
+        "near = 1e-38",
+        &["camera.near", "[0.001, 1000]"],
+    );
+    expect_error(
+        &base_with(
+            "time_of_day = 15.5",
+            "time_of_day = 15.5\nazimuth_deg = 1e9",
+        ),
+        d,
+        "azimuth_deg = 1e9",
+        &["sun.azimuth_deg"],
     );
     expect_error(
         &base_with("version = 1", "version = 2"),

@@ -210,30 +210,32 @@ pub fn camera_ui(ui: &mut Ui, fly: &mut FlyCamera, cam: &mut Camera, current: &C
             .clamping(SliderClamping::Always)
             .text("fly speed (m/s)"),
     );
-    slider(ui, &mut cam.fov_y_deg, 20.0, 120.0, "vertical fov (°)");
+    ctl(ui, cam, "fov_y_deg");
     let p = current.position;
     ui.label(format!("position {:.1} {:.1} {:.1}", p.x, p.y, p.z));
 }
 
-/// The sun: "hour now" edits the time of day so that the hour at the current time is the one set.
+/// The sun (`seafrost::scene::Sun`'s schema): "hour now" edits the time of day so that the
+/// hour at the current time is the one set.
 pub fn sun_ui(ui: &mut Ui, sun: &mut Sun, time: f32) {
+    let tod = field::<Sun>("time_of_day");
     let mut hour = sun.hour_at(time);
-    if slider(ui, &mut hour, 0.0, 24.0, "time of day (h)").changed() {
+    let (lo, hi) = (tod.min, tod.max);
+    if slider(ui, &mut hour, lo, hi, tod.label).changed() {
         sun.time_of_day = (hour - sun.hours_per_second * time).rem_euclid(24.0);
     }
-    slider(ui, &mut sun.hours_per_second, -2.0, 2.0, "hours per second");
-    slider(ui, &mut sun.azimuth_deg, 0.0, 360.0, "noon azimuth (°)");
-    slider(
+    ctls(
         ui,
-        &mut sun.max_elevation_deg,
-        1.0,
-        90.0,
-        "noon elevation (°)",
+        sun,
+        &[
+            "hours_per_second",
+            "azimuth_deg",
+            "max_elevation_deg",
+            "intensity",
+        ],
     );
-    slider(ui, &mut sun.intensity, 0.0, 100.0, "intensity");
 }
 
-/// Changing `cascade_resolution` or `point_resolution` makes the viewer re-create the renderer.
 pub fn tonemap_ui(ui: &mut Ui, t: &mut Tonemapper) {
     ui.radio_value(t, Tonemapper::AcesFitted, "ACES (Narkowicz fit)");
     ui.radio_value(t, Tonemapper::Hable, "Hable (Uncharted 2)");
