@@ -1,73 +1,143 @@
 //! User-facing renderer settings, with documented ranges and defaults. Each validates into an
 //! error, never a panic. The GPU-side uniforms are separate `#[repr(C)]` mirrors.
 //!
-//! Each effect's settings live in its folder; [`RenderSettings`] gathers them.
+//! Each effect's settings live in its folder, declared once with `settings_struct!` (their
+//! keys, ranges, defaults and labels) and `schema::Panel` (their viewer section).
+//! [`RenderSettings`] gathers them: an effect whose settings are one such table is one line of
+//! the `tables` list below, which gives it its field here, its range check in
+//! [`RenderSettings::validate`], its section in [`RenderSettings::panels`] and its
+//! `[render.NAME]` table in [`RenderDesc`] (the scene file's `[render]`). The tonemapper (a
+//! choice), the water (nested tables) and the grade (looks) are written out.
 
 pub use crate::post::bloom::BloomSettings;
 pub use crate::post::exposure::ExposureSettings;
 pub use crate::post::tonemap::Tonemapper;
+use crate::schema::Overrides;
 pub use crate::shadow::ShadowSettings;
 pub use crate::sky::SkySettings;
+use serde::{Deserialize, Serialize};
 
-/// Everything the renderer lets a user tune. Effects add their own fields as they land.
-#[derive(Clone, Debug, PartialEq, Default)]
-pub struct RenderSettings {
-    pub shadows: ShadowSettings,
-    pub bloom: BloomSettings,
-    pub exposure: ExposureSettings,
-    pub sky: SkySettings,
-    pub tonemapper: Tonemapper,
-    /// The frost layer of frozen objects (`crate::frozen`).
-    pub frost: crate::frozen::FrostSettings,
-    /// The ocean surface (used when the scene's sea is enabled).
-    pub water: crate::water::WaterSettings,
-    /// Camera motion blur, and the camera's shutter (`crate::post::motion_blur`).
-    pub camera_blur: crate::post::motion_blur::CameraBlurSettings,
-    /// Object motion blur (`crate::post::motion_blur`).
-    pub object_blur: crate::post::motion_blur::ObjectBlurSettings,
-    /// Screen-space sun shafts (`crate::post::sun_shafts`).
-    pub sun_shafts: crate::post::sun_shafts::SunShaftsSettings,
-    /// Colour grading after tonemapping (`crate::post::grade`): the scene's looks by hour, or
-    /// a look that replaces them.
-    pub grade: crate::post::grade::GradeSettings,
+/// [`RenderSettings`] and [`RenderDesc`] from the list of table settings (see the module doc).
+macro_rules! render_settings {
+    (tables { $( $(#[doc = $doc:literal])* $f:ident : $t:ty, )* }) => {
+        /// Everything the renderer lets a user tune.
+        #[derive(Clone, Debug, PartialEq, Default)]
+        pub struct RenderSettings {
+            pub tonemapper: Tonemapper,
+            $( $(#[doc = $doc])* pub $f: $t, )*
+            /// The ocean surface (used when the scene's sea is enabled).
+            pub water: crate::water::WaterSettings,
+            /// Colour grading after tonemapping (`crate::post::grade`): the scene's looks by
+            /// hour, or a look that replaces them.
+            pub grade: crate::post::grade::GradeSettings,
+        }
+
+        /// `[render]` of a scene file: each table is the schema of one settings struct
+        /// ([`Overrides`]), every key optional; an absent key keeps its default.
+        #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+        #[serde(deny_unknown_fields, default)]
+        pub struct RenderDesc {
+            #[serde(skip_serializing_if = "Option::is_none")]
+            pub tonemapper: Option<Tonemapper>,
+            $(
+                $(#[doc = $doc])*
+                #[serde(skip_serializing_if = "Option::is_none")]
+                pub $f: Option<Overrides<$t>>,
+            )*
+            /// `[render.water]` (with `[render.water.ocean]` and `[render.water.grid]`), see
+            /// [`crate::water::WaterSettings`].
+            #[serde(skip_serializing_if = "Option::is_none")]
+            pub water: Option<crate::water::desc::WaterDesc>,
+        }
+
+        impl RenderSettings {
+            /// The viewer's sections of the table settings ([`crate::schema::Panel`], in each
+            /// effect's folder), in order. The water, the tonemapper and the grade have
+            /// sections of their own in the viewer.
+            pub fn panels(&mut self, v: &mut impl crate::schema::PanelVisitor) {
+                $( v.section(&mut self.$f); )*
+            }
+
+            /// Every table's declared ranges.
+            fn check_tables(&self) -> Result<(), String> {
+                $( crate::schema::check(&self.$f)?; )*
+                Ok(())
+            }
+        }
+
+        impl RenderDesc {
+            /// Everything but the water (whose table can fail to apply).
+            fn apply_plain(&self) -> RenderSettings {
+                let mut r = RenderSettings::default();
+                if let Some(t) = self.tonemapper {
+                    r.tonemapper = t;
+                }
+                $( if let Some(d) = &self.$f { d.apply(&mut r.$f); } )*
+                r
+            }
+        }
+    };
+}
+
+render_settings! {
+    tables {
+        shadows: ShadowSettings,
+        bloom: BloomSettings,
+        exposure: ExposureSettings,
+        sky: SkySettings,
+        /// Camera motion blur, and the camera's shutter (`crate::post::motion_blur`).
+        camera_blur: crate::post::motion_blur::CameraBlurSettings,
+        /// Object motion blur (`crate::post::motion_blur`).
+        object_blur: crate::post::motion_blur::ObjectBlurSettings,
+        /// Screen-space sun shafts (`crate::post::sun_shafts`).
+        sun_shafts: crate::post::sun_shafts::SunShaftsSettings,
+        /// The frost layer of frozen objects (`crate::frozen`; an object's own frost is its
+        /// `frost = { ... }`).
+        frost: crate::frozen::FrostSettings,
+    }
 }
 
 impl RenderSettings {
-    /// The viewer's sections of the effects that declare one ([`crate::schema::Panel`], in
-    /// each effect's folder), in the panel's order. The water (nested tables), the tonemapper
-    /// (a choice, not a table) and the grade (a look) have sections of their own in the viewer.
-    pub fn panels(&mut self, v: &mut impl crate::schema::PanelVisitor) {
-        v.section(&mut self.shadows);
-        v.section(&mut self.sky);
-        v.section(&mut self.camera_blur);
-        v.section(&mut self.object_blur);
-        v.section(&mut self.sun_shafts);
-        v.section(&mut self.frost);
-        v.section(&mut self.bloom);
-        v.section(&mut self.exposure);
-    }
-
-    /// Check every range. The message names the setting.
+    /// Check every range, then the rules between settings. The message names the setting.
     pub fn validate(&self) -> Result<(), String> {
-        use crate::schema::check;
-        check(&self.shadows)?;
-        check(&self.bloom)?;
+        self.check_tables()?;
         let e = &self.exposure;
-        check(e)?;
         if e.max_ev < e.min_ev {
             return Err(format!(
                 "exposure.max_ev = {} must be >= exposure.min_ev = {}",
                 e.max_ev, e.min_ev
             ));
         }
-        check(&self.sky)?;
-        self.frost.validate()?;
         self.water.validate()?;
         self.grade.validate()?;
-        self.camera_blur.validate()?;
-        self.object_blur.validate()?;
-        self.sun_shafts.validate()?;
         Ok(())
+    }
+}
+
+impl RenderDesc {
+    /// The renderer's defaults with this table's values on top. A key that does not fit
+    /// (a `[render.water.ocean]` key of another spectrum) is left out; [`RenderDesc::try_apply`]
+    /// reports it.
+    pub fn apply(&self) -> RenderSettings {
+        let mut r = self.apply_plain();
+        if let Some(d) = &self.water {
+            let mut w = r.water.clone();
+            if d.apply(&mut w).is_ok() {
+                r.water = w;
+            }
+        }
+        r
+    }
+
+    /// [`RenderDesc::apply`], failing on a key that does not fit, with a message that starts
+    /// with the key's dotted path under `render` (`water.ocean.fetch: ...`). Ranges are
+    /// [`RenderSettings::validate`]'s job.
+    pub fn try_apply(&self) -> Result<RenderSettings, String> {
+        let mut r = self.apply_plain();
+        if let Some(d) = &self.water {
+            d.apply(&mut r.water)?;
+        }
+        Ok(r)
     }
 }
 

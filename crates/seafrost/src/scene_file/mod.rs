@@ -19,9 +19,9 @@
 //! column.
 //!
 //! Growth: each subsystem owns one top-level table (`[sun]`, `[camera]`, `[sea]`, `[render]`,
-//! ...). A later effect adds its table as one more `Option<...>` field of [`SceneFile`] (for
-//! example `water: Option<WaterDesc>`), or one more field in [`RenderDesc`] for renderer
-//! settings, without touching the others. `version = 1` may be given; any other version is
+//! ...). Renderer settings are `[render.NAME]` tables of [`RenderDesc`], which comes with
+//! `RenderSettings` from one list (`render/settings.rs`): a new effect's table needs nothing
+//! here. `version = 1` may be given; any other version is
 //! rejected, so an incompatible change can bump it.
 
 mod build;
