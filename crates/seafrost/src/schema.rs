@@ -10,7 +10,8 @@
 //!   of range [0, 1]`);
 //! - [`Overrides`] is the scene file's table of the struct (`[render.camera_blur]`): every key
 //!   optional, unknown keys and wrong types rejected by the TOML parser with the span of the
-//!   offending text, and written back out by `to_toml`;
+//!   offending text, and written back out by `to_toml`; [`table`] reads and writes a whole
+//!   struct the same way where it is a table of another file (the grade's look files);
 //! - the viewer (`seafrost view`) takes each slider's range, scale, step and label.
 //!
 //! A field's type decides its [`Kind`] through [`Setting`]: `bool`, `u32`, `f32`, `[f32; N]`
@@ -489,6 +490,26 @@ impl<'de, S: Settings> Deserialize<'de> for Overrides<S> {
     }
 }
 
+/// A whole settings struct as a table inside a serde type, through [`Overrides`]: every key
+/// optional (absent keys keep the declared defaults), unknown keys and wrong types are the
+/// parser's errors, and every field is written out. For structs without nested tables; ranges
+/// are not checked here (that is [`check`]'s job, after reading). Use it on the field as
+/// `#[serde(with = "seafrost::schema::table")]`.
+pub mod table {
+    use super::{Overrides, Settings};
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Settings, Z: Serializer>(s: &S, z: Z) -> Result<Z::Ok, Z::Error> {
+        Overrides::from_settings(s).serialize(z)
+    }
+
+    pub fn deserialize<'de, S: Settings, D: Deserializer<'de>>(d: D) -> Result<S, D::Error> {
+        let mut s = S::default();
+        Overrides::<S>::deserialize(d)?.apply(&mut s);
+        Ok(s)
+    }
+}
+
 /// A key of `S`'s table, as [`KeySeed`] reads it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Key {
@@ -804,6 +825,35 @@ mod tests {
         let mut u = T::default();
         back.apply(&mut u);
         assert_eq!(u, t);
+    }
+
+    #[derive(serde::Serialize, serde::Deserialize, Debug, Default, PartialEq)]
+    #[serde(default)]
+    struct Outer {
+        #[serde(with = "super::table")]
+        t: U,
+    }
+
+    crate::settings_struct! {
+        #[derive(Clone, Debug, PartialEq)]
+        pub struct U in "u" {
+            pub x: f32 = 0.5 => "x", range(0.0, 1.0);
+            pub c: [f32; 2] = [0.1, 0.2] => "c";
+        }
+    }
+
+    #[test]
+    fn whole_tables_take_the_declared_defaults() {
+        let o: Outer = toml::from_str("[t]\nc = [1, 2]\n").unwrap();
+        assert_eq!((o.t.x, o.t.c), (0.5, [1.0, 2.0]));
+        let o: Outer = toml::from_str("").unwrap();
+        assert_eq!(o.t, U::default());
+        let text = toml::to_string(&o).unwrap();
+        assert_eq!(text, "[t]\nx = 0.5\nc = [0.1, 0.2]\n");
+        assert_eq!(toml::from_str::<Outer>(&text).unwrap(), o);
+        let e = toml::from_str::<Outer>("[t]\ny = 1\n").unwrap_err();
+        assert!(e.message().contains("unknown field `y`"), "{e}");
+        assert_eq!(e.span().map(|s| s.start), Some(4), "{e}");
     }
 
     #[test]
