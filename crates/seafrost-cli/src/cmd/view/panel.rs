@@ -10,7 +10,7 @@
 //! `RenderSettings::validate` rejects.
 
 use super::fly::{self, FlyCamera};
-use super::schema_ui::{self, ctl, ctls, elem_in, field};
+use super::schema_ui::{self, ctl, ctls, elem, elem_in, field};
 use egui::{Slider, SliderClamping, Ui};
 use seafrost::render::{FrameStats, RenderSettings, Tonemapper};
 use seafrost::scene::{Camera, CameraPose, Sun};
@@ -243,14 +243,15 @@ pub fn tonemap_ui(ui: &mut Ui, t: &mut Tonemapper) {
 }
 
 /// `post.grade`: on/off, and a live look that replaces the scene's looks by hour (it starts
-/// from the scene's look of the current hour), with every operation of the look and a button
-/// that writes it as a look file (`seafrost grade --look`, scene `[grade] look`).
+/// from the scene's look of the current hour), with every operation of the look (each part's
+/// sliders from its schema: `Sharpen`, `Levels`, ... are `settings_struct!`s) and a button that
+/// writes it as a look file (`seafrost grade --look`, scene `[grade] look`).
 pub fn grade_ui(
     ui: &mut Ui,
     g: &mut seafrost::post::grade::GradeSettings,
     scheduled: Option<&seafrost::post::grade::Look>,
 ) {
-    use seafrost::post::grade::{Adjust, Grain, Levels, Look, PhotoFilter, Sharpen};
+    use seafrost::post::grade::{Levels, Look};
     ui.checkbox(&mut g.enabled, "enabled");
     let mut live = g.look.is_some();
     if ui
@@ -271,86 +272,33 @@ pub fn grade_ui(
     }
     let Some(look) = &mut g.look else { return };
     ui.add_enabled_ui(g.enabled, |ui| {
-        slider(
-            ui,
-            &mut look.sharpen.amount,
-            Sharpen::AMOUNT.0,
-            Sharpen::AMOUNT.1,
-            "sharpen",
-        );
+        ctl(ui, &mut look.sharpen, "amount");
         ui.label("levels");
         let l = &mut look.levels;
-        slider(ui, &mut l.in_black, 0.0, 1.0, "input black");
-        slider(ui, &mut l.in_white, 0.0, 1.0, "input white");
+        ctls(ui, l, &["in_black", "in_white"]);
         // Keep the input range valid (in_white − in_black ≥ 1/255) while dragging.
         let gap = Levels::MIN_INPUT_RANGE * 1.01;
         l.in_white = l.in_white.max((l.in_black + gap).min(1.0));
         l.in_black = l.in_black.min(l.in_white - gap);
-        log_slider(ui, &mut l.gamma, Levels::GAMMA.0, Levels::GAMMA.1, "gamma");
-        slider(ui, &mut l.out_black, 0.0, 1.0, "output black");
-        slider(ui, &mut l.out_white, 0.0, 1.0, "output white");
+        ctls(ui, l, &["gamma", "out_black", "out_white"]);
         ui.label("adjust");
-        let a = &mut look.adjust;
-        slider(
+        ctls(
             ui,
-            &mut a.brightness,
-            Adjust::RANGE.0,
-            Adjust::RANGE.1,
-            "brightness",
-        );
-        slider(
-            ui,
-            &mut a.contrast,
-            Adjust::RANGE.0,
-            Adjust::RANGE.1,
-            "contrast",
-        );
-        slider(
-            ui,
-            &mut a.saturation,
-            Adjust::RANGE.0,
-            Adjust::RANGE.1,
-            "saturation",
+            &mut look.adjust,
+            &["brightness", "contrast", "saturation"],
         );
         ui.label("selective colour (CMYK)");
-        rgb_sliders(
-            ui,
-            &mut look.selective.color,
-            0.0,
-            1.0,
-            "target colour",
-            false,
-        );
+        let sel = &mut look.selective;
+        ctl(ui, sel, "color");
         for (i, name) in ["cyan", "magenta", "yellow", "black"].iter().enumerate() {
-            slider(ui, &mut look.selective.cmyk[i], -1.0, 1.0, name);
+            elem(ui, sel, "cmyk", i, |_| name.to_string());
         }
         ui.label("photo filter");
-        rgb_sliders(
-            ui,
-            &mut look.photo_filter.color,
-            0.0,
-            1.0,
-            "filter colour",
-            false,
-        );
-        slider(
-            ui,
-            &mut look.photo_filter.density,
-            PhotoFilter::DENSITY.0,
-            PhotoFilter::DENSITY.1,
-            "density",
-        );
+        ctls(ui, &mut look.photo_filter, &["color", "density"]);
         ui.label("grain");
-        slider(
-            ui,
-            &mut look.grain.amount,
-            Grain::AMOUNT.0,
-            Grain::AMOUNT.1,
-            "amount",
-        );
-        slider(ui, &mut look.grain.luma_weight, 0.0, 1.0, "luma weight");
+        ctls(ui, &mut look.grain, &["amount", "luma_weight"]);
         if let Some(lut) = &mut look.lut {
-            slider(ui, &mut lut.mix, 0.0, 1.0, "LUT mix");
+            ctl(ui, lut, "mix");
         }
         ui.horizontal(|ui| {
             if ui.button("Save as viewer-look.toml").clicked() {
@@ -364,31 +312,6 @@ pub fn grade_ui(
             }
         });
     });
-}
-
-/// A clamped logarithmic slider over `lo..=hi` (for defaults that are small against `hi`).
-fn log_slider(ui: &mut Ui, v: &mut f32, lo: f32, hi: f32, text: &str) -> egui::Response {
-    ui.add(
-        Slider::new(v, lo..=hi)
-            .logarithmic(true)
-            .smallest_positive(1e-3)
-            .clamping(SliderClamping::Always)
-            .text(text),
-    )
-}
-
-/// Three clamped sliders, one per colour channel, each over `lo..=hi` (logarithmic for values
-/// that are small against `hi`).
-fn rgb_sliders(ui: &mut Ui, v: &mut [f32; 3], lo: f32, hi: f32, text: &str, log: bool) {
-    for (c, name) in v.iter_mut().zip(["R", "G", "B"]) {
-        ui.add(
-            Slider::new(c, lo..=hi)
-                .logarithmic(log)
-                .smallest_positive(1e-4)
-                .clamping(SliderClamping::Always)
-                .text(format!("{text} {name}")),
-        );
-    }
 }
 
 /// `seafrost::water::WaterSettings` (ranges as validated there). The simulation

@@ -98,7 +98,7 @@ impl GradeSettings {
         match &self.look {
             Some(l) => l
                 .validate()
-                .map_err(|i| format!("grade.look.{} = {}", i.key, i.message)),
+                .map_err(|i| format!("grade.look.{}", i.message)),
             None => Ok(()),
         }
     }
@@ -420,7 +420,7 @@ fn issue_error(src: &str, prefix: &str, issue: &LookIssue) -> GradeError {
     GradeError::Look {
         file: None,
         line,
-        message: format!("{key} = {}", issue.message),
+        message: format!("{prefix}{}", issue.message),
     }
 }
 
