@@ -35,6 +35,7 @@ pub(super) fn grade(
                     let s = embedded(f).map_err(|m| crate::post::grade::GradeError::Look {
                         file: None,
                         line: None,
+                        column: None,
                         message: m,
                     })?;
                     Look::from_toml_str(s, Path::new("."))

@@ -10,7 +10,7 @@
 //! name a value as `levels.gamma`.
 
 use super::Cube;
-use super::{GradeError, issue_error, line_of_key, read_text, toml_error};
+use super::{GradeError, issue_error, place_of_key, read_text, toml_error};
 use crate::schema::{self, Mut, Ref, Settings};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -379,11 +379,10 @@ impl Look {
         {
             let path = base_dir.join(&lut.file);
             let cube = Cube::load(&path).map_err(|e| match e {
-                GradeError::Io { path, source } => GradeError::Look {
-                    file: None,
-                    line: line_of_key(src, &format!("{prefix}lut.file")),
-                    message: format!("lut.file: cannot read '{}': {source}", path.display()),
-                },
+                GradeError::Io { path, source } => GradeError::look(
+                    place_of_key(src, &format!("{prefix}lut.file")),
+                    format!("lut.file: cannot read '{}': {source}", path.display()),
+                ),
                 e => e,
             })?;
             lut.cube = Some(Arc::new(cube));

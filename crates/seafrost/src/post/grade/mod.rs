@@ -51,16 +51,19 @@
 //! A look is TOML; every key is optional and the defaults are the identity:
 //!
 //! ```toml
-//! [sharpen]      # amount = 0.0            (−1 ..= 4; 0 is off, −1 is the plain blur)
-//! [levels]       # in_black = 0.0  in_white = 1.0  gamma = 1.0  out_black = 0.0  out_white = 1.0
-//! [adjust]       # brightness = 1.0  contrast = 1.0  saturation = 1.0
-//! [selective]    # color = [1.0, 0.0, 0.0]  cmyk = [0.0, 0.0, 0.0, 0.0]
-//! [photo_filter] # color = [1.0, 0.5, 0.2]  density = 0.0
-//! [grain]        # amount = 0.0  seed = 0  luma_weight = 0.0
-//! [lut]          # file = "film.cube" (relative to the look file)  mix = 1.0
+//! [sharpen]      # amount
+//! [levels]       # in_black  in_white  gamma  out_black  out_white
+//! [adjust]       # brightness  contrast  saturation
+//! [selective]    # color = [r, g, b]  cmyk = [c, m, y, k]
+//! [photo_filter] # color = [r, g, b]  density
+//! [grain]        # amount  seed  luma_weight
+//! [lut]          # file = "film.cube" (relative to the look file)  mix
 //! ```
 //!
-//! Unknown keys and values out of range are errors that name the line.
+//! Each key's default, range and meaning are declared once, on its part ([`Sharpen`],
+//! [`Levels`], [`Adjust`], [`Selective`], [`PhotoFilter`], [`Grain`], [`LookLut`]; see
+//! [`crate::schema`]); `docs/GRADING.md` tabulates them. Unknown keys, wrong types and values
+//! out of range are errors that give the line and column and name the key.
 
 pub mod cpu;
 pub mod cube;
@@ -133,10 +136,12 @@ pub const WGSL: &str = include_str!("grade.wgsl");
 /// Why a look, a schedule or a `.cube` file could not be used.
 #[derive(Debug)]
 pub enum GradeError {
-    /// A look or schedule is malformed or has a value out of range. `line` is 1-based.
+    /// A look or schedule is malformed or has a value out of range. `line` and `column`
+    /// (in characters) are 1-based: where the offending key or value is written.
     Look {
         file: Option<PathBuf>,
         line: Option<usize>,
+        column: Option<usize>,
         message: String,
     },
     /// A `.cube` file is malformed or uses what the parser does not support.
@@ -157,13 +162,16 @@ impl fmt::Display for GradeError {
             GradeError::Look {
                 file,
                 line,
+                column,
                 message,
             } => {
                 if let Some(p) = file {
                     write!(f, "{}: ", p.display())?;
                 }
-                if let Some(l) = line {
-                    write!(f, "line {l}: ")?;
+                match (line, column) {
+                    (Some(l), Some(c)) => write!(f, "line {l}, column {c}: ")?,
+                    (Some(l), None) => write!(f, "line {l}: ")?,
+                    _ => {}
                 }
                 write!(f, "{message}")
             }
@@ -198,15 +206,35 @@ impl GradeError {
         }
     }
 
+    /// The 1-based column (in characters) of a look or schedule error, where known.
+    pub fn column(&self) -> Option<usize> {
+        match self {
+            GradeError::Look { column, .. } => *column,
+            _ => None,
+        }
+    }
+
+    /// A look or schedule error at `at` (line, column), if known.
+    pub(crate) fn look(at: Option<(usize, usize)>, message: String) -> Self {
+        GradeError::Look {
+            file: None,
+            line: at.map(|a| a.0),
+            column: at.map(|a| a.1),
+            message,
+        }
+    }
+
     fn with_file(self, path: &Path) -> Self {
         match self {
             GradeError::Look {
                 file: None,
                 line,
+                column,
                 message,
             } => GradeError::Look {
                 file: Some(path.to_path_buf()),
                 line,
+                column,
                 message,
             },
             e => e,
@@ -327,32 +355,26 @@ impl LookSchedule {
         let raw: RawSchedule = toml::from_str(src).map_err(|e| toml_error(src, &e))?;
         let mut keys = Vec::with_capacity(raw.keyframe.len());
         if raw.keyframe.is_empty() {
-            return Err(GradeError::Look {
-                file: None,
-                line: None,
-                message: "a look schedule needs at least one [[keyframe]]".into(),
-            });
+            return Err(GradeError::look(
+                None,
+                "a look schedule needs at least one [[keyframe]]".into(),
+            ));
         }
         for (i, k) in raw.keyframe.into_iter().enumerate() {
             let prefix = format!("keyframe[{i}].");
-            let at = |key: &str| line_of_key(src, &format!("{prefix}{key}"));
+            let at = |key: &str| place_of_key(src, &format!("{prefix}{key}"));
             if !(k.hour.is_finite() && (0.0..24.0).contains(&k.hour)) {
-                return Err(GradeError::Look {
-                    file: None,
-                    line: at("hour"),
-                    message: format!("{prefix}hour = {} is out of range [0, 24)", k.hour),
-                });
+                return Err(GradeError::look(
+                    at("hour"),
+                    format!("{prefix}hour = {} is out of range [0, 24)", k.hour),
+                ));
             }
             let look = match (k.file, k.look) {
                 (Some(file), None) => load(&file).map_err(|e| match e {
-                    GradeError::Io { path, source } => GradeError::Look {
-                        file: None,
-                        line: at("file"),
-                        message: format!(
-                            "{prefix}file: cannot read '{}': {source}",
-                            path.display()
-                        ),
-                    },
+                    GradeError::Io { path, source } => GradeError::look(
+                        at("file"),
+                        format!("{prefix}file: cannot read '{}': {source}", path.display()),
+                    ),
                     e => e,
                 })?,
                 (None, Some(mut look)) => {
@@ -362,20 +384,15 @@ impl LookSchedule {
                     look
                 }
                 _ => {
-                    return Err(GradeError::Look {
-                        file: None,
-                        line: at("hour"),
-                        message: format!("{prefix}: give exactly one of `file` or `look`"),
-                    });
+                    return Err(GradeError::look(
+                        at("hour"),
+                        format!("{prefix}: give exactly one of `file` or `look`"),
+                    ));
                 }
             };
             keys.push((k.hour, look));
         }
-        LookSchedule::new(keys).map_err(|message| GradeError::Look {
-            file: None,
-            line: None,
-            message,
-        })
+        LookSchedule::new(keys).map_err(|message| GradeError::look(None, message))
     }
 
     /// Read and parse a schedule file.
@@ -387,7 +404,7 @@ impl LookSchedule {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Line numbers
+// Places in the text
 // ---------------------------------------------------------------------------------------------
 
 fn read_text(path: &Path) -> Result<String, GradeError> {
@@ -399,33 +416,43 @@ fn read_text(path: &Path) -> Result<String, GradeError> {
 
 /// The 1-based line of byte offset `at` in `src`.
 pub(crate) fn line_at(src: &str, at: usize) -> usize {
-    1 + src.as_bytes()[..at.min(src.len())]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
+    line_col(src, at).0
 }
 
-fn toml_error(src: &str, e: &toml::de::Error) -> GradeError {
-    GradeError::Look {
-        file: None,
-        line: e.span().map(|s| line_at(src, s.start)),
-        message: e.message().trim_end().to_string(),
+/// The 1-based line and column (in characters) of byte offset `at` in `src`.
+fn line_col(src: &str, at: usize) -> (usize, usize) {
+    let mut at = at.min(src.len());
+    while !src.is_char_boundary(at) {
+        at -= 1;
     }
+    let before = &src[..at];
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    (
+        1 + before.matches('\n').count(),
+        1 + before[line_start..].chars().count(),
+    )
 }
 
+/// A TOML error (syntax, unknown key, wrong type) at the place its span starts.
+fn toml_error(src: &str, e: &toml::de::Error) -> GradeError {
+    GradeError::look(
+        e.span().map(|s| line_col(src, s.start)),
+        e.message().trim_end().to_string(),
+    )
+}
+
+/// A [`LookIssue`] of the look at `prefix` (`keyframe[1].look.`, or empty for a look file),
+/// at the place of its value.
 fn issue_error(src: &str, prefix: &str, issue: &LookIssue) -> GradeError {
     let key = format!("{prefix}{}", issue.key);
-    // The key itself, or its section when the key was left at its default.
-    let line = line_of_key(src, &key).or_else(|| line_of_key(src, key.rsplit_once('.')?.0));
-    GradeError::Look {
-        file: None,
-        line,
-        message: format!("{prefix}{}", issue.message),
-    }
+    // The key's value, or its section when the key was left at its default.
+    let at = place_of_key(src, &key).or_else(|| place_of_key(src, key.rsplit_once('.')?.0));
+    GradeError::look(at, format!("{prefix}{}", issue.message))
 }
 
-/// The line where the value of a dotted key (`keyframe[1].look.levels.gamma`) is written.
-fn line_of_key(src: &str, key: &str) -> Option<usize> {
+/// The line and column where the value of a dotted key (`keyframe[1].look.levels.gamma`) is
+/// written.
+fn place_of_key(src: &str, key: &str) -> Option<(usize, usize)> {
     use toml::de::{DeTable, DeValue};
     let doc = DeTable::parse(src).ok()?;
     let mut segments = Vec::new();
@@ -454,7 +481,7 @@ fn line_of_key(src: &str, key: &str) -> Option<usize> {
         span = Some(v.span());
         value = Some(v);
     }
-    span.map(|s| line_at(src, s.start))
+    span.map(|s| line_col(src, s.start))
 }
 
 #[cfg(test)]
@@ -475,6 +502,25 @@ mod tests {
         let src = "[[keyframe]]\nhour = 1\n[keyframe.look.adjust]\ncontrast = 9\n";
         let e = LookSchedule::from_toml_str(src, Path::new(".")).unwrap_err();
         assert_eq!(e.line(), Some(4), "{e}");
+    }
+
+    #[test]
+    fn columns_count_characters_from_one() {
+        // The unknown key, after a two-byte character on its line.
+        let src = "[adjust]\n\"é\" = 1\n";
+        let e = Look::from_toml_str(src, Path::new(".")).unwrap_err();
+        assert_eq!((e.line(), e.column()), (Some(2), Some(1)), "{e}");
+        // A value out of range: the column of the value.
+        let src = "[levels]\n  gamma =  0.01\n";
+        let e = Look::from_toml_str(src, Path::new(".")).unwrap_err();
+        assert_eq!((e.line(), e.column()), (Some(2), Some(12)), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("line 2, column 12: levels.gamma = 0.01"),
+            "{e}"
+        );
+        assert_eq!(line_col("aé\nb", 4), (2, 1));
+        assert_eq!(line_col("aé\nb", 3), (1, 3));
     }
 
     #[test]
