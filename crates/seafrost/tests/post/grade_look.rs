@@ -256,3 +256,213 @@ fn lerp_of_looks() {
     assert!((m.adjust.saturation - (a.adjust.saturation + b.adjust.saturation) / 2.0).abs() < 1e-6);
     assert!(m.validate().is_ok());
 }
+
+/// Every declared range of every part of the look (its `settings_struct!`), tried from a file:
+/// a value past either end is an error at the value's line and column that names the key; the
+/// ends themselves load.
+#[test]
+fn schema_ranges_are_errors_at_their_place_in_the_file() {
+    use seafrost::post::grade::{Adjust, Grain, Levels, LookLut, PhotoFilter, Selective, Sharpen};
+    use seafrost::schema::{Kind, Settings};
+
+    fn each_field<S: Settings>(tried: &mut usize) {
+        for f in S::FIELDS {
+            let n = match f.kind {
+                Kind::Float => 1,
+                Kind::Floats(n) => n,
+                _ => continue,
+            };
+            let lut = if S::PATH == "lut" {
+                "file = \"x.cube\"\n"
+            } else {
+                ""
+            };
+            let src = |v: f32| {
+                let value = if n == 1 {
+                    format!("{v:?}")
+                } else {
+                    let mut e = vec![format!("{:?}", f.min.max(0.0).min(f.max)); n];
+                    e[n - 1] = format!("{v:?}");
+                    format!("[{}]", e.join(", "))
+                };
+                format!("# a look\n[{}]\n{lut}\n  {} = {value}\n", S::PATH, f.key)
+            };
+            for bad in [f.min - 0.5, f.max + 0.5] {
+                if !bad.is_finite() {
+                    continue;
+                }
+                let text = src(bad);
+                let e = Look::from_toml_str(&text, Path::new("/nonexistent")).unwrap_err();
+                let key = format!("{}.{}", S::PATH, f.key);
+                let line = 4 + lut.lines().count();
+                let column = 3 + f.key.chars().count() + 3;
+                assert_eq!(
+                    (e.line(), e.column()),
+                    (Some(line), Some(column)),
+                    "{text}{e}"
+                );
+                let msg = e.to_string();
+                assert!(msg.contains(&key) && msg.contains("out of range"), "{msg}");
+                *tried += 1;
+            }
+            // The ends load, but for `in_black`'s top and `in_white`'s bottom, which the rule
+            // in_white − in_black ≥ 1/255 keeps out of reach, and the LUT (no such file).
+            for good in [f.min, f.max] {
+                let held_back = matches!(
+                    (S::PATH, f.key, good == f.max),
+                    ("levels", "in_black", true) | ("levels", "in_white", false) | ("lut", _, _)
+                );
+                if !held_back {
+                    let text = src(good);
+                    Look::from_toml_str(&text, Path::new("."))
+                        .unwrap_or_else(|e| panic!("{text}{e}"));
+                }
+            }
+        }
+    }
+
+    let mut tried = 0;
+    each_field::<Sharpen>(&mut tried);
+    each_field::<Levels>(&mut tried);
+    each_field::<Adjust>(&mut tried);
+    each_field::<Selective>(&mut tried);
+    each_field::<PhotoFilter>(&mut tried);
+    each_field::<Grain>(&mut tried);
+    each_field::<LookLut>(&mut tried);
+    // 16 ranged values, two ends each.
+    assert_eq!(tried, 32);
+
+    // Inline in a schedule, the key carries the keyframe's path.
+    let src = "[[keyframe]]\nhour = 3\n[keyframe.look.photo_filter]\ndensity = 10.5\n";
+    let e = LookSchedule::from_toml_str(src, Path::new(".")).unwrap_err();
+    assert_eq!((e.line(), e.column()), (Some(4), Some(11)), "{e}");
+    assert!(
+        e.to_string()
+            .contains("keyframe[0].look.photo_filter.density = 10.5 is out of range [0, 10]"),
+        "{e}"
+    );
+}
+
+/// The look made of every part's declared defaults is `Look::default()`, the identity; every
+/// default lies in its declared range; a file that writes every declared key at its default
+/// loads as that look; and moving any key that acts on the image (all but the target and
+/// filter colours, the grain's seed and luma weight, which only matter once their step is on)
+/// away from its default leaves the identity.
+#[test]
+fn schema_defaults_are_the_identity_look() {
+    use seafrost::post::grade::{Adjust, Grain, Levels, LookLut, PhotoFilter, Selective, Sharpen};
+    use seafrost::schema::{self, Mut, Settings};
+
+    let look = Look {
+        sharpen: Sharpen::default(),
+        levels: Levels::default(),
+        adjust: Adjust::default(),
+        selective: Selective::default(),
+        photo_filter: PhotoFilter::default(),
+        grain: Grain::default(),
+        lut: None,
+    };
+    assert_eq!(look, Look::default());
+    assert!(look.is_identity());
+    look.validate().unwrap();
+    schema::check(&LookLut::default()).unwrap();
+
+    fn table<S: Settings>(out: &mut String) {
+        schema::check(&S::default()).unwrap();
+        let o = schema::Overrides::from_settings(&S::default());
+        assert!(S::FIELDS.iter().all(|f| o.get(f.key).is_some()));
+        out.push_str(&format!(
+            "[{}]\n{}\n",
+            S::PATH,
+            toml::to_string(&o).unwrap()
+        ));
+    }
+    let mut text = String::new();
+    table::<Sharpen>(&mut text);
+    table::<Levels>(&mut text);
+    table::<Adjust>(&mut text);
+    table::<Selective>(&mut text);
+    table::<PhotoFilter>(&mut text);
+    table::<Grain>(&mut text);
+    assert!(text.contains("gamma = 1.0") && text.contains("cmyk = [0.0, 0.0, 0.0, 0.0]"));
+    assert_eq!(parse(&text).unwrap_or_else(|e| panic!("{text}{e}")), look);
+
+    let inert = [
+        "selective.color",
+        "photo_filter.color",
+        "grain.seed",
+        "grain.luma_weight",
+    ];
+    fn moved<S: Settings + Clone>(
+        inert: &[&str],
+        part: impl Fn(&mut Look) -> &mut S,
+    ) -> Vec<String> {
+        let mut acting = Vec::new();
+        for f in S::FIELDS {
+            let key = format!("{}.{}", S::PATH, f.key);
+            let mut l = Look::default();
+            // Another value in range: halfway to the nearer end that differs.
+            let step = |v: f32| {
+                if v < f.max {
+                    (v + f.max.min(v + 1.0)) / 2.0
+                } else {
+                    (v + f.min) / 2.0
+                }
+            };
+            match (f.get_mut)(part(&mut l)) {
+                Mut::Float(v) => *v = step(*v),
+                Mut::Floats(v) => v.iter_mut().for_each(|x| *x = step(*x)),
+                Mut::Int(v) => *v += 1,
+                _ => continue,
+            }
+            l.validate().unwrap_or_else(|e| panic!("{key}: {e}"));
+            assert_eq!(
+                l.is_identity(),
+                inert.contains(&key.as_str()),
+                "{key} moved from its default: {l:?}"
+            );
+            acting.push(key);
+        }
+        acting
+    }
+    let mut keys = Vec::new();
+    keys.extend(moved(&inert, |l| &mut l.sharpen));
+    keys.extend(moved(&inert, |l| &mut l.levels));
+    keys.extend(moved(&inert, |l| &mut l.adjust));
+    keys.extend(moved(&inert, |l| &mut l.selective));
+    keys.extend(moved(&inert, |l| &mut l.photo_filter));
+    keys.extend(moved(&inert, |l| &mut l.grain));
+    assert_eq!(keys.len(), 16, "{keys:?}");
+}
+
+/// The example looks load exactly the values they write: every key of the file has that value
+/// in the loaded look (written back by `to_toml`), and every other key its declared default.
+#[test]
+fn example_looks_load_the_values_they_write() {
+    let default = toml::from_str::<toml::Table>(&Look::default().to_toml()).unwrap();
+    for name in ["crysis", "day", "night", "sunset"] {
+        let path = repo().join(format!("looks/{name}.toml"));
+        let written: toml::Table =
+            toml::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let loaded: toml::Table = toml::from_str(&Look::load(&path).unwrap().to_toml()).unwrap();
+        let as_f32 = |v: &toml::Value| -> Vec<f32> {
+            match v {
+                toml::Value::Float(x) => vec![*x as f32],
+                toml::Value::Integer(i) => vec![*i as f32],
+                toml::Value::Array(a) => a
+                    .iter()
+                    .map(|x| x.as_float().or(x.as_integer().map(|i| i as f64)).unwrap() as f32)
+                    .collect(),
+                _ => panic!("{v:?}"),
+            }
+        };
+        for (part, keys) in &default {
+            for (key, d) in keys.as_table().unwrap() {
+                let w = written.get(part).and_then(|t| t.get(key)).unwrap_or(d);
+                let l = &loaded[part][key];
+                assert_eq!(as_f32(l), as_f32(w), "{name}: {part}.{key}");
+            }
+        }
+        assert!(written.keys().all(|k| default.contains_key(k)), "{name}");
+    }
+}
