@@ -466,3 +466,89 @@ fn example_looks_load_the_values_they_write() {
         assert!(written.keys().all(|k| default.contains_key(k)), "{name}");
     }
 }
+
+/// `docs/GRADING.md`'s table of look keys agrees with the declarations: each declared key has a
+/// row with its default and its range's ends.
+#[test]
+fn the_documented_table_is_the_schema() {
+    use seafrost::post::grade::{Adjust, Grain, Levels, LookLut, PhotoFilter, Selective, Sharpen};
+    use seafrost::schema::{Settings, Value};
+
+    let doc = std::fs::read_to_string(repo().join("docs/GRADING.md")).unwrap();
+    // (part, keys, defaults, range) of each row `| `[part] a`, `b` | d, e | range |`.
+    let rows: Vec<(String, Vec<String>, String, String)> = doc
+        .lines()
+        .filter_map(|l| {
+            let cells: Vec<&str> = l.split('|').map(str::trim).collect();
+            let head = cells.get(1)?.strip_prefix("`[")?;
+            let (part, keys) = head.split_once("] ")?;
+            let keys = keys
+                .split(", ")
+                .map(|k| k.trim_matches('`').to_string())
+                .collect();
+            Some((
+                part.to_string(),
+                keys,
+                cells[2].to_string(),
+                cells[3].to_string(),
+            ))
+        })
+        .collect();
+    let numbers = |s: &str| -> Vec<f32> {
+        s.replace('−', "-")
+            .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-'))
+            .filter_map(|t| t.trim_end_matches('.').parse().ok())
+            .collect()
+    };
+
+    fn each<S: Settings>(
+        rows: &[(String, Vec<String>, String, String)],
+        numbers: &dyn Fn(&str) -> Vec<f32>,
+    ) {
+        let d = S::default();
+        for f in S::FIELDS {
+            let (_, keys, defaults, range) = rows
+                .iter()
+                .find(|r| r.0 == S::PATH && r.1.iter().any(|k| k == f.key))
+                .unwrap_or_else(|| panic!("docs/GRADING.md has no row for {}.{}", S::PATH, f.key));
+            let i = keys.iter().position(|k| k == f.key).unwrap();
+            let want: Vec<f32> = match Value::of(f, &d) {
+                Value::Float(v) => vec![v],
+                Value::Int(v) => vec![v as f32],
+                Value::Floats(v) => v,
+                _ => continue,
+            };
+            let given = numbers(defaults);
+            let given = if given.len() == keys.len() * want.len() {
+                given[i * want.len()..(i + 1) * want.len()].to_vec()
+            } else {
+                given
+            };
+            assert_eq!(given, want, "{}.{}: default {defaults:?}", S::PATH, f.key);
+            let ends = numbers(range);
+            if f.min.is_finite() {
+                assert_eq!(
+                    &ends[..2],
+                    &[f.min, f.max],
+                    "{}.{}: {range:?}",
+                    S::PATH,
+                    f.key
+                );
+            } else {
+                assert!(
+                    ends.is_empty() || range.contains("u32"),
+                    "{}.{}: {range:?}",
+                    S::PATH,
+                    f.key
+                );
+            }
+        }
+    }
+    each::<Sharpen>(&rows, &numbers);
+    each::<Levels>(&rows, &numbers);
+    each::<Adjust>(&rows, &numbers);
+    each::<Selective>(&rows, &numbers);
+    each::<PhotoFilter>(&rows, &numbers);
+    each::<Grain>(&rows, &numbers);
+    each::<LookLut>(&rows, &numbers);
+}
