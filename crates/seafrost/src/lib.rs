@@ -18,6 +18,7 @@ pub mod camera;
 pub mod frame;
 pub mod frozen;
 pub mod gpu;
+pub mod limits;
 pub mod noise;
 pub mod post;
 pub mod render;

@@ -522,8 +522,13 @@ pub fn static_batches(scene: &Scene) -> Vec<(MeshData, usize, Vec<usize>)> {
             && !o.first_person
             && o.parent.is_none_or(|p| is_static(scene, p))
     }
-    let mut groups: std::collections::BTreeMap<(usize, i32, i32), (MeshData, Vec<usize>)> =
+    // (material, cell x, cell z, part): a cell's batch that would pass
+    // [`crate::limits::MAX_BATCH_VERTICES`] goes on in a new part, so that no batch outgrows
+    // a vertex buffer (100 objects of a 66 k-vertex sphere would make one of 320 MiB).
+    let mut groups: std::collections::BTreeMap<(usize, i32, i32, u32), (MeshData, Vec<usize>)> =
         Default::default();
+    let mut parts: std::collections::HashMap<(usize, i32, i32), u32> = Default::default();
+    let max = crate::limits::MAX_BATCH_VERTICES as usize;
     for (i, o) in scene.objects.iter().enumerate() {
         let mesh = &scene.meshes[o.mesh];
         let n = mesh.positions.len();
@@ -536,22 +541,41 @@ pub fn static_batches(scene: &Scene) -> Vec<(MeshData, usize, Vec<usize>)> {
             || o.in_reflection == InReflection::Hidden
             || !complete
             || m.determinant() <= 0.0
+            || n > max
         {
             continue;
         }
         let b = mesh.bounds();
         let c = m.transform_point3((b.min + b.max) * 0.5);
-        let key = (
+        let cell = (
             o.material,
             (c.x / BATCH_CELL).floor() as i32,
             (c.z / BATCH_CELL).floor() as i32,
         );
+        let part_no = parts.entry(cell).or_default();
+        let full = groups
+            .get(&(cell.0, cell.1, cell.2, *part_no))
+            .is_some_and(|g| g.0.positions.len() + n > max);
+        if full {
+            *part_no += 1;
+        }
+        let key = (cell.0, cell.1, cell.2, *part_no);
         let mut part = mesh.clone();
         part.transform(m);
         let e = groups.entry(key).or_insert_with(|| {
             (
                 MeshData {
-                    name: format!("reflection.batch.{}.{}.{}", key.0, key.1, key.2),
+                    name: format!(
+                        "reflection.batch.{}.{}.{}{}",
+                        key.0,
+                        key.1,
+                        key.2,
+                        if key.3 > 0 {
+                            format!(".{}", key.3)
+                        } else {
+                            String::new()
+                        }
+                    ),
                     ..Default::default()
                 },
                 Vec::new(),
@@ -564,6 +588,6 @@ pub fn static_batches(scene: &Scene) -> Vec<(MeshData, usize, Vec<usize>)> {
     groups
         .into_iter()
         .filter(|(_, (_, members))| members.len() > 1)
-        .map(|((mat, _, _), (mesh, members))| (mesh, mat, members))
+        .map(|((mat, ..), (mesh, members))| (mesh, mat, members))
         .collect()
 }

@@ -51,6 +51,27 @@ pub fn interleave(m: &MeshData) -> Vec<f32> {
     v
 }
 
+/// Refuse, before anything is created, a mesh whose vertex or index buffer is over the
+/// device's `max_buffer_size` (wgpu would panic in `create_buffer_init`). The scene's own
+/// limits ([`crate::limits::MAX_MESH_VERTICES`]) keep meshes under the 256 MiB every device
+/// allows; this catches a device that allows less.
+pub fn check_buffers(gpu: &Gpu, meshes: &[MeshData]) -> Result<(), String> {
+    let max = gpu.limits.max_buffer_size;
+    for m in meshes {
+        let vb = m.positions.len() as u64 * VERTEX_STRIDE;
+        let ib = m.indices.len() as u64 * 4;
+        if vb.max(ib) > max {
+            return Err(format!(
+                "mesh '{}' needs a {} buffer, over this device's limit of {}",
+                m.name,
+                crate::limits::bytes(vb.max(ib)),
+                crate::limits::bytes(max)
+            ));
+        }
+    }
+    Ok(())
+}
+
 pub fn upload_mesh(gpu: &Gpu, m: &MeshData) -> GpuMesh {
     let d = &gpu.device;
     let data = interleave(m);

@@ -13,6 +13,9 @@ pub mod util;
 
 use std::sync::{Arc, Mutex};
 
+/// How an out-of-memory error is marked among the collected errors.
+const OUT_OF_MEMORY: &str = "out of memory: ";
+
 /// Errors from creating or using the GPU.
 #[derive(Debug, thiserror::Error)]
 pub enum GpuError {
@@ -23,6 +26,8 @@ pub enum GpuError {
     NoAdapter { backend: String },
     #[error("could not create the GPU device on '{adapter}': {message}")]
     Device { adapter: String, message: String },
+    #[error("the GPU is out of memory: {0}")]
+    OutOfMemory(String),
     #[error("wgpu validation error (a bug in seafrost): {0}")]
     Validation(String),
     #[error("GPU device lost: {0}")]
@@ -104,8 +109,13 @@ impl Gpu {
         let sink = errors.clone();
         device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
             log::error!("wgpu: {e}");
+            // Out of memory is a runtime condition, not a bug: keep it apart.
+            let text = match &e {
+                wgpu::Error::OutOfMemory { .. } => format!("{OUT_OF_MEMORY}{e}"),
+                _ => e.to_string(),
+            };
             if let Ok(mut v) = sink.lock() {
-                v.push(e.to_string());
+                v.push(text);
             }
         }));
         let lost = errors.clone();
@@ -176,6 +186,8 @@ impl Gpu {
             Ok(())
         } else if let Some(lost) = errs.iter().find(|e| e.starts_with("device lost")) {
             Err(GpuError::Lost(lost.clone()))
+        } else if let Some(oom) = errs.iter().find_map(|e| e.strip_prefix(OUT_OF_MEMORY)) {
+            Err(GpuError::OutOfMemory(oom.to_string()))
         } else {
             Err(GpuError::Validation(errs.join("\n")))
         }

@@ -76,6 +76,8 @@ impl Renderer {
         check_size(gpu, size)?;
         settings.validate().map_err(RenderError::Settings)?;
         scene.validate()?;
+        crate::frame::gpu_scene::check_buffers(gpu, &scene.meshes)
+            .map_err(|e| RenderError::Scene(crate::scene::SceneError::Invalid(e)))?;
         let skin = crate::skin::SkinPass::new(gpu);
         let with_water = scene.sea.enabled && settings.water.enabled;
         let mut gpu_scene = SceneGpu::new(

@@ -40,13 +40,12 @@ use super::{
     ChannelValues, Joint, JointChannel, Material, MeshData, Object, Scene, SceneError,
     ShadingModel, Skin, SkinAnimation, TextureData, Transform,
 };
+use crate::limits::{AssetDir, FileKind, PathPolicy};
 use glam::{Mat4, Quat, Vec3};
 use gltf::accessor::{DataType, Dimensions};
 use std::collections::HashMap;
 use std::path::Path;
 
-/// Largest image side we decode, texels.
-const MAX_IMAGE_SIDE: u32 = 8192;
 /// Deepest node tree we follow (guards against cycles in malformed files).
 const MAX_DEPTH: usize = 256;
 
@@ -57,9 +56,10 @@ pub fn import_gltf(
     path: &Path,
     scene: &mut Scene,
     root: Transform,
+    policy: PathPolicy,
 ) -> Result<Vec<usize>, SceneError> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| SceneError::Gltf {
+    let bytes = crate::limits::read_file(path, FileKind::Gltf).map_err(|e| SceneError::Gltf {
         path: name.clone(),
         message: format!("cannot read: {e}"),
     })?;
@@ -67,17 +67,19 @@ pub fn import_gltf(
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "gltf".into());
-    import_gltf_slice(&bytes, &name, &stem, path.parent(), scene, root)
+    let dir = AssetDir::new(path.parent().unwrap_or(Path::new(".")), policy);
+    import_gltf_slice(&bytes, &name, &stem, Some(&dir), scene, root)
 }
 
 /// Import glTF bytes (.glb or .gltf JSON). `name_for_messages` appears in errors; object,
-/// mesh and material names get `prefix/` in front. `base_dir` resolves relative URIs; with
-/// `None`, only embedded data (GLB chunk, data: URIs) is allowed.
+/// mesh and material names get `prefix/` in front. `base_dir` resolves relative URIs, under
+/// its [`crate::limits::PathPolicy`]; with `None`, only embedded data (GLB chunk, data: URIs)
+/// is allowed.
 pub fn import_gltf_slice(
     bytes: &[u8],
     name_for_messages: &str,
     prefix: &str,
-    base_dir: Option<&Path>,
+    base_dir: Option<&AssetDir>,
     scene: &mut Scene,
     root: Transform,
 ) -> Result<Vec<usize>, SceneError> {
@@ -108,7 +110,7 @@ struct Importer<'a> {
 struct Loaded {
     doc: gltf::Document,
     buffers: Vec<Vec<u8>>,
-    base_dir: Option<std::path::PathBuf>,
+    base_dir: Option<AssetDir>,
 }
 
 impl Importer<'_> {
@@ -119,7 +121,7 @@ impl Importer<'_> {
     fn read_uri(
         &self,
         uri: &str,
-        base_dir: Option<&Path>,
+        base_dir: Option<&AssetDir>,
         what: &str,
     ) -> Result<Vec<u8>, SceneError> {
         if let Some(rest) = uri.strip_prefix("data:") {
@@ -137,11 +139,11 @@ impl Importer<'_> {
                 "{what}: external file '{uri}' but no folder to look in"
             )));
         };
-        let p = dir.join(uri_decode(uri));
-        std::fs::read(&p).map_err(|e| self.e(format!("{what}: cannot read '{}': {e}", p.display())))
+        dir.read(&uri_decode(uri), FileKind::Gltf)
+            .map_err(|e| self.e(format!("{what}: {e}")))
     }
 
-    fn load(&self, bytes: &[u8], base_dir: Option<&Path>) -> Result<Loaded, SceneError> {
+    fn load(&self, bytes: &[u8], base_dir: Option<&AssetDir>) -> Result<Loaded, SceneError> {
         let g = gltf::Gltf::from_slice(bytes)
             .map_err(|e| self.e(format!("not a valid glTF file: {e}")))?;
         if let Some(ext) = g.document.extensions_required().next() {
@@ -192,7 +194,7 @@ impl Importer<'_> {
         Ok(Loaded {
             doc: g.document,
             buffers,
-            base_dir: base_dir.map(|p| p.to_path_buf()),
+            base_dir: base_dir.cloned(),
         })
     }
 
@@ -247,7 +249,7 @@ impl Importer<'_> {
     fn run(
         &mut self,
         bytes: &[u8],
-        base_dir: Option<&Path>,
+        base_dir: Option<&AssetDir>,
         root: Transform,
     ) -> Result<Vec<usize>, SceneError> {
         let l = self.load(bytes, base_dir)?;
@@ -305,6 +307,8 @@ impl Importer<'_> {
         }
         let root_m = root.matrix();
         let mut added = vec![];
+        // (glTF mesh, primitive) → the scene mesh that nodes without skin share.
+        let mut shared: HashMap<(usize, usize), usize> = HashMap::new();
         for &ni in &order {
             let node = &nodes[ni];
             let Some(mesh) = node.mesh() else { continue };
@@ -319,6 +323,25 @@ impl Importer<'_> {
                     mesh.name().unwrap_or("?"),
                     prim.index()
                 );
+                // Nodes that share a glTF mesh share its data: an object per node, one mesh.
+                // (Only where the node has no skin and its placement has no shear; otherwise
+                // the data is changed per node.)
+                let place = placement(root_m * world[ni].unwrap_or(Mat4::IDENTITY));
+                if skin.is_none()
+                    && let Some(transform) = place
+                    && let Some(&mesh_index) = shared.get(&(mesh.index(), prim.index()))
+                {
+                    let material = self.material(&l, &prim.material())?;
+                    let oi = self.scene.add_object(Object {
+                        name: format!("{}/{}", self.prefix, node_name),
+                        mesh: mesh_index,
+                        material,
+                        transform,
+                        ..Default::default()
+                    });
+                    added.push(oi);
+                    continue;
+                }
                 let Some(mut md) = self.primitive(&l, &prim, &what)? else {
                     continue;
                 };
@@ -350,33 +373,20 @@ impl Importer<'_> {
                         md.joints = None;
                         md.weights = None;
                         let m = root_m * world[ni].unwrap_or(Mat4::IDENTITY);
-                        let (s, r, t) = m.to_scale_rotation_translation();
-                        let back = Mat4::from_scale_rotation_translation(s, r, t);
-                        if back.abs_diff_eq(
-                            m,
-                            1e-4 * (1.0
-                                + m.abs()
-                                    .to_cols_array()
-                                    .iter()
-                                    .fold(0.0f32, |a, &b| a.max(b))),
-                        ) && s.is_finite()
-                            && r.is_finite()
-                        {
-                            (
-                                Transform {
-                                    translation: t,
-                                    rotation: r,
-                                    scale: s,
-                                },
-                                None,
-                            )
-                        } else {
-                            md.transform(m);
-                            (Transform::default(), None)
+                        match placement(m) {
+                            Some(t) => (t, None),
+                            None => {
+                                md.transform(m);
+                                (Transform::default(), None)
+                            }
                         }
                     }
                 };
+                let shareable = skin.is_none() && place.is_some();
                 let mesh_index = self.scene.add_mesh(md);
+                if shareable {
+                    shared.insert((mesh.index(), prim.index()), mesh_index);
+                }
                 let oi = self.scene.add_object(Object {
                     name: format!("{}/{}", self.prefix, node_name),
                     mesh: mesh_index,
@@ -415,6 +425,15 @@ impl Importer<'_> {
             .ok_or_else(|| self.e(format!("{what}: no POSITION")))?;
         self.check_accessor(&pos_acc, what, Dimensions::Vec3, &f32s)?;
         let n = pos_acc.count();
+        // The budget, before any data is read: strips and fans become up to 3 indices a
+        // vertex, and a primitive without indices gets one a vertex.
+        let indices = prim.indices().map_or(n, |a| a.count());
+        let indices = match mode {
+            Mode::Triangles => indices,
+            _ => indices.saturating_mul(3),
+        };
+        crate::limits::check_geometry(n as u64, indices as u64, self.scene.geometry_totals())
+            .map_err(|e| self.e(format!("{what}: {e}")))?;
         let same_count = |a: &gltf::Accessor, name: &str| {
             if a.count() != n {
                 Err(self.e(format!(
@@ -578,20 +597,11 @@ impl Importer<'_> {
                 b[view.offset()..view.offset() + view.length()].to_vec()
             }
             gltf::image::Source::Uri { uri, .. } => {
-                self.read_uri(uri, l.base_dir.as_deref(), &what)?
+                self.read_uri(uri, l.base_dir.as_ref(), &what)?
             }
         };
-        let mut reader = image::ImageReader::new(std::io::Cursor::new(&bytes))
-            .with_guessed_format()
-            .map_err(|e| self.e(format!("{what}: {e}")))?;
-        let mut limits = image::Limits::default();
-        limits.max_image_width = Some(MAX_IMAGE_SIDE);
-        limits.max_image_height = Some(MAX_IMAGE_SIDE);
-        reader.limits(limits);
-        let decoded = reader
-            .decode()
-            .map_err(|e| self.e(format!("{what}: cannot decode: {e}")))?
-            .to_rgba8();
+        let decoded = crate::limits::decode_texture(&bytes)
+            .map_err(|e| self.e(format!("{what}: cannot decode: {e}")))?;
         let (w, h) = decoded.dimensions();
         let name = format!(
             "{}/{}{}",
@@ -978,4 +988,22 @@ fn step_keys(times: Vec<f32>, values: ChannelValues) -> (Vec<f32>, ChannelValues
             (t, ChannelValues::Scale(v))
         }
     }
+}
+
+/// `m` as a [`Transform`], when it is one (no shear, finite); `None` when it is not, and the
+/// vertices must be transformed instead.
+fn placement(m: Mat4) -> Option<Transform> {
+    let (s, r, t) = m.to_scale_rotation_translation();
+    let back = Mat4::from_scale_rotation_translation(s, r, t);
+    let tol = 1e-4
+        * (1.0
+            + m.abs()
+                .to_cols_array()
+                .iter()
+                .fold(0.0f32, |a, &b| a.max(b)));
+    (back.abs_diff_eq(m, tol) && s.is_finite() && r.is_finite()).then_some(Transform {
+        translation: t,
+        rotation: r,
+        scale: s,
+    })
 }

@@ -36,12 +36,10 @@ pub enum SceneError {
         message: String,
     },
     /// A file that could not be read.
-    #[error("{path}: {source}")]
-    Io {
-        path: String,
-        #[source]
-        source: std::io::Error,
-    },
+    /// The cause is part of the message, and not also a `source()`, so that a chain of
+    /// causes prints it once.
+    #[error("{path}: {error}")]
+    Io { path: String, error: std::io::Error },
     /// A glTF file that is missing, corrupt, or uses something we do not support.
     #[error("{path}: {message}")]
     Gltf { path: String, message: String },
@@ -432,6 +430,13 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// The vertices and indices of all the meshes.
+    pub fn geometry_totals(&self) -> (u64, u64) {
+        self.meshes.iter().fold((0, 0), |(v, i), m| {
+            (v + m.positions.len() as u64, i + m.indices.len() as u64)
+        })
+    }
+
     /// Add a mesh and return its index.
     pub fn add_mesh(&mut self, m: MeshData) -> usize {
         self.meshes.push(m);
@@ -450,9 +455,14 @@ impl Scene {
 
     /// Check that every index points at something and every mesh is drawable.
     pub fn validate(&self) -> Result<(), SceneError> {
+        let mut total = (0, 0);
         for (i, m) in self.meshes.iter().enumerate() {
             m.validate()
                 .map_err(|e| SceneError::Invalid(format!("mesh {i}: {e}")))?;
+            let (v, n) = (m.positions.len() as u64, m.indices.len() as u64);
+            crate::limits::check_geometry(v, n, total)
+                .map_err(|e| SceneError::Invalid(format!("mesh {i} '{}': {e}", m.name)))?;
+            total = (total.0 + v, total.1 + n);
         }
         for (i, t) in self.textures.iter().enumerate() {
             if t.width == 0 || t.height == 0 || t.rgba8.len() != (t.width * t.height * 4) as usize {

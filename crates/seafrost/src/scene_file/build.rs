@@ -3,6 +3,7 @@
 
 use super::check::*;
 use super::*;
+use crate::limits::{FileKind, read_file};
 use crate::scene::procedural;
 use crate::scene::{
     Camera, CameraKey, CameraPath, Material, MeshData, Object, PointLight, Scene, SceneError, Sea,
@@ -103,7 +104,16 @@ pub fn build_mesh(d: &MeshDesc, path: &str) -> Result<MeshData, DescError> {
             ..Default::default()
         };
         for (i, p) in d.parts.iter().enumerate() {
-            let part = build_mesh(p, &format!("{path}.parts.{i}"))?;
+            let q = format!("{path}.parts.{i}");
+            let part = build_mesh(p, &q)?;
+            // Each part is bounded; the whole is checked as it grows, so that many large
+            // parts are refused before they are all built.
+            crate::limits::check_geometry(
+                (all.positions.len() + part.positions.len()) as u64,
+                (all.indices.len() + part.indices.len()) as u64,
+                (0, 0),
+            )
+            .map_err(|e| derr(&q, format!("the mesh so far: {e}")))?;
             all.append(&part);
         }
         all
@@ -114,6 +124,12 @@ pub fn build_mesh(d: &MeshDesc, path: &str) -> Result<MeshData, DescError> {
     }
     m.name = name.into();
     Ok(m)
+}
+
+/// Refuse a mesh that would take the scene past [`crate::limits::check_geometry`]'s budget.
+fn within_budget(s: &Scene, m: &MeshData, path: &str) -> Result<(), DescError> {
+    let (v, i) = (m.positions.len() as u64, m.indices.len() as u64);
+    crate::limits::check_geometry(v, i, s.geometry_totals()).map_err(|e| derr(path, e))
 }
 
 /// Build a scene description into a scene and its render settings. Errors carry the dotted
@@ -153,12 +169,9 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
             }
             (None, Some(file)) => {
                 let bytes = match assets {
-                    Assets::Dir(dir) => std::fs::read(dir.join(file)).map_err(|e| {
-                        derr(
-                            format!("{p}.path"),
-                            format!("cannot read '{}': {e}", dir.join(file).display()),
-                        )
-                    })?,
+                    Assets::Dir(dir) => dir
+                        .read(file, FileKind::Texture)
+                        .map_err(|e| derr(format!("{p}.path"), e))?,
                     Assets::Embedded => embedded_asset(file.rsplit('/').next().unwrap_or(file))
                         .ok_or_else(|| {
                             derr(
@@ -168,9 +181,9 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
                         })?
                         .to_vec(),
                 };
-                let img = image::load_from_memory(&bytes)
-                    .map_err(|e| derr(format!("{p}.path"), format!("cannot decode '{file}': {e}")))?
-                    .to_rgba8();
+                let img = crate::limits::decode_texture(&bytes).map_err(|e| {
+                    derr(format!("{p}.path"), format!("cannot decode '{file}': {e}"))
+                })?;
                 let (w, h) = img.dimensions();
                 TextureData {
                     name: t.name.clone(),
@@ -204,6 +217,7 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
         tex_names.add(&n.name.clone(), s.textures.len(), &p)?;
         s.textures.push(n);
         for m in tp.meshes().into_iter().chain(tp.reflection_mesh()) {
+            within_budget(&s, &m, &p)?;
             mesh_names.add(&m.name.clone(), s.meshes.len(), &p)?;
             s.meshes.push(m);
         }
@@ -215,6 +229,7 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
             return Err(derr(&p, "a mesh needs a name"));
         }
         let md = build_mesh(m, &p)?;
+        within_budget(&s, &md, &p)?;
         mesh_names.add(&m.name, s.meshes.len(), &p)?;
         s.meshes.push(md);
     }
@@ -342,14 +357,13 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
             None => None,
         };
         let result = match assets {
-            Assets::Dir(dir) => {
-                let full = dir.join(&g.path);
-                match std::fs::read(&full) {
+            Assets::Dir(dir) => match dir.resolve(&g.path) {
+                Ok(full) => match read_file(&full, FileKind::Gltf) {
                     Ok(bytes) => crate::scene::gltf_import::import_gltf_slice(
                         &bytes,
                         &g.path,
                         &stem,
-                        full.parent(),
+                        Some(&dir.at(full.parent().unwrap_or(&dir.dir))),
                         &mut s,
                         root,
                     ),
@@ -357,8 +371,12 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
                         path: g.path.clone(),
                         message: format!("cannot read '{}': {e}", full.display()),
                     }),
-                }
-            }
+                },
+                Err(message) => Err(SceneError::Gltf {
+                    path: g.path.clone(),
+                    message,
+                }),
+            },
             Assets::Embedded => match embedded_asset(&file_name) {
                 Some(bytes) => crate::scene::gltf_import::import_gltf_slice(
                     bytes, &g.path, &stem, None, &mut s, root,

@@ -26,9 +26,12 @@ pub(super) fn grade(
     };
     match (&g.looks, &g.look) {
         (Some(p), None) => match assets {
-            Assets::Dir(d) => LookSchedule::load(&d.join(p))
-                .map(Some)
-                .map_err(|e| derr("grade.looks", msg(e))),
+            Assets::Dir(d) => LookSchedule::load(
+                &d.resolve(&p.to_string_lossy())
+                    .map_err(|m| derr("grade.looks", m))?,
+            )
+            .map(Some)
+            .map_err(|e| derr("grade.looks", msg(e))),
             Assets::Embedded => {
                 let src = embedded(p).map_err(|m| derr("grade.looks", m))?;
                 let load = |f: &Path| -> Result<Look, crate::post::grade::GradeError> {
@@ -47,7 +50,10 @@ pub(super) fn grade(
         },
         (None, Some(p)) => {
             let look = match assets {
-                Assets::Dir(d) => Look::load(&d.join(p)),
+                Assets::Dir(d) => Look::load(
+                    &d.resolve(&p.to_string_lossy())
+                        .map_err(|m| derr("grade.look", m))?,
+                ),
                 Assets::Embedded => Look::from_toml_str(
                     embedded(p).map_err(|m| derr("grade.look", m))?,
                     Path::new("."),

@@ -5,7 +5,7 @@
 //! drawn: procedural meshes and textures generated, glTF files imported, names resolved to
 //! indices, every value range-checked) and the [`RenderSettings`] (how it is rendered: the
 //! `[render]` table, and the looks by hour of `[grade]`). The embedded default scene is built
-//! through the same path ([`island::island_desc`]), which is how `scenes/island.toml` and
+//! through the same path ([`island::island_desc`]), which is how `island.toml` and
 //! [`island::island`] stay the same scene. See `scenes/README.md` for the format by example.
 //!
 //! This module sits above the renderer in the crate's layers (`docs/ARCHITECTURE.md`): a scene
@@ -38,10 +38,11 @@ pub use locate::{line_col, span_of};
 pub use render::*;
 pub use write::to_toml;
 
+use crate::limits::{AssetDir, FileError, FileKind, PathPolicy, read_text};
 use crate::render::RenderSettings;
 use crate::scene::{Scene, SceneError};
 use locate::located;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// A built scene file: what is drawn, and how the file asks for it to be rendered.
 #[derive(Clone, Debug, Default)]
@@ -84,8 +85,8 @@ pub(super) fn derr(path: impl Into<String>, message: impl Into<String>) -> DescE
 /// Where glTF files and images come from while building.
 #[derive(Clone, Copy)]
 pub enum Assets<'a> {
-    /// Files relative to this folder (the scene file's).
-    Dir(&'a Path),
+    /// Files relative to this folder (the scene file's), under its policy on paths.
+    Dir(&'a AssetDir),
     /// Only the project's embedded assets, looked up by file name (for the built-in scene).
     Embedded,
 }
@@ -98,29 +99,62 @@ pub fn embedded_asset(file_name: &str) -> Option<&'static [u8]> {
     }
 }
 
-/// Read and build a scene file. Relative paths inside it are relative to its folder.
+/// Read and build a scene file. Paths inside it are relative to its folder and must stay in
+/// it ([`PathPolicy::Confined`]); see [`load_scene_with`] for other policies.
 pub fn load_scene(path: &Path) -> Result<Loaded, SceneError> {
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let dir = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
+    load_scene_with(path, &AssetDir::new(dir, PathPolicy::Confined))
+}
+
+/// Read and build a scene file whose paths are resolved by `assets` (its `dir` should be the
+/// scene file's folder; its `root` and policy say where they may lead).
+///
+/// The file is read by [`crate::limits::read_text`]: a regular file within the size limit
+/// of scene files, UTF-8 (an error gives the line and column of the first bad byte).
+pub fn load_scene_with(path: &Path, assets: &AssetDir) -> Result<Loaded, SceneError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
-        path: name.clone(),
-        source: e,
+    let text = read_text(path, FileKind::Scene).map_err(|e| match e {
+        FileError::NotUtf8 { line, column } => SceneError::Parse {
+            path: name.clone(),
+            line,
+            column,
+            message: "not UTF-8 text".into(),
+        },
+        e => SceneError::Io {
+            path: name.clone(),
+            error: e.into(),
+        },
     })?;
-    let base = path
-        .parent()
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| PathBuf::from("."));
-    parse_scene(&text, &name, &base)
+    parse_scene_with(&text, &name, assets)
 }
 
 /// Parse and build scene-file text. `path_for_messages` names the file in errors; relative
-/// paths resolve against `base_dir`.
+/// paths resolve against `base_dir` and must stay inside it.
 pub fn parse_scene(
     text: &str,
     path_for_messages: &str,
     base_dir: &Path,
 ) -> Result<Loaded, SceneError> {
+    parse_scene_with(
+        text,
+        path_for_messages,
+        &AssetDir::new(base_dir, PathPolicy::Confined),
+    )
+}
+
+/// [`parse_scene`] with paths resolved by `assets`.
+pub fn parse_scene_with(
+    text: &str,
+    path_for_messages: &str,
+    assets: &AssetDir,
+) -> Result<Loaded, SceneError> {
     let file = parse_scene_file(text, path_for_messages)?;
-    build_scene(&file, Assets::Dir(base_dir)).map_err(|e| located(text, path_for_messages, &e))
+    build_scene(&file, Assets::Dir(assets)).map_err(|e| located(text, path_for_messages, &e))
 }
 
 /// Parse scene-file text into its description without building it.

@@ -10,6 +10,7 @@ use std::path::Path;
 /// the sky), cycles are not.
 const LAYERS: &[(&str, u32)] = &[
     ("gpu", 1),
+    ("limits", 1),
     ("shaders", 1),
     ("camera", 1),
     ("schema", 1),

@@ -12,3 +12,4 @@ mod scene_assets;
 mod scene_file;
 mod scene_gltf;
 mod scene_island;
+mod scene_limits;

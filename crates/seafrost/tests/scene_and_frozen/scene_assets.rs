@@ -51,5 +51,5 @@ fn flag_glb_is_reproducible() {
 #[test]
 fn island_toml_is_reproducible() {
     let text = seafrost::scene_file::island::island_toml();
-    check("scenes/island.toml", text.as_bytes());
+    check("island.toml", text.as_bytes());
 }

@@ -1,9 +1,12 @@
-//! The TOML scene format: scenes/island.toml is the built-in island, bad files give located
+//! The TOML scene format: island.toml is the built-in island, bad files give located
 //! errors, and no input panics.
 
+use seafrost::limits::{AssetDir, PathPolicy};
 use seafrost::scene::{Scene, SceneError};
 use seafrost::scene_file::island::{island, island_desc};
-use seafrost::scene_file::{Loaded, load_scene, parse_scene, parse_scene_file, to_toml};
+use seafrost::scene_file::{
+    Loaded, load_scene, parse_scene, parse_scene_file, parse_scene_with, to_toml,
+};
 use std::path::{Path, PathBuf};
 
 fn repo_root() -> PathBuf {
@@ -112,6 +115,12 @@ fn parse(text: &str, dir: &Path) -> Result<Scene, SceneError> {
 /// The scene of a scene file, and its render settings.
 fn parse_loaded(text: &str, dir: &Path) -> Result<Loaded, SceneError> {
     parse_scene(text, "test.toml", dir)
+}
+
+/// [`parse_loaded`] for a file that names the project's files by absolute path, which
+/// only [`PathPolicy::Anywhere`] allows (the CLI's `--allow-any-path`).
+fn parse_anywhere(text: &str, dir: &Path) -> Result<Loaded, SceneError> {
+    parse_scene_with(text, "test.toml", &AssetDir::new(dir, PathPolicy::Anywhere))
 }
 
 /// Replace the first occurrence of `from` (which must exist) in BASE.
@@ -506,7 +515,7 @@ fn load_scene_reports_io_errors() {
 fn island_toml_is_the_island() {
     if std::env::var_os("SEAFROST_UPDATE_REFERENCES").is_some() {
         std::fs::write(
-            repo_root().join("scenes/island.toml"),
+            repo_root().join("island.toml"),
             seafrost::scene_file::island::island_toml(),
         )
         .unwrap();
@@ -514,7 +523,7 @@ fn island_toml_is_the_island() {
     let Loaded {
         scene: from_file,
         settings: file_settings,
-    } = load_scene(&repo_root().join("scenes/island.toml")).unwrap();
+    } = load_scene(&repo_root().join("island.toml")).unwrap();
     let Loaded {
         scene: built_in,
         settings: built_in_settings,
@@ -584,13 +593,9 @@ fn readme_example_loads() {
     let readme = std::fs::read_to_string(repo_root().join("scenes/README.md")).unwrap();
     let start = readme.find("```toml\n").expect("a toml example") + 8;
     let end = start + readme[start..].find("```").unwrap();
-    let s = parse_scene(
-        &readme[start..end],
-        "README.md",
-        &repo_root().join("scenes"),
-    )
-    .unwrap()
-    .scene;
+    let s = parse_scene(&readme[start..end], "README.md", &repo_root())
+        .unwrap()
+        .scene;
     assert!(
         s.objects
             .iter()
@@ -940,7 +945,7 @@ fn water_and_frost_round_trip_through_toml() {
     let text = to_toml(&desc, "round trip");
     let back = parse_scene_file(&text, "round-trip.toml").unwrap();
     assert_eq!(back, desc);
-    let scene = parse_scene(&text, "round-trip.toml", &repo_root().join("scenes")).unwrap();
+    let scene = parse_scene(&text, "round-trip.toml", &repo_root()).unwrap();
     assert_eq!(scene.settings.water, water);
 }
 
@@ -970,7 +975,7 @@ fn grade_looks_load_and_bad_ones_are_located() {
         "{BASE}\n[grade]\nlooks = \"{}\"\n",
         looks.join("day-cycle.toml").display()
     );
-    let s = parse_loaded(&text, &dir).expect("scene with looks");
+    let s = parse_anywhere(&text, &dir).expect("scene with looks");
     let sched = s.settings.grade.looks.expect("looks");
     assert_eq!(sched.keys().len(), 6);
     assert_ne!(
@@ -996,9 +1001,9 @@ fn grade_looks_load_and_bad_ones_are_located() {
 #[test]
 fn gltf_frost_in_reflection_and_reflection_lod_are_checked() {
     let dir = temp_dir("new_keys");
-    let flag = repo_root().join("assets/flag.glb");
-    let with_gltf =
-        |frost: &str| format!("{BASE}\n[[gltf]]\npath = \"{}\"\n{frost}\n", flag.display());
+    // Beside the scene, where a scene's paths may lead.
+    std::fs::copy(repo_root().join("assets/flag.glb"), dir.join("flag.glb")).unwrap();
+    let with_gltf = |frost: &str| format!("{BASE}\n[[gltf]]\npath = \"flag.glb\"\n{frost}\n");
     let s = parse(&with_gltf("frost = { amount = 0.75 }"), &dir).expect("gltf with frost");
     let imported: Vec<_> = s
         .objects
@@ -1053,7 +1058,7 @@ fn readme_small_example_loads() {
     let at = readme.find("## A small example").expect("a small example");
     let start = at + readme[at..].find("```toml\n").expect("a toml example") + 8;
     let end = start + readme[start..].find("```").unwrap();
-    let r = parse_loaded(&readme[start..end], &repo_root().join("scenes"))
+    let r = parse_loaded(&readme[start..end], &repo_root())
         .unwrap()
         .settings;
     assert_eq!(r.exposure.compensation, 0.5);

@@ -3,6 +3,7 @@
 //! files that must fail cleanly.
 
 use glam::{Mat4, Quat, Vec3};
+use seafrost::limits::PathPolicy;
 use seafrost::scene::gltf_export::{
     FLAG_JOINTS, FLAG_PERIOD, GlbAnimation, GlbChannel, GlbDocument, GlbMaterial, GlbMesh, GlbNode,
     GlbSkin, flag_glb, png_rgba8, write_glb,
@@ -259,7 +260,13 @@ fn gltf_json_with_external_and_embedded_buffers() {
     std::fs::write(dir.join("tri.bin"), triangle_bytes()).unwrap();
     std::fs::write(dir.join("tri.gltf"), triangle_gltf("tri.bin", "VEC3", 3)).unwrap();
     let mut s = Scene::default();
-    let added = import_gltf(&dir.join("tri.gltf"), &mut s, Transform::default()).unwrap();
+    let added = import_gltf(
+        &dir.join("tri.gltf"),
+        &mut s,
+        Transform::default(),
+        PathPolicy::Confined,
+    )
+    .unwrap();
     assert_eq!(added.len(), 1);
     let m = &s.meshes[s.objects[added[0]].mesh];
     assert_eq!(m.indices, vec![0, 1, 2]);
@@ -338,6 +345,7 @@ fn broken_files_fail_cleanly() {
         std::path::Path::new("/nonexistent/x.glb"),
         &mut s,
         Transform::default(),
+        PathPolicy::Confined,
     )
     .unwrap_err();
     assert!(

@@ -410,9 +410,11 @@ impl Cube {
 
     /// Read and parse a `.cube` file.
     pub fn load(path: &Path) -> Result<Cube, GradeError> {
-        let bytes = std::fs::read(path).map_err(|source| GradeError::Io {
-            path: path.to_path_buf(),
-            source,
+        let bytes = crate::limits::read_file(path, crate::limits::FileKind::Cube).map_err(|e| {
+            GradeError::Io {
+                path: path.to_path_buf(),
+                source: e.into(),
+            }
         })?;
         let src = String::from_utf8(bytes).map_err(|e| GradeError::Cube {
             file: Some(path.to_path_buf()),

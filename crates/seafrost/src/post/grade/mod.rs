@@ -186,15 +186,9 @@ impl fmt::Display for GradeError {
     }
 }
 
-impl std::error::Error for GradeError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            GradeError::Io { source, .. } => Some(source),
-            GradeError::Cube { error, .. } => Some(error),
-            GradeError::Look { .. } => None,
-        }
-    }
-}
+/// No `source()`: every cause is already part of the message, and a chain of causes
+/// (`anyhow`'s `{:#}`) would print it twice.
+impl std::error::Error for GradeError {}
 
 impl GradeError {
     /// The 1-based line the error is on, where known.
@@ -407,10 +401,21 @@ impl LookSchedule {
 // Places in the text
 // ---------------------------------------------------------------------------------------------
 
+/// A look or schedule file, read within [`crate::limits`] (a regular file, at most the size
+/// limit of look files, UTF-8: a bad byte is an error at its line and column).
 fn read_text(path: &Path) -> Result<String, GradeError> {
-    std::fs::read_to_string(path).map_err(|source| GradeError::Io {
-        path: path.to_path_buf(),
-        source,
+    use crate::limits::{FileError, FileKind};
+    crate::limits::read_text(path, FileKind::Look).map_err(|e| match e {
+        FileError::NotUtf8 { line, column } => GradeError::Look {
+            file: Some(path.to_path_buf()),
+            line: Some(line),
+            column: Some(column),
+            message: "not UTF-8 text".into(),
+        },
+        e => GradeError::Io {
+            path: path.to_path_buf(),
+            source: e.into(),
+        },
     })
 }
 

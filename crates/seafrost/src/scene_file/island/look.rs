@@ -38,7 +38,7 @@ pub(super) fn render() -> RenderDesc {
 pub(super) fn grade() -> GradeDesc {
     // Night mood != day mood (the seed): the project's looks by hour of day.
     GradeDesc {
-        looks: Some("../looks/day-cycle.toml".into()),
+        looks: Some("looks/day-cycle.toml".into()),
         look: None,
     }
 }

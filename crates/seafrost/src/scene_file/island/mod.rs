@@ -12,7 +12,7 @@
 //!
 //! The layout is computed here in code (placement on the terrain, spacing, random but seeded
 //! variation) into a [`SceneFile`] description, which is then built by the same code that
-//! builds scene files. `scenes/island.toml` is that description written out
+//! builds scene files. `island.toml` is that description written out
 //! ([`island_toml`]), so loading it gives the same scene; a test keeps the two in step.
 
 mod lights_camera;
@@ -46,7 +46,7 @@ pub fn island() -> Loaded {
     })
 }
 
-/// `scenes/island.toml`: the island's description as a scene file.
+/// `island.toml` (at the top of the repository): the island's description as a scene file.
 pub fn island_toml() -> String {
     // The header is part of the file the test compares; "island.rs" in it means this module.
     let header = "The embedded default scene \"island\" as a scene file (format: scenes/README.md).\n\

@@ -611,7 +611,7 @@ pub(super) fn flags(pier: &PierFrame) -> Vec<GltfDesc> {
     // The flag flies from the pole at the pier end.
     vec![
         GltfDesc {
-            path: "../assets/flag.glb".into(),
+            path: "assets/flag.glb".into(),
             name: Some("flag".into()),
             translation: [pier.length - 0.6, 6.5 - 1.3, 0.9],
             rotation_deg: Some([0.0, -90.0, 0.0]),
@@ -623,7 +623,7 @@ pub(super) fn flags(pier: &PierFrame) -> Vec<GltfDesc> {
         },
         // The frozen corner's flag: the same glTF asset, frozen.
         GltfDesc {
-            path: "../assets/flag.glb".into(),
+            path: "assets/flag.glb".into(),
             name: Some("frozen_flag".into()),
             translation: [0.0, 6.5 - 1.3, 0.0],
             rotation_deg: Some([0.0, deg(pier.yaw_deg), 0.0]),
