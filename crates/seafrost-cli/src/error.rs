@@ -43,8 +43,19 @@ impl fmt::Display for CliError {
         let e = match self {
             CliError::Input(e) | CliError::Runtime(e) => e,
         };
-        // `{:#}` prints the whole context chain on one line: "reading x.toml: line 3: ...".
-        write!(f, "{e:#}")
+        // The whole chain of causes on one line: "reading x.toml: line 3: ...". Many errors
+        // (the image decoders', io's through other crates) already print their cause in
+        // their own message and return it from `source()` as well; a cause whose text is
+        // already on the line is not repeated.
+        let mut line = e.to_string();
+        for cause in e.chain().skip(1) {
+            let text = cause.to_string();
+            if !line.contains(&text) {
+                line.push_str(": ");
+                line.push_str(&text);
+            }
+        }
+        write!(f, "{line}")
     }
 }
 

@@ -28,7 +28,14 @@ enum Command {
 }
 
 fn main() {
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    quiet_headless_start();
+    // EGL reports, at error level, each platform display it tries before the one that works
+    // ("eglInitialize ... DRI2: failed to load driver" on a machine without a GPU); what
+    // matters reaches us as a `GpuError`. `RUST_LOG` still shows them.
+    env_logger::Builder::from_env(
+        env_logger::Env::default().default_filter_or("warn,wgpu_hal::gles::egl=off"),
+    )
+    .init();
     let cli = Cli::parse(); // clap exits with code 2 on usage errors
     let result = match &cli.command {
         Command::Render(a) => cmd::render::run(a),
@@ -41,6 +48,23 @@ fn main() {
         let code = e.exit_code();
         eprintln!("seafrost: error: {e}");
         std::process::exit(code);
+    }
+}
+
+/// On a machine without a display session (`XDG_RUNTIME_DIR` unset: a server, CI, a
+/// container), Mesa's Vulkan device-selection layer connects to Wayland to learn the default
+/// GPU, and libwayland prints "error: XDG_RUNTIME_DIR is invalid or not set in the
+/// environment." twice, on a command that then succeeds. There is no session to ask, and wgpu
+/// chooses the adapter itself, so the layer is switched off (its documented
+/// `NODEVICE_SELECT`), unless the user set it either way. `view` needs a display and keeps it.
+fn quiet_headless_start() {
+    let headless = std::env::args().nth(1).is_some_and(|c| c != "view");
+    if headless
+        && std::env::var_os("XDG_RUNTIME_DIR").is_none()
+        && std::env::var_os("NODEVICE_SELECT").is_none()
+    {
+        // SAFETY: first thing in `main`, before any other thread exists.
+        unsafe { std::env::set_var("NODEVICE_SELECT", "1") };
     }
 }
 

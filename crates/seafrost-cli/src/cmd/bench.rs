@@ -13,19 +13,19 @@ use std::time::Instant;
 pub struct BenchArgs {
     /// Scene file (TOML). Without it, the embedded island. `@courtyard` is a built-in test scene.
     pub scene: Option<PathBuf>,
-    #[arg(long, default_value_t = 1280)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1280)]
     pub width: u32,
-    #[arg(long, default_value_t = 720)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 720)]
     pub height: u32,
     /// Measured frames (after `--warmup` unmeasured ones).
-    #[arg(long, default_value_t = 30)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 30)]
     pub frames: u32,
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 3)]
     pub warmup: u32,
     /// Scene time of the first frame.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     pub time: f32,
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 30.0)]
     pub fps: f32,
     /// Hold the camera at its start while the scene animates.
     #[arg(long)]
@@ -33,6 +33,16 @@ pub struct BenchArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub assets: common::AssetArgs,
+}
+
+/// `writeln!` into a `String` (which cannot fail).
+macro_rules! outln {
+    ($o:ident, $($t:tt)*) => {{
+        use std::fmt::Write;
+        let _ = writeln!($o, $($t)*);
+    }};
 }
 
 fn median(v: &mut [f64]) -> Option<f64> {
@@ -59,19 +69,16 @@ struct PassAcc {
 
 pub fn run(a: &BenchArgs) -> CliResult {
     common::check_size(a.width, a.height)?;
-    if a.frames == 0 || a.frames > 100_000 {
-        return Err(CliError::input_msg(format!(
-            "--frames must be in 1..=100000, got {}",
-            a.frames
-        )));
-    }
-    if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 1000.0) {
-        return Err(CliError::input_msg(format!(
-            "--fps must be in (0, 1000], got {}",
-            a.fps
-        )));
-    }
-    let Loaded { scene, settings } = common::load_scene(a.scene.as_deref())?;
+    let lim = &seafrost::limits::MAX_BENCH_FRAMES;
+    common::check_count("frames", a.frames.into(), 1, (*lim).into())?;
+    common::check_count(
+        "warmup",
+        a.warmup.into(),
+        0,
+        seafrost::limits::MAX_WARMUP.into(),
+    )?;
+    common::check_time(a.time, a.fps)?;
+    let Loaded { scene, settings } = common::load_scene(a.scene.as_deref(), &a.assets)?;
     let gpu = common::gpu()?;
     let mut renderer =
         Renderer::new(&gpu, &scene, (a.width, a.height), settings).map_err(common::render_error)?;
@@ -135,6 +142,8 @@ pub fn run(a: &BenchArgs) -> CliResult {
     let mut rows: Vec<(String, PassAcc)> = passes.into_iter().collect();
     rows.sort_by_key(|r| r.1.order);
     let adapter = gpu.summary();
+    // The report is printed at once at the end, and a failed write is an error.
+    let mut out = String::new();
     if a.json {
         let passes_json: Vec<serde_json::Value> = rows
             .iter_mut()
@@ -152,7 +161,7 @@ pub fn run(a: &BenchArgs) -> CliResult {
             .iter_mut()
             .map(|(k, v)| (k.clone(), serde_json::json!(median(v))))
             .collect();
-        let out = serde_json::json!({
+        let report = serde_json::json!({
             "adapter": adapter,
             "scene": scene.name,
             "width": a.width,
@@ -169,32 +178,49 @@ pub fn run(a: &BenchArgs) -> CliResult {
             "schedule": seafrost::render::schedule::FRAME.iter().map(|n| n.name).collect::<Vec<_>>(),
             "skipped_frames": skipped,
         });
-        println!(
+        outln!(
+            out,
             "{}",
-            serde_json::to_string_pretty(&out).map_err(CliError::runtime)?
+            serde_json::to_string_pretty(&report).map_err(CliError::runtime)?
         );
     } else {
-        println!(
+        outln!(
+            out,
             "adapter: {} ({}, {}), timestamps: {}",
-            adapter.name, adapter.backend, adapter.device_type, adapter.timestamps
+            adapter.name,
+            adapter.backend,
+            adapter.device_type,
+            adapter.timestamps
         );
-        println!(
+        outln!(
+            out,
             "scene: {}, {}x{}, {} frames (+{} warm-up)",
-            scene.name, a.width, a.height, a.frames, a.warmup
+            scene.name,
+            a.width,
+            a.height,
+            a.frames,
+            a.warmup
         );
         let f = |v: Option<f64>| v.map(|x| format!("{x:.3}")).unwrap_or_else(|| "n/a".into());
-        println!(
+        outln!(
+            out,
             "frame: cpu {} ms, gpu {} ms, wall (submit+wait) {} ms (medians)",
             f(median(&mut cpu_frame)),
             f(median(&mut gpu_frame)),
             f(median(&mut wall_frame))
         );
-        println!(
+        outln!(
+            out,
             "{:<28} {:>10} {:>8} {:>12} {:>8}",
-            "pass", "gpu ms", "draws", "triangles", "frames"
+            "pass",
+            "gpu ms",
+            "draws",
+            "triangles",
+            "frames"
         );
         for (name, acc) in rows.iter_mut() {
-            println!(
+            outln!(
+                out,
                 "{:<28} {:>10} {:>8} {:>12} {:>8}",
                 name,
                 f(median(&mut acc.gpu)),
@@ -204,10 +230,10 @@ pub fn run(a: &BenchArgs) -> CliResult {
             );
         }
         for (k, v) in cpu.iter_mut() {
-            println!("cpu {:<24} {} ms", k, f(median(v)));
+            outln!(out, "cpu {:<24} {} ms", k, f(median(v)));
         }
         for (k, v) in &counters {
-            println!("counter {k}: {v}");
+            outln!(out, "counter {k}: {v}");
         }
         let never: Vec<&str> = skipped
             .iter()
@@ -215,8 +241,12 @@ pub fn run(a: &BenchArgs) -> CliResult {
             .map(|(k, _)| k.as_str())
             .collect();
         if !never.is_empty() {
-            println!("schedule nodes that recorded nothing: {}", never.join(", "));
+            outln!(
+                out,
+                "schedule nodes that recorded nothing: {}",
+                never.join(", ")
+            );
         }
     }
-    Ok(())
+    common::print_stdout(&out)
 }

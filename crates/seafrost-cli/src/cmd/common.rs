@@ -1,18 +1,70 @@
-//! Pieces shared by the commands: scene loading, GPU setup, size checks, image writing.
+//! Pieces shared by the commands: scene loading, GPU setup, size and count checks, writing
+//! files and standard output so that a failed write is an error.
+//!
+//! Every limit checked here is declared in [`seafrost::limits`].
 
 use crate::error::{CliError, CliResult};
 use anyhow::Context;
 use seafrost::gpu::{Gpu, GpuError};
+use seafrost::limits::{self, AssetDir, PathPolicy};
 use seafrost::scene::SceneError;
 use seafrost::scene_file::Loaded;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Largest image side the commands accept (the renderer also checks the adapter's limit).
-pub const MAX_SIDE: u32 = 16384;
+pub const MAX_SIDE: u32 = limits::MAX_IMAGE_SIDE;
+
+/// Where the files a scene names may be ([`seafrost::limits::resolve`]).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct AssetArgs {
+    /// Let paths in the scene (textures, glTF files and their URIs, looks) reach anywhere
+    /// inside DIR, not only inside the scene file's folder.
+    #[arg(long, value_name = "DIR")]
+    pub asset_root: Option<PathBuf>,
+    /// Let paths in the scene be absolute or leave the scene's folder.
+    #[arg(long)]
+    pub allow_any_path: bool,
+}
+
+impl AssetArgs {
+    /// Where the paths of the scene file at `scene` are resolved.
+    fn asset_dir(&self, scene: &Path) -> CliResult<AssetDir> {
+        let dir = match scene.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let policy = if self.allow_any_path {
+            PathPolicy::Anywhere
+        } else {
+            PathPolicy::Confined
+        };
+        let Some(root) = &self.asset_root else {
+            return Ok(AssetDir::new(&dir, policy));
+        };
+        // Compare real paths, so that `--asset-root .` covers `scenes/x.toml`.
+        let real = |p: &Path, what: &str| {
+            p.canonicalize()
+                .map_err(|e| CliError::input_msg(format!("{what} {}: {e}", p.display())))
+        };
+        let (root, dir) = (
+            real(root, "--asset-root")?,
+            real(&dir, "the scene's folder")?,
+        );
+        if !dir.starts_with(&root) {
+            return Err(CliError::input_msg(format!(
+                "--asset-root {} does not hold the scene file's folder {}",
+                root.display(),
+                dir.display()
+            )));
+        }
+        Ok(AssetDir { dir, root, policy })
+    }
+}
 
 /// The embedded island, a built-in test scene (`@courtyard`), or a TOML scene file, with the
 /// render settings it gives (the defaults for the test scenes).
-pub fn load_scene(path: Option<&Path>) -> CliResult<Loaded> {
+pub fn load_scene(path: Option<&Path>, assets: &AssetArgs) -> CliResult<Loaded> {
     let test_scene = |scene| Loaded {
         scene,
         settings: Default::default(),
@@ -24,12 +76,14 @@ pub fn load_scene(path: Option<&Path>) -> CliResult<Loaded> {
             Ok(test_scene(seafrost::testbed::courtyard(9)))
         }
         Some(p) if p.to_str() == Some("@harbour") => Ok(test_scene(seafrost::testbed::harbour())),
-        Some(p) => seafrost::scene_file::load_scene(p).map_err(|e| match e {
-            SceneError::Io { .. }
-            | SceneError::Parse { .. }
-            | SceneError::Gltf { .. }
-            | SceneError::Invalid(_) => CliError::input(e),
-        }),
+        Some(p) => {
+            seafrost::scene_file::load_scene_with(p, &assets.asset_dir(p)?).map_err(|e| match e {
+                SceneError::Io { .. }
+                | SceneError::Parse { .. }
+                | SceneError::Gltf { .. }
+                | SceneError::Invalid(_) => CliError::input(e),
+            })
+        }
     }
 }
 
@@ -50,11 +104,34 @@ pub fn render_error(e: seafrost::render::RenderError) -> CliError {
     }
 }
 
-/// Validate a requested image size.
+/// Validate a requested render size against [`limits::MAX_IMAGE_SIDE`] and
+/// [`limits::MAX_RENDER_PIXELS`] (the renderer also checks the adapter's texture limit).
 pub fn check_size(w: u32, h: u32) -> CliResult<()> {
-    if w == 0 || h == 0 || w > MAX_SIDE || h > MAX_SIDE {
+    limits::check_image(w, h, limits::MAX_RENDER_PIXELS)
+        .map_err(|m| CliError::input_msg(format!("--width/--height: {m}")))
+}
+
+/// Check a count flag against its limit: `--NAME must be in LO..=HI, got N`.
+pub fn check_count(name: &str, n: u64, lo: u64, hi: u64) -> CliResult<()> {
+    if n < lo || n > hi {
         return Err(CliError::input_msg(format!(
-            "--width/--height must be in 1..={MAX_SIDE}, got {w}x{h}"
+            "--{name} must be in {lo}..={hi}, got {n}"
+        )));
+    }
+    Ok(())
+}
+
+/// Check `--time` (finite, within [`limits::MAX_TIME`] of zero) and `--fps` (in (0, 1000]).
+pub fn check_time(time: f32, fps: f32) -> CliResult<()> {
+    if !(time.is_finite() && time.abs() <= limits::MAX_TIME) {
+        return Err(CliError::input_msg(format!(
+            "--time must be finite and within ±{} s, got {time}",
+            limits::MAX_TIME
+        )));
+    }
+    if !(fps.is_finite() && fps > 0.0 && fps <= 1000.0) {
+        return Err(CliError::input_msg(format!(
+            "--fps must be in (0, 1000], got {fps}"
         )));
     }
     Ok(())
@@ -92,11 +169,70 @@ pub fn out_kind(out: &Path) -> CliResult<OutKind> {
     }
 }
 
-/// Write RGBA8 pixels as PNG.
+/// Write RGBA8 pixels as PNG ([`write_file`]).
 pub fn write_png(path: &Path, w: u32, h: u32, rgba: &[u8]) -> CliResult<()> {
-    image::save_buffer(path, rgba, w, h, image::ExtendedColorType::Rgba8)
-        .with_context(|| format!("writing {}", path.display()))
-        .map_err(CliError::runtime)
+    write_png_as(path, w, h, rgba, image::ExtendedColorType::Rgba8)
+}
+
+/// Write 8-bit pixels of `color` as PNG ([`write_file`]).
+pub fn write_png_as(
+    path: &Path,
+    w: u32,
+    h: u32,
+    px: &[u8],
+    color: image::ExtendedColorType,
+) -> CliResult<()> {
+    use image::ImageEncoder;
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut png)
+        .write_image(px, w, h, color)
+        .with_context(|| format!("encoding {}", path.display()))
+        .map_err(CliError::runtime)?;
+    write_file(path, &png)
+}
+
+/// Write a whole file so that a failure is an error and nothing is lost.
+///
+/// A new or regular file is written beside itself under a temporary name, synced, and renamed
+/// over the target only once every byte is on the disk: a full disk fails the command (exit 1)
+/// and leaves the old file, if any, as it was, with no partial file. Anything else (a device,
+/// a FIFO) is written in place, and every write and the sync are checked.
+pub fn write_file(path: &Path, bytes: &[u8]) -> CliResult<()> {
+    let fail =
+        |e: std::io::Error| CliError::runtime_msg(format!("writing {}: {e}", path.display()));
+    let target = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+    let regular = std::fs::metadata(&target).map_or(true, |m| m.is_file());
+    let write = |p: &Path| -> std::io::Result<()> {
+        let mut f = std::fs::File::create(p)?;
+        f.write_all(bytes)?;
+        f.flush()?;
+        match f.sync_all() {
+            // Devices and pipes may not sync; their writes were checked.
+            Err(e) if !regular && e.kind() == std::io::ErrorKind::InvalidInput => Ok(()),
+            r => r,
+        }
+    };
+    if !regular {
+        return write(&target).map_err(fail);
+    }
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = target.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    let done = write(&tmp).and_then(|()| std::fs::rename(&tmp, &target));
+    if done.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    done.map_err(fail)
+}
+
+/// Print to standard output; a failed write (`> /dev/full`, a closed pipe) is an error.
+pub fn print_stdout(text: &str) -> CliResult<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(|e| CliError::runtime_msg(format!("writing to standard output: {e}")))
 }
 
 /// Write linear RGBA float pixels as a float32 OpenEXR (scanline, ZIP compression).
@@ -112,9 +248,11 @@ pub fn write_exr(path: &Path, w: u32, h: u32, rgba: &[[f32; 4]]) -> CliResult<()
         Encoding::SMALL_LOSSLESS,
         SpecificChannels::rgba(get),
     );
+    let mut data = std::io::Cursor::new(Vec::new());
     Image::from_layer(layer)
         .write()
-        .to_file(path)
-        .with_context(|| format!("writing {}", path.display()))
-        .map_err(CliError::runtime)
+        .to_buffered(&mut data)
+        .with_context(|| format!("encoding {}", path.display()))
+        .map_err(CliError::runtime)?;
+    write_file(path, data.get_ref())
 }

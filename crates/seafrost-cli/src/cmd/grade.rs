@@ -19,6 +19,7 @@ use super::common::{self, OutKind};
 use crate::error::{CliError, CliResult};
 use anyhow::Context;
 use seafrost::gpu::Gpu;
+use seafrost::limits;
 use seafrost::post::grade::{Cube, GradePass, Look, LookLut, cpu};
 use seafrost::post::tonemap::{srgb_decode, tonemap_display};
 use seafrost::render::Tonemapper;
@@ -196,44 +197,56 @@ fn export_cube(look: &Look, a: &GradeArgs, path: &Path) -> CliResult {
     Ok(())
 }
 
-fn is_exr(path: &Path) -> CliResult<bool> {
-    use std::io::Read;
-    let mut f = std::fs::File::open(path)
-        .with_context(|| format!("reading {}", path.display()))
-        .map_err(CliError::input)?;
-    let mut magic = [0u8; 4];
-    let n = f
-        .read(&mut magic)
-        .with_context(|| format!("reading {}", path.display()))
-        .map_err(CliError::input)?;
-    Ok(n == 4 && magic == [0x76, 0x2f, 0x31, 0x01])
-}
-
+/// Read the input image: a regular file within [`limits::FileKind::Image`]'s size limit,
+/// whose declared size is checked against [`limits::MAX_GRADE_PIXELS`] from its header,
+/// before any pixel is decoded (a 524 KB EXR may declare 65536² pixels).
 fn read_input(path: &Path, a: &GradeArgs) -> CliResult<Input> {
-    let img = if is_exr(path)? {
-        read_exr(path, a)?
+    let bytes = limits::read_file(path, limits::FileKind::Image)
+        .map_err(|e| CliError::input_msg(format!("reading {}: {e}", path.display())))?;
+    let too_big = |m: String| CliError::input_msg(format!("{}: {m}", path.display()));
+    if bytes.starts_with(&[0x76, 0x2f, 0x31, 0x01]) {
+        let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(&bytes), false)
+            .with_context(|| format!("reading OpenEXR {}", path.display()))
+            .map_err(CliError::input)?;
+        for header in &meta.headers {
+            let s = header.layer_size;
+            let (w, h) = (
+                u32::try_from(s.width()).unwrap_or(u32::MAX),
+                u32::try_from(s.height()).unwrap_or(u32::MAX),
+            );
+            limits::check_image(w, h, limits::MAX_GRADE_PIXELS).map_err(too_big)?;
+        }
+        read_exr(path, &bytes, a)
     } else {
-        read_image(path)?
-    };
-    let max = common::MAX_SIDE;
-    if img.width == 0 || img.height == 0 || img.width > max || img.height > max {
-        return Err(CliError::input_msg(format!(
-            "{}: {}x{} is outside 1..={max} per side",
-            path.display(),
-            img.width,
-            img.height
-        )));
+        read_image(path, &bytes)
     }
-    Ok(img)
 }
 
-fn read_image(path: &Path) -> CliResult<Input> {
-    let reader = image::ImageReader::open(path)
-        .with_context(|| format!("reading {}", path.display()))
-        .map_err(CliError::input)?
+fn read_image(path: &Path, bytes: &[u8]) -> CliResult<Input> {
+    let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
         .with_guessed_format()
         .with_context(|| format!("reading {}", path.display()))
         .map_err(CliError::input)?;
+    let (w, h) = image::ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .with_context(|| format!("reading {}", path.display()))
+        .map_err(CliError::input)?
+        .into_dimensions()
+        .with_context(|| {
+            format!(
+                "decoding {} (PNG, JPEG or OpenEXR expected)",
+                path.display()
+            )
+        })
+        .map_err(CliError::input)?;
+    limits::check_image(w, h, limits::MAX_GRADE_PIXELS)
+        .map_err(|m| CliError::input_msg(format!("{}: {m}", path.display())))?;
+    let mut lim = image::Limits::default();
+    lim.max_image_width = Some(limits::MAX_IMAGE_SIDE);
+    lim.max_image_height = Some(limits::MAX_IMAGE_SIDE);
+    // RGBA in 16-bit channels, then the f32 copy: 8 + 16 bytes a pixel.
+    lim.max_alloc = Some(limits::MAX_GRADE_PIXELS * 24);
+    reader.limits(lim);
     let decoded = reader
         .decode()
         .with_context(|| {
@@ -260,22 +273,27 @@ fn read_image(path: &Path) -> CliResult<Input> {
     })
 }
 
-fn read_exr(path: &Path, a: &GradeArgs) -> CliResult<Input> {
+fn read_exr(path: &Path, bytes: &[u8], a: &GradeArgs) -> CliResult<Input> {
     use exr::prelude::*;
-    let image = read_first_rgba_layer_from_file(
-        path,
-        |res, _| {
-            (
-                res.width(),
-                vec![[0.0f32, 0.0, 0.0, 1.0]; res.width() * res.height()],
-            )
-        },
-        |px: &mut (usize, Vec<[f32; 4]>), pos, (r, g, b, al): (f32, f32, f32, f32)| {
-            px.1[pos.y() * px.0 + pos.x()] = [r, g, b, al];
-        },
-    )
-    .with_context(|| format!("reading OpenEXR {}", path.display()))
-    .map_err(CliError::input)?;
+    let image = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .rgba_channels(
+            |res, _| {
+                (
+                    res.width(),
+                    vec![[0.0f32, 0.0, 0.0, 1.0]; res.width() * res.height()],
+                )
+            },
+            |px: &mut (usize, Vec<[f32; 4]>), pos, (r, g, b, al): (f32, f32, f32, f32)| {
+                px.1[pos.y() * px.0 + pos.x()] = [r, g, b, al];
+            },
+        )
+        .first_valid_layer()
+        .all_attributes()
+        .from_buffered(std::io::Cursor::new(bytes))
+        .with_context(|| format!("reading OpenEXR {}", path.display()))
+        .map_err(CliError::input)?;
     let size = image.layer_data.size;
     let has_alpha = image.layer_data.channel_data.channels.3.is_some();
     let op: Tonemapper = a.tonemapper.into();
@@ -440,9 +458,7 @@ fn write_output(out: &Path, kind: OutKind, img: &Input, px: &[[f32; 4]]) -> CliR
                     .iter()
                     .flat_map(|p| [p[0], p[1], p[2]].map(cpu::to_u8))
                     .collect();
-                image::save_buffer(out, &bytes, w, h, image::ExtendedColorType::Rgb8)
-                    .with_context(|| format!("writing {}", out.display()))
-                    .map_err(CliError::runtime)
+                common::write_png_as(out, w, h, &bytes, image::ExtendedColorType::Rgb8)
             }
         }
         OutKind::Exr => {

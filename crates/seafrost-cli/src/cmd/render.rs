@@ -2,6 +2,7 @@
 
 use super::common::{self, OutKind};
 use crate::error::{CliError, CliResult};
+use seafrost::limits;
 use seafrost::render::{FrameInput, Renderer};
 use seafrost::scene_file::Loaded;
 use std::path::PathBuf;
@@ -10,24 +11,24 @@ use std::path::PathBuf;
 pub struct RenderArgs {
     /// Scene file (TOML). Without it, the embedded island. `@courtyard` is a built-in test scene.
     pub scene: Option<PathBuf>,
-    #[arg(long, default_value_t = 1280)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1280)]
     pub width: u32,
-    #[arg(long, default_value_t = 720)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 720)]
     pub height: u32,
     /// Scene time of the first frame, in seconds.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     pub time: f32,
     /// Number of frames to render.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
     pub frames: u64,
     /// Frames per second of the sequence (also the frame delta for motion).
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 30.0)]
     pub fps: f32,
     /// Hold the camera at its start while the scene animates.
     #[arg(long)]
     pub static_camera: bool,
     /// Frames rendered before the first written one, so that eye adaptation settles.
-    #[arg(long, default_value_t = 8)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 8)]
     pub warmup: u32,
     /// Output path, `.png` or `.exr`. Sequences write STEM.0000.ext, STEM.0001.ext, ...
     #[arg(long)]
@@ -36,36 +37,27 @@ pub struct RenderArgs {
     /// shutter interval (`camera_blur.shutter` × the frame delta, centred on the frame time),
     /// with camera and object blur off, average them in HDR, then bloom, expose and tonemap
     /// as usual. K in 1..=4096.
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", allow_negative_numbers = true)]
     pub motion_reference: Option<u32>,
+    #[command(flatten)]
+    pub assets: common::AssetArgs,
 }
 
 pub fn run(a: &RenderArgs) -> CliResult {
     common::check_size(a.width, a.height)?;
     let kind = common::out_kind(&a.out)?;
-    if a.frames == 0 || a.frames > 1_000_000 {
-        return Err(CliError::input_msg(format!(
-            "--frames must be in 1..=1000000, got {}",
-            a.frames
-        )));
+    common::check_count("frames", a.frames, 1, limits::MAX_FRAMES)?;
+    common::check_count("warmup", a.warmup.into(), 0, limits::MAX_WARMUP.into())?;
+    common::check_time(a.time, a.fps)?;
+    if let Some(k) = a.motion_reference {
+        common::check_count(
+            "motion-reference",
+            k.into(),
+            1,
+            limits::MAX_MOTION_REFERENCE.into(),
+        )?;
     }
-    if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 1000.0) {
-        return Err(CliError::input_msg(format!(
-            "--fps must be in (0, 1000], got {}",
-            a.fps
-        )));
-    }
-    if !a.time.is_finite() {
-        return Err(CliError::input_msg("--time must be finite"));
-    }
-    if let Some(k) = a.motion_reference
-        && !(1..=4096).contains(&k)
-    {
-        return Err(CliError::input_msg(format!(
-            "--motion-reference must be in 1..=4096, got {k}"
-        )));
-    }
-    let Loaded { scene, settings } = common::load_scene(a.scene.as_deref())?;
+    let Loaded { scene, settings } = common::load_scene(a.scene.as_deref(), &a.assets)?;
     // The output folder, before any rendering (a sequence into a new folder just works).
     if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| {

@@ -4,5 +4,6 @@
 
 mod grade_cli;
 mod ocean_cli;
+mod reliability_cli;
 mod render_cli;
 mod view_cli;

@@ -38,13 +38,13 @@ pub struct ViewArgs {
     /// Scene file (TOML). Without it, the embedded island. `@courtyard` is a built-in test scene.
     pub scene: Option<PathBuf>,
     /// Initial window width, in logical pixels.
-    #[arg(long, default_value_t = 1280)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1280)]
     pub width: u32,
     /// Initial window height, in logical pixels.
-    #[arg(long, default_value_t = 720)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 720)]
     pub height: u32,
     /// Scene time to start at, in seconds.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     pub time: f32,
     /// Testing: render this many frames (1/30 s apart) and exit.
     #[arg(long, hide = true)]
@@ -52,6 +52,8 @@ pub struct ViewArgs {
     /// Testing: write the last window contents (scene and panel) to this PNG. Needs --frames.
     #[arg(long, hide = true, requires = "frames")]
     pub screenshot: Option<PathBuf>,
+    #[command(flatten)]
+    pub assets: common::AssetArgs,
 }
 
 pub fn run(a: &ViewArgs) -> CliResult {
@@ -71,10 +73,8 @@ pub fn run(a: &ViewArgs) -> CliResult {
             p.display()
         )));
     }
-    if !a.time.is_finite() {
-        return Err(CliError::input_msg("--time must be finite"));
-    }
-    let scene = common::load_scene(a.scene.as_deref())?;
+    common::check_time(a.time, 30.0)?;
+    let scene = common::load_scene(a.scene.as_deref(), &a.assets)?;
     let event_loop = EventLoop::new().map_err(|e| {
         CliError::runtime_msg(format!(
             "cannot open a window: {} (is there a display? DISPLAY or WAYLAND_DISPLAY must point to one)",
