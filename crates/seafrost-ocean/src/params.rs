@@ -191,17 +191,20 @@ impl OceanParams {
         if !(MIN_SIZE..=MAX_SIZE).contains(&n) || !n.is_power_of_two() {
             return Err(OceanError::InvalidSize(n));
         }
+        // Physically sensible ranges, wide enough for any sea (a patch of a puddle to a
+        // 100 km swell field, wind to the strongest gust measured): values past them made
+        // the water NaN (patch = 1e-300, amplitude = 1e300) rather than an error.
         check(
             "patch",
             self.patch,
-            self.patch > 0.0,
-            "must be a finite length > 0 m",
+            (1.0e-3..=1.0e5).contains(&self.patch),
+            "must be a length in [0.001, 100000] m",
         )?;
         check(
             "wind_speed",
             self.wind_speed,
-            self.wind_speed >= 0.0,
-            "must be finite and >= 0 m/s",
+            (0.0..=120.0).contains(&self.wind_speed),
+            "must be in [0, 120] m/s",
         )?;
         let [wx, wz] = self.wind_dir;
         check("wind_dir.x", wx, true, "must be finite")?;
@@ -216,35 +219,40 @@ impl OceanParams {
         check(
             "choppiness",
             self.choppiness,
-            self.choppiness >= 0.0,
-            "must be finite and >= 0",
+            (0.0..=50.0).contains(&self.choppiness),
+            "must be in [0, 50]",
         )?;
         if let Cutoff::Length(l) = self.cutoff {
             check(
                 "cutoff",
                 l,
-                l >= 0.0,
-                "must be a finite length >= 0 m (0 = off)",
+                (0.0..=1.0e4).contains(&l),
+                "must be a length in [0, 10000] m (0 = off)",
             )?;
         }
         if let Some(d) = self.depth {
             // +inf is accepted and means deep water.
-            if !(d > 0.0) {
+            if !(d > 0.0 && (d <= 1.0e5 || d == f64::INFINITY)) {
                 return Err(OceanError::InvalidParameter {
                     name: "depth",
                     value: d,
-                    requirement: "must be > 0 m (omit it for deep water)",
+                    requirement: "must be in (0, 100000] m (omit it for deep water)",
                 });
             }
         }
         check(
             "gravity",
             self.gravity,
-            self.gravity > 0.0,
-            "must be finite and > 0",
+            self.gravity > 0.0 && self.gravity <= 1000.0,
+            "must be in (0, 1000] m/s²",
         )?;
         if let Some(t) = self.loop_period {
-            check("loop_period", t, t > 0.0, "must be a finite time > 0 s")?;
+            check(
+                "loop_period",
+                t,
+                t > 0.0 && t <= 1.0e6,
+                "must be a time in (0, 1000000] s",
+            )?;
         }
         if !(1..=MAX_THREADS).contains(&self.threads) {
             return Err(OceanError::InvalidThreads {
@@ -260,8 +268,8 @@ impl OceanParams {
                 check(
                     "amplitude",
                     amplitude,
-                    amplitude >= 0.0,
-                    "must be finite and >= 0",
+                    (0.0..=1.0).contains(&amplitude),
+                    "must be in [0, 1] (the default, fully developed sea, is 0.0018)",
                 )?;
                 check(
                     "against_wind",
@@ -280,11 +288,26 @@ impl OceanParams {
                 gamma,
                 spreading,
             } => {
-                check("fetch", fetch, fetch > 0.0, "must be a finite length > 0 m")?;
-                check("gamma", gamma, gamma >= 1.0, "must be finite and >= 1")?;
+                check(
+                    "fetch",
+                    fetch,
+                    fetch > 0.0 && fetch <= 1.0e8,
+                    "must be a length in (0, 100000000] m",
+                )?;
+                check(
+                    "gamma",
+                    gamma,
+                    (1.0..=100.0).contains(&gamma),
+                    "must be in [1, 100]",
+                )?;
                 match spreading {
                     Spreading::Mitsuyasu { swell } | Spreading::Hasselmann { swell } => {
-                        check("swell", swell, swell >= 0.0, "must be finite and >= 0")?;
+                        check(
+                            "swell",
+                            swell,
+                            (0.0..=1000.0).contains(&swell),
+                            "must be in [0, 1000]",
+                        )?;
                     }
                     Spreading::PositiveCosSquared | Spreading::DonelanBanner => {}
                 }

@@ -38,6 +38,12 @@ pub const MAX_TEXTURE_PIXELS: u64 = 8192 * 8192;
 /// Largest scene time a command starts at, in seconds (about 11.6 days; an `f32` time there
 /// still resolves 1/16 s).
 pub const MAX_TIME: f32 = 1.0e6;
+/// Largest coordinate of a position in a scene, in metres (|x| ≤ 1000 km). Positions are
+/// `f32` on the GPU: there they still resolve 6 cm, and the sky, shadows and water keep
+/// working; a camera at 3e38 m or `sea.level = 1e38` gave a flat colour or black.
+pub const MAX_COORDINATE: f32 = 1.0e6;
+/// Scale factors of an object, each in [1 / this, this].
+pub const MAX_SCALE: f32 = 1.0e6;
 /// Most frames one `render` writes.
 pub const MAX_FRAMES: u64 = 1_000_000;
 /// Most frames `bench` measures.

@@ -574,6 +574,48 @@ impl<'de> DeserializeSeed<'de> for ValueSeed {
     }
 }
 
+/// Fixed-length arrays that refuse extra elements. serde's `[T; N]` reads N elements and
+/// ignores the rest, so `position = [10, 4, 10, "junk"]` was read as `[10, 4, 10]`; these read
+/// the whole array and give its length when it is wrong. Used with
+/// `#[serde(deserialize_with = "fixed::array")]` (and `fixed::option`, `fixed::vec`).
+pub mod fixed {
+    use serde::de::Error;
+    use serde::{Deserialize, Deserializer};
+
+    fn exact<T, E: Error, const N: usize>(v: Vec<T>) -> Result<[T; N], E> {
+        let n = v.len();
+        v.try_into()
+            .map_err(|_| E::invalid_length(n, &format!("an array of {N}").as_str()))
+    }
+
+    pub fn array<'de, D, T, const N: usize>(d: D) -> Result<[T; N], D::Error>
+    where
+        D: Deserializer<'de>,
+        T: Deserialize<'de>,
+    {
+        exact(Vec::<T>::deserialize(d)?)
+    }
+
+    pub fn option<'de, D, T, const N: usize>(d: D) -> Result<Option<[T; N]>, D::Error>
+    where
+        D: Deserializer<'de>,
+        T: Deserialize<'de>,
+    {
+        Ok(Some(exact(Vec::<T>::deserialize(d)?)?))
+    }
+
+    pub fn vec<'de, D, T, const N: usize>(d: D) -> Result<Vec<[T; N]>, D::Error>
+    where
+        D: Deserializer<'de>,
+        T: Deserialize<'de>,
+    {
+        Vec::<Vec<T>>::deserialize(d)?
+            .into_iter()
+            .map(exact)
+            .collect()
+    }
+}
+
 struct FloatsVisitor(usize);
 
 impl<'de> Visitor<'de> for FloatsVisitor {

@@ -260,15 +260,16 @@ fn check_args(args: &OceanArgs) -> CliResult {
             args.frames
         )));
     }
-    if !args.time.is_finite() {
+    // Within these, every frame's time is finite (--dt 1e308 made the sea NaN).
+    if !(args.time.is_finite() && args.time.abs() <= 1.0e9) {
         return Err(CliError::input_msg(format!(
-            "--time {}: must be a finite time in seconds",
+            "--time {}: must be a time in [-1e9, 1e9] s",
             args.time
         )));
     }
-    if !(args.dt.is_finite() && args.dt > 0.0) {
+    if !(args.dt.is_finite() && args.dt > 0.0 && args.dt <= 3600.0) {
         return Err(CliError::input_msg(format!(
-            "--dt {}: must be a finite time step > 0 s",
+            "--dt {}: must be a time step in (0, 3600] s",
             args.dt
         )));
     }
@@ -313,10 +314,12 @@ fn write_exr(path: &Path, frame: &OceanFrame, p: &OceanParams) -> anyhow::Result
         }),
     );
     let image = Image::from_layer(layer);
+    let mut bytes = std::io::Cursor::new(Vec::new());
     image
         .write()
-        .to_file(path)
-        .with_context(|| format!("writing {}", path.display()))
+        .to_buffered(&mut bytes)
+        .with_context(|| format!("encoding {}", path.display()))?;
+    super::common::write_file(path, bytes.get_ref()).map_err(|e| anyhow::anyhow!("{e}"))
 }
 
 pub fn run(args: &OceanArgs) -> CliResult {

@@ -234,6 +234,11 @@ fn bad_input_exits_2() {
         (&["--frames", "3", "--dt", "0"], "--dt"),
         (&["--dt", "nan"], "--dt"),
         (&["--time", "inf"], "--time"),
+        // Values that made the sea NaN (and the EXRs all NaN) before they had ranges.
+        (&["--dt", "1e308"], "--dt"),
+        (&["--time", "1e300"], "--time"),
+        (&["--patch", "1e-300"], "patch"),
+        (&["--amplitude", "1e300"], "amplitude"),
         (&["--seed", "-1"], "--seed"),
         (&["--frames", "-2"], "--frames"),
     ];

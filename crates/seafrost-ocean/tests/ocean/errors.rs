@@ -152,6 +152,82 @@ fn real_parameters() {
     }
 }
 
+/// Values past any sea: they made the water NaN (and `seafrost ocean` wrote all-NaN EXRs)
+/// instead of being refused.
+#[test]
+fn values_past_any_sea_are_refused() {
+    invalid_param(
+        OceanParams {
+            patch: 1e-300,
+            ..d()
+        },
+        "patch",
+    );
+    invalid_param(
+        OceanParams {
+            patch: 1e300,
+            ..d()
+        },
+        "patch",
+    );
+    invalid_param(
+        OceanParams {
+            wind_speed: 1e300,
+            ..d()
+        },
+        "wind_speed",
+    );
+    invalid_param(
+        OceanParams {
+            spectrum: Spectrum::Phillips {
+                amplitude: 1e300,
+                against_wind: 1.0,
+            },
+            ..d()
+        },
+        "amplitude",
+    );
+    invalid_param(
+        OceanParams {
+            choppiness: 1e10,
+            ..d()
+        },
+        "choppiness",
+    );
+    invalid_param(
+        OceanParams {
+            depth: Some(1e300),
+            ..d()
+        },
+        "depth",
+    );
+    invalid_param(
+        OceanParams {
+            gravity: 1e300,
+            ..d()
+        },
+        "gravity",
+    );
+    invalid_param(
+        OceanParams {
+            spectrum: Spectrum::Jonswap {
+                fetch: 1e300,
+                gamma: 3.3,
+                spreading: Spreading::Mitsuyasu { swell: 0.0 },
+            },
+            ..d()
+        },
+        "fetch",
+    );
+    // Infinite depth is deep water, and allowed.
+    OceanParams {
+        depth: Some(f64::INFINITY),
+        ..d()
+    }
+    .validate()
+    .unwrap();
+}
+
 #[test]
 fn spectrum_parameters() {
     let nan = f64::NAN;
@@ -247,10 +323,7 @@ fn error_messages_name_the_parameter() {
     }
     .validate()
     .expect_err("invalid");
-    assert_eq!(
-        e.to_string(),
-        "wind_speed = -3: must be finite and >= 0 m/s"
-    );
+    assert_eq!(e.to_string(), "wind_speed = -3: must be in [0, 120] m/s");
     let e = OceanParams { size: 100, ..d() }
         .validate()
         .expect_err("invalid");

@@ -407,7 +407,7 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
 
     for (i, l) in f.lights.iter().enumerate() {
         let p = format!("lights.{i}");
-        finite(&p, "position", &l.position)?;
+        coordinate(&p, "position", &l.position)?;
         color(&p, "color", &l.color, 1e3)?;
         in_range(&p, "intensity", l.intensity, 0.0, 1e9)?;
         positive(&p, "radius", l.radius)?;
@@ -460,8 +460,8 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
         }
         for (i, k) in c.keys.iter().enumerate() {
             let kp = format!("camera.keys.{i}");
-            finite(&kp, "position", &k.position)?;
-            finite(&kp, "target", &k.target)?;
+            coordinate(&kp, "position", &k.position)?;
+            coordinate(&kp, "target", &k.target)?;
             if Vec3::from(k.position).distance(Vec3::from(k.target)) < 1e-4 {
                 return Err(derr(kp, "position and target must differ"));
             }
@@ -484,7 +484,7 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
         };
     }
     if let Some(sea) = &f.sea {
-        finite("sea", "level", &[sea.level])?;
+        coordinate("sea", "level", &[sea.level])?;
         color("sea", "color", &sea.color, 1.0)?;
         s.sea = Sea {
             enabled: sea.enabled,

@@ -126,6 +126,20 @@ pub(super) fn by_schema<S: crate::schema::Settings>(path: &str, s: &S) -> Result
     })
 }
 
+/// A position: finite, and within [`crate::limits::MAX_COORDINATE`] of the origin.
+pub(super) fn coordinate(path: &str, name: &str, v: &[f32]) -> Result<(), DescError> {
+    finite(path, name, v)?;
+    let max = crate::limits::MAX_COORDINATE;
+    if v.iter().all(|x| x.abs() <= max) {
+        Ok(())
+    } else {
+        Err(derr(
+            format!("{path}.{name}"),
+            format!("{name} {v:?} must be within ±{max} m of the origin"),
+        ))
+    }
+}
+
 pub(super) fn finite(path: &str, name: &str, v: &[f32]) -> Result<(), DescError> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
@@ -278,12 +292,16 @@ pub(super) fn transform(
     q: &Option<[f32; 4]>,
     s: &Scale,
 ) -> Result<Transform, DescError> {
-    finite(path, "translation", t)?;
+    coordinate(path, "translation", t)?;
     let scale = s.vec();
-    if !scale.is_finite() || scale.cmple(Vec3::ZERO).any() {
+    let max = crate::limits::MAX_SCALE;
+    if !scale.is_finite()
+        || scale.cmplt(Vec3::splat(1.0 / max)).any()
+        || scale.cmpgt(Vec3::splat(max)).any()
+    {
         return Err(derr(
             format!("{path}.scale"),
-            format!("scale {scale} must be finite and > 0"),
+            format!("scale {scale} must be in [{}, {max}]", 1.0 / max),
         ));
     }
     Ok(Transform {
@@ -357,7 +375,7 @@ pub(super) fn animation(path: &str, a: &Option<AnimDesc>) -> Result<Animation, D
                 ));
             }
             for (i, q) in points.iter().enumerate() {
-                finite(&format!("{p}.points"), &i.to_string(), q)?;
+                coordinate(&format!("{p}.points"), &i.to_string(), q)?;
             }
             positive(&p, "duration", *duration)?;
             Animation::Path {

@@ -117,7 +117,7 @@ impl<'de> Deserialize<'de> for Scale {
             }
             fn visit_seq<A: serde::de::SeqAccess<'de>>(self, seq: A) -> Result<Scale, A::Error> {
                 let v: [f32; 3] =
-                    Deserialize::deserialize(serde::de::value::SeqAccessDeserializer::new(seq))?;
+                    crate::schema::fixed::array(serde::de::value::SeqAccessDeserializer::new(seq))?;
                 Ok(Scale::PerAxis(v))
             }
         }
@@ -205,7 +205,9 @@ impl Default for SunDesc {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct KeyDesc {
+    #[serde(deserialize_with = "crate::schema::fixed::array")]
     pub position: [f32; 3],
+    #[serde(deserialize_with = "crate::schema::fixed::array")]
     pub target: [f32; 3],
 }
 
@@ -247,6 +249,7 @@ impl Default for CameraDesc {
 pub struct SeaDesc {
     pub enabled: bool,
     pub level: f32,
+    #[serde(deserialize_with = "crate::schema::fixed::array")]
     pub color: [f32; 3],
 }
 
@@ -290,6 +293,7 @@ fn default_seed() -> u32 {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BoxDesc {
+    #[serde(deserialize_with = "crate::schema::fixed::array")]
     pub size: [f32; 3],
 }
 
@@ -365,10 +369,13 @@ pub struct MeshDesc {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub parts: Vec<MeshDesc>,
     #[serde(default, skip_serializing_if = "is_default")]
+    #[serde(deserialize_with = "crate::schema::fixed::array")]
     pub translation: [f32; 3],
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::schema::fixed::option")]
     pub rotation_deg: Option<[f32; 3]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::schema::fixed::option")]
     pub rotation: Option<[f32; 4]>,
     #[serde(default, skip_serializing_if = "is_unit_scale")]
     pub scale: Scale,
@@ -396,6 +403,7 @@ pub struct MaterialDesc {
     pub f0: f32,
     pub translucency: f32,
     pub wrap: f32,
+    #[serde(deserialize_with = "crate::schema::fixed::array")]
     pub emissive: [f32; 3],
     pub double_sided: bool,
     /// Frost amount of everything with this material, [0, 1] (see [`crate::frozen`]).
@@ -430,9 +438,14 @@ impl Default for MaterialDesc {
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum AnimDesc {
     /// Spin about `axis` (object space) at `speed_deg` degrees per second.
-    Spin { axis: [f32; 3], speed_deg: f32 },
+    Spin {
+        #[serde(deserialize_with = "crate::schema::fixed::array")]
+        axis: [f32; 3],
+        speed_deg: f32,
+    },
     /// angle = amplitude_deg · sin(2π t / period + phase_deg).
     Swing {
+        #[serde(deserialize_with = "crate::schema::fixed::array")]
         axis: [f32; 3],
         amplitude_deg: f32,
         period: f32,
@@ -448,6 +461,7 @@ pub enum AnimDesc {
     },
     /// A closed Catmull-Rom loop through world offsets `points` in `duration` seconds.
     Path {
+        #[serde(deserialize_with = "crate::schema::fixed::vec")]
         points: Vec<[f32; 3]>,
         duration: f32,
         #[serde(default = "yes")]
@@ -463,12 +477,15 @@ pub struct ObjectDesc {
     pub mesh: Ref,
     pub material: Ref,
     #[serde(default)]
+    #[serde(deserialize_with = "crate::schema::fixed::array")]
     pub translation: [f32; 3],
     /// Euler angles in degrees, applied yaw (y), pitch (x), roll (z).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::schema::fixed::option")]
     pub rotation_deg: Option<[f32; 3]>,
     /// A quaternion `[x, y, z, w]` (normalised on load). Give this or `rotation_deg`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::schema::fixed::option")]
     pub rotation: Option<[f32; 4]>,
     #[serde(default, skip_serializing_if = "is_unit_scale")]
     pub scale: Scale,
@@ -499,6 +516,7 @@ pub struct ObjectDesc {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FloatingDesc {
+    #[serde(deserialize_with = "crate::schema::fixed::array")]
     pub half_extents: [f32; 2],
     #[serde(default)]
     pub draft: f32,
@@ -576,10 +594,13 @@ pub struct GltfDesc {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
     #[serde(default)]
+    #[serde(deserialize_with = "crate::schema::fixed::array")]
     pub translation: [f32; 3],
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::schema::fixed::option")]
     pub rotation_deg: Option<[f32; 3]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::schema::fixed::option")]
     pub rotation: Option<[f32; 4]>,
     #[serde(default, skip_serializing_if = "is_unit_scale")]
     pub scale: Scale,
@@ -598,8 +619,10 @@ pub struct GltfDesc {
 pub struct LightDesc {
     #[serde(default)]
     pub name: String,
+    #[serde(deserialize_with = "crate::schema::fixed::array")]
     pub position: [f32; 3],
     #[serde(default = "warm")]
+    #[serde(deserialize_with = "crate::schema::fixed::array")]
     pub color: [f32; 3],
     pub intensity: f32,
     pub radius: f32,

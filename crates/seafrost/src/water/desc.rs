@@ -411,6 +411,16 @@ impl Serialize for WaterDesc {
     }
 }
 
+/// Exactly 4 detail layers: serde's `[T; 4]` would ignore a fifth. Checked while the value
+/// is read, so that the error points at the array.
+struct FourLayers([DetailLayerDesc; 4]);
+
+impl<'de> Deserialize<'de> for FourLayers {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<FourLayers, D::Error> {
+        crate::schema::fixed::array(d).map(FourLayers)
+    }
+}
+
 impl<'de> Deserialize<'de> for WaterDesc {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<WaterDesc, D::Error> {
         struct V;
@@ -428,7 +438,9 @@ impl<'de> Deserialize<'de> for WaterDesc {
                     match k {
                         Key::Nested("ocean") => w.ocean = Some(map.next_value()?),
                         Key::Nested("grid") => w.grid = Some(map.next_value()?),
-                        Key::Nested("detail_layers") => w.detail_layers = Some(map.next_value()?),
+                        Key::Nested("detail_layers") => {
+                            w.detail_layers = Some(map.next_value::<FourLayers>()?.0)
+                        }
                         k => w.settings.read_entry(k, &mut map)?,
                     }
                 }

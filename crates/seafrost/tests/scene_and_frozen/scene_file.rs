@@ -1064,3 +1064,53 @@ fn readme_small_example_loads() {
     assert_eq!(r.exposure.compensation, 0.5);
     assert_eq!(r.shadows.max_point_shadows, 4);
 }
+
+/// Fixed-length arrays take exactly their length (serde's `[T; N]` ignored extra elements,
+/// of any type), and positions and scales have ranges (a camera at 3e38 m or
+/// `sea.level = 1e38` rendered a flat colour).
+#[test]
+fn arrays_have_their_length_and_positions_their_range() {
+    let dir = temp_dir("arrays");
+    let bulb = "position = [0.0, 2.5, 0.0]";
+    for (to, words) in [
+        ("position = [0.0, 2.5, 0.0, \"junk\"]", &["junk"][..]),
+        (
+            "position = [0.0, 2.5, 0.0, 1.0]",
+            &["length 4", "array of 3"],
+        ),
+        ("position = [0.0, 2.5]", &["length 2", "array of 3"]),
+        ("position = [0.0, 2.5e7, 0.0]", &["within ±1000000 m"]),
+    ] {
+        expect_error(&base_with(bulb, to), &dir, "position = [0.0, 2.5", words);
+    }
+    expect_error(
+        &base_with("scale = [1.0, 2.0, 1.0]", "scale = [1.0, 2.0, 1.0, 9.0]"),
+        &dir,
+        "scale = [1.0, 2.0, 1.0, 9.0]",
+        &["length 4"],
+    );
+    expect_error(
+        &base_with("scale = [1.0, 2.0, 1.0]", "scale = [1.0, 1e30, 1.0]"),
+        &dir,
+        "scale = [1.0, 1e30",
+        &["scale", "must be in"],
+    );
+    expect_error(
+        &base_with(
+            "{ position = [0.0, 10.0, 30.0]",
+            "{ position = [3e38, 10.0, 30.0]",
+        ),
+        &dir,
+        "{ position = [3e38",
+        &["camera.keys.0.position", "within ±1000000 m"],
+    );
+    let text = format!("{BASE}\n[sea]\nlevel = 1e38\n");
+    expect_error(&text, &dir, "level = 1e38", &["sea.level"]);
+    let layers = "{ scale = 1.0 }, ".repeat(5);
+    let text = format!("{BASE}\n[render.water]\ndetail_layers = [{layers}]\n");
+    let err = parse(&text, &dir).unwrap_err();
+    assert!(
+        err.to_string().contains("length 5, expected an array of 4"),
+        "{err}"
+    );
+}
