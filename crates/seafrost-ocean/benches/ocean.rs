@@ -3,7 +3,9 @@
 //! `cargo bench -p seafrost-ocean --bench ocean -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use seafrost_ocean::{Footprint, Ocean, OceanParams, SinesOcean, WaterSurface, eval_sines};
+use seafrost_ocean::{
+    FftFloor, Footprint, Ocean, OceanParams, SinesOcean, WaterSurface, eval_sines,
+};
 use std::hint::black_box;
 
 fn params(n: usize, threads: usize) -> OceanParams {
@@ -16,10 +18,17 @@ fn params(n: usize, threads: usize) -> OceanParams {
     }
 }
 
+/// Each step next to its FFT floor: the same rustfft calls (same plan, batches, scratch and
+/// thread split, as many as the step makes: 2N length-N transforms per packed spectrum) with
+/// nothing else. `step / floor` is what the spectrum fill, gathers and unpacking cost.
 fn bench_steps(c: &mut Criterion) {
     let mut g = c.benchmark_group("step");
     for (n, threads) in [(64, 1), (256, 1), (512, 1), (512, 2)] {
         let mut ocean = Ocean::new(params(n, threads)).expect("valid params");
+        let mut floor = FftFloor::new(n, ocean.packed_spectra(), threads);
+        g.bench_function(format!("{n}x{n} threads={threads} fft floor"), |b| {
+            b.iter(|| floor.run())
+        });
         let mut t = 0.0;
         g.bench_function(format!("{n}x{n} threads={threads}"), |b| {
             b.iter(|| {

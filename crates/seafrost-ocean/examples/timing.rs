@@ -3,7 +3,7 @@
 //!
 //! `cargo run --release -p seafrost-ocean --example timing`
 
-use seafrost_ocean::{Footprint, Ocean, OceanParams, WaterSurface};
+use seafrost_ocean::{FftFloor, Footprint, Ocean, OceanParams, WaterSurface};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -22,6 +22,25 @@ fn stats(mut v: Vec<f64>) -> (f64, f64) {
     (v[0], v[v.len() / 2])
 }
 
+/// Min and median wall time of `reps` calls of `f` (after 5 warm-up calls), and the process
+/// CPU time per call.
+fn time_it(reps: usize, mut f: impl FnMut(usize)) -> (f64, f64, f64) {
+    let mut v = Vec::with_capacity(reps);
+    let c0 = cpu_time();
+    for i in 0..reps + 5 {
+        let t0 = Instant::now();
+        f(i);
+        if i >= 5 {
+            v.push(t0.elapsed().as_secs_f64());
+        }
+    }
+    let cpu = cpu_time().zip(c0).map(|(b, a)| (b - a) / (reps + 5) as f64);
+    let (min, med) = stats(v);
+    (min, med, cpu.unwrap_or(f64::NAN))
+}
+
+/// A step and its FFT floor (the same rustfft calls alone, see `FftFloor`), interleaved in
+/// rounds so that both see the same load; prints both and the ratio of the minima.
 fn time_step(n: usize, threads: usize, velocity: bool) {
     let mut o = Ocean::new(OceanParams {
         size: n,
@@ -32,24 +51,33 @@ fn time_step(n: usize, threads: usize, velocity: bool) {
         ..OceanParams::default()
     })
     .expect("valid");
-    let reps = (40_000_000 / (n * n)).clamp(200, 40000);
-    let mut v = Vec::with_capacity(reps);
-    let c0 = cpu_time();
-    for i in 0..reps + 5 {
-        let t0 = Instant::now();
-        black_box(o.step(i as f64 * 0.016));
-        if i >= 5 {
-            v.push(t0.elapsed().as_secs_f64());
+    let mut floor = FftFloor::new(n, o.packed_spectra(), threads);
+    let reps = (40_000_000 / (n * n)).clamp(200, 40000) / 4;
+    let (mut s, mut fl) = ((f64::MAX, 0.0, 0.0), (f64::MAX, 0.0, 0.0));
+    for round in 0..4 {
+        let a = time_it(reps, |i| {
+            black_box(o.step((round * reps + i) as f64 * 0.016));
+        });
+        let b = time_it(reps, |_| floor.run());
+        // Keep the round with the smallest minimum of each.
+        if a.0 < s.0 {
+            s = a;
+        }
+        if b.0 < fl.0 {
+            fl = b;
         }
     }
-    let cpu = cpu_time().zip(c0).map(|(b, a)| (b - a) / (reps + 5) as f64);
-    let (min, med) = stats(v);
     println!(
         "step {n}x{n} threads={threads} velocity={velocity}: wall min {:.1} us, median {:.1} us; \
-         CPU per step {:.1} us",
-        min * 1e6,
-        med * 1e6,
-        cpu.unwrap_or(f64::NAN) * 1e6
+         CPU per step {:.1} us | fft floor: min {:.1} us, median {:.1} us, CPU {:.1} us | \
+         step/floor (min) {:.2}",
+        s.0 * 1e6,
+        s.1 * 1e6,
+        s.2 * 1e6,
+        fl.0 * 1e6,
+        fl.1 * 1e6,
+        fl.2 * 1e6,
+        s.0 / fl.0
     );
 }
 

@@ -64,6 +64,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 mod error;
+mod floor;
 pub mod frame;
 mod lanes;
 mod params;
@@ -75,6 +76,8 @@ mod spectrum;
 mod trig;
 
 pub use error::OceanError;
+#[doc(hidden)]
+pub use floor::FftFloor;
 pub use frame::OceanFrame;
 pub use params::{
     Cutoff, DEFAULT_SIZE, GRAVITY, MAX_SIZE, MAX_THREADS, MIN_SIZE, OceanParams,

@@ -18,10 +18,10 @@ use crate::trig;
 pub(crate) const TAG_H0: u64 = 0x6830; // "h0"
 
 /// Row groups (of four rows) filled or gathered, then transformed, per batch.
-const BATCH: usize = 4;
+pub(crate) const BATCH: usize = 4;
 
-type L4 = Lanes<4>;
-type C4 = Complex<L4>;
+pub(crate) type L4 = Lanes<4>;
+pub(crate) type C4 = Complex<L4>;
 
 /// Constants of four modes (kx indices 4g..4g+3, one kz index), lane r = row 4g + r.
 #[derive(Clone, Copy, Debug, Default)]
@@ -321,6 +321,13 @@ impl Ocean {
     /// unnormalised inverse transform h(x) = Σ H(k)e^{ik·x}.
     pub fn initial_amplitudes(&self) -> &[[f32; 2]] {
         &self.h0
+    }
+
+    /// Packed complex spectra transformed per step: 4, or 6 with velocities (benchmark
+    /// support, see [`crate::FftFloor`]).
+    #[doc(hidden)]
+    pub fn packed_spectra(&self) -> usize {
+        self.spec.len()
     }
 
     /// Changes the worker-thread count (`1..=MAX_THREADS`); the output is unaffected.

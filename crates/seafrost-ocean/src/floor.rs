@@ -1,0 +1,145 @@
+//! The FFT floor of a step, for the benchmarks: [`FftFloor`] runs exactly the rustfft calls
+//! that one [`crate::Ocean::step`] makes, on buffers of the same sizes, and nothing else.
+//!
+//! A step is, per packed spectrum (see [`crate::Ocean`]): pass 1, N/4 lane-wise transforms
+//! of length N along kz (each `Complex<Lanes<4>>` transform is four scalar transforms), out of
+//! place from a worker's batch buffer into the spectrum; pass 2, N/4 more along kx, out of
+//! place from a batch buffer into a worker's output buffer. That is 2N scalar length-N
+//! complex transforms, one N×N complex 2-D FFT, per packed spectrum. The floor makes the
+//! same calls with the same plan, batch size, scratch and thread split, but skips the
+//! spectrum fill, the 4×4 gathers and the unpacking, so `step / floor` measures what the
+//! non-FFT work costs.
+
+use std::sync::Arc;
+
+use rustfft::{Fft, FftPlannerScalar};
+
+use crate::sim::{BATCH, C4, L4};
+
+/// Buffers of one floor thread: the batch input and output of each packed spectrum.
+struct FloorWorker {
+    scratch: Vec<C4>,
+    inp: Vec<Vec<C4>>,
+    out: Vec<Vec<C4>>,
+}
+
+/// The rustfft work of one step without the rest (benchmark support; not part of the
+/// stable API).
+#[doc(hidden)]
+pub struct FftFloor {
+    n: usize,
+    fft: Arc<dyn Fft<L4>>,
+    /// One N/4 × N lane array per packed spectrum, like `Ocean`'s spectra.
+    spec: Vec<Vec<C4>>,
+    workers: Vec<FloorWorker>,
+}
+
+impl std::fmt::Debug for FftFloor {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("FftFloor")
+            .field("n", &self.n)
+            .field("fields", &self.spec.len())
+            .field("threads", &self.workers.len())
+            .finish_non_exhaustive()
+    }
+}
+
+impl FftFloor {
+    /// The floor of an N×N step with `fields` packed spectra (`Ocean::packed_spectra`) on
+    /// `threads` threads. `n` must be a power of two ≥ 16.
+    pub fn new(n: usize, fields: usize, threads: usize) -> Self {
+        assert!(n.is_power_of_two() && n >= 16, "n = {n}");
+        let fft = FftPlannerScalar::<L4>::new().plan_fft_inverse(n);
+        let scratch_len = fft.get_outofplace_scratch_len();
+        // Small deterministic values: the transforms stay finite however often they run.
+        let mut rng = crate::rng::SplitMix64::new(n as u64);
+        let mut val = || {
+            let mut v = [0.0f32; 4];
+            for x in &mut v {
+                *x = (rng.next_f64() - 0.5) as f32;
+            }
+            crate::lanes::Lanes(v)
+        };
+        let workers = (0..threads.max(1))
+            .map(|_| FloorWorker {
+                scratch: vec![C4::default(); scratch_len],
+                inp: (0..fields)
+                    .map(|_| {
+                        (0..BATCH * n)
+                            .map(|_| C4 {
+                                re: val(),
+                                im: val(),
+                            })
+                            .collect()
+                    })
+                    .collect(),
+                out: (0..fields).map(|_| vec![C4::default(); BATCH * n]).collect(),
+            })
+            .collect();
+        let spec = (0..fields)
+            .map(|_| vec![C4::default(); n / 4 * n])
+            .collect();
+        Self {
+            n,
+            fft,
+            spec,
+            workers,
+        }
+    }
+
+    /// Scalar length-N complex transforms per run: 2N per packed spectrum.
+    pub fn transforms(&self) -> usize {
+        2 * self.n * self.spec.len()
+    }
+
+    /// One step's transforms.
+    pub fn run(&mut self) {
+        let n = self.n;
+        let groups = n / 4;
+        let threads = self.workers.len().min(groups / 2).max(1);
+        let per = groups.div_ceil(threads) * n;
+        let fft = &*self.fft;
+        for pass in 0..2 {
+            // Each thread owns a contiguous range of row groups of every spectrum.
+            let mut chunks: Vec<Vec<&mut [C4]>> = (0..threads).map(|_| Vec::new()).collect();
+            for field in self.spec.iter_mut() {
+                for (t, c) in field.chunks_mut(per).enumerate() {
+                    chunks[t].push(c);
+                }
+            }
+            let job = move |rows: Vec<&mut [C4]>, w: &mut FloorWorker| {
+                for ((inp, out), field) in w.inp.iter_mut().zip(w.out.iter_mut()).zip(rows) {
+                    for rows in field.chunks_mut(BATCH * n) {
+                        let len = rows.len();
+                        if pass == 0 {
+                            // Pass 1: batch buffer → spectrum rows.
+                            fft.process_outofplace_with_scratch(
+                                &mut inp[..len],
+                                rows,
+                                &mut w.scratch,
+                            );
+                        } else {
+                            // Pass 2: spectrum rows (where the step would gather a batch)
+                            // → batch output buffer.
+                            fft.process_outofplace_with_scratch(
+                                rows,
+                                &mut out[..len],
+                                &mut w.scratch,
+                            );
+                        }
+                    }
+                }
+            };
+            if threads == 1 {
+                let rows = chunks.pop().expect("one chunk");
+                job(rows, &mut self.workers[0]);
+            } else {
+                std::thread::scope(|s| {
+                    for (rows, w) in chunks.into_iter().zip(self.workers.iter_mut()) {
+                        s.spawn(move || job(rows, w));
+                    }
+                });
+            }
+        }
+    }
+}
