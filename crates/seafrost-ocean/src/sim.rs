@@ -17,8 +17,10 @@ use crate::trig;
 /// Stream tag of the initial amplitudes (see [`crate::rng::stream_for`]).
 pub(crate) const TAG_H0: u64 = 0x6830; // "h0"
 
-/// Row groups (of four rows) filled or gathered, then transformed, per batch.
-pub(crate) const BATCH: usize = 4;
+/// Row groups (of four rows) filled or gathered, then transformed, per batch. One: the
+/// four packed spectra of a batch of four groups (2 × 32 KiB of lane buffers at N = 64)
+/// overflowed a 32 KiB L1 between the transform and the unpacking (64² step 53 → 49 µs).
+pub(crate) const BATCH: usize = 1;
 
 pub(crate) type L4 = Lanes<4>;
 pub(crate) type C4 = Complex<L4>;
@@ -703,6 +705,16 @@ fn pass2(
     }
 }
 
+/// The four rows of `v` (`4 * n` long), each exactly `n` long (so indexing them by x < n
+/// needs no bounds checks).
+#[inline(always)]
+fn rows4<T>(v: &mut [T], n: usize) -> [&mut [T]; 4] {
+    let (a, rest) = v[..4 * n].split_at_mut(n);
+    let (b, rest) = rest.split_at_mut(n);
+    let (c, d) = rest.split_at_mut(n);
+    [a, b, c, d]
+}
+
 /// Height, displacement, Jacobian and normal of four output rows (lanes = rows).
 #[inline]
 fn unpack_group(
@@ -714,11 +726,14 @@ fn unpack_group(
 ) {
     let lam = l4(lambda);
     let one = l4(1.0);
+    let [p0, p1, p2, p3] = [&p[0][..n], &p[1][..n], &p[2][..n], &p[3][..n]];
+    let [d0, d1, d2, d3] = rows4(disp, n);
+    let [s0, s1, s2, s3] = rows4(slopes, n);
     for x in 0..n {
-        let (dx, dz) = (p[0][x].re, p[0][x].im);
-        let (h, dxz) = (p[1][x].re, p[1][x].im);
-        let (hx, hz) = (p[2][x].re, p[2][x].im);
-        let (dxx, dzz) = (p[3][x].re, p[3][x].im);
+        let (dx, dz) = (p0[x].re, p0[x].im);
+        let (h, dxz) = (p1[x].re, p1[x].im);
+        let (hx, hz) = (p2[x].re, p2[x].im);
+        let (dxx, dzz) = (p3[x].re, p3[x].im);
         let a = one + lam * dxx;
         let b = one + lam * dzz;
         let c = lam * dxz;
@@ -728,10 +743,14 @@ fn unpack_group(
         let nz = c * hx - a * hz;
         let d = transpose4([lam * dx, h, lam * dz, j]);
         let s = transpose4([hx, hz, nx, nz]);
-        for r in 0..4 {
-            disp[r * n + x] = d[r].0;
-            slopes[r * n + x] = s[r].0;
-        }
+        d0[x] = d[0].0;
+        d1[x] = d[1].0;
+        d2[x] = d[2].0;
+        d3[x] = d[3].0;
+        s0[x] = s[0].0;
+        s1[x] = s[1].0;
+        s2[x] = s[2].0;
+        s3[x] = s[3].0;
     }
 }
 
