@@ -14,7 +14,10 @@ use std::sync::Arc;
 
 use rustfft::{Fft, FftPlannerScalar};
 
-use crate::sim::{BATCH, C4, L4};
+use crate::step::{C4, L4};
+
+/// Row groups per transform call, as in the step (module `step`): one.
+const BATCH: usize = 1;
 
 /// Buffers of one floor thread: the batch input and output of each packed spectrum.
 struct FloorWorker {
@@ -73,7 +76,9 @@ impl FftFloor {
                             .collect()
                     })
                     .collect(),
-                out: (0..fields).map(|_| vec![C4::default(); BATCH * n]).collect(),
+                out: (0..fields)
+                    .map(|_| vec![C4::default(); BATCH * n])
+                    .collect(),
             })
             .collect();
         let spec = (0..fields)

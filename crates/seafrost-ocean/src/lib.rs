@@ -73,6 +73,7 @@ mod rng;
 mod sim;
 mod sines;
 mod spectrum;
+mod step;
 mod trig;
 
 pub use error::OceanError;

@@ -3,7 +3,6 @@
 
 use std::sync::Arc;
 
-use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftPlannerScalar};
 
 use crate::error::OceanError;
@@ -12,33 +11,11 @@ use crate::lanes::Lanes;
 use crate::params::{MAX_THREADS, OceanParams};
 use crate::rng::stream_for;
 use crate::spectrum::SpectrumModel;
+use crate::step::{self, C4, L4, ModeGroup, Shared, Worker};
 use crate::trig;
 
 /// Stream tag of the initial amplitudes (see [`crate::rng::stream_for`]).
 pub(crate) const TAG_H0: u64 = 0x6830; // "h0"
-
-/// Row groups (of four rows) filled or gathered, then transformed, per batch. One: the
-/// four packed spectra of a batch of four groups (2 × 32 KiB of lane buffers at N = 64)
-/// overflowed a 32 KiB L1 between the transform and the unpacking (64² step 53 → 49 µs).
-pub(crate) const BATCH: usize = 1;
-
-pub(crate) type L4 = Lanes<4>;
-pub(crate) type C4 = Complex<L4>;
-
-/// Constants of four modes (kx indices 4g..4g+3, one kz index), lane r = row 4g + r.
-#[derive(Clone, Copy, Debug, Default)]
-struct ModeGroup {
-    /// Σ = h̃₀(k) + h̃₀*(−k), real and imaginary parts
-    sr: L4,
-    si: L4,
-    /// Δ = h̃₀(k) − h̃₀*(−k)
-    dr: L4,
-    di: L4,
-    /// 1/|k| (0 at k = 0)
-    inv_k: L4,
-    /// indices into the frequency table
-    w: [u32; 4],
-}
 
 /// One distinct frequency of the grid.
 #[derive(Clone, Copy, Debug)]
@@ -47,44 +24,6 @@ struct Freq {
     omega: f64,
     /// with a loop period: ω = n·2π/T, this is n
     multiple: Option<f64>,
-}
-
-/// Scratch space of one worker thread.
-struct Worker {
-    scratch: Vec<C4>,
-    /// per packed field: BATCH·N inputs of an out-of-place transform
-    inp: Vec<Vec<C4>>,
-    /// per packed field: BATCH·N transformed columns (pass 2)
-    out: Vec<Vec<C4>>,
-}
-
-impl Worker {
-    fn new(fields: usize, n: usize, scratch_len: usize) -> Self {
-        let bufs = || {
-            (0..fields)
-                .map(|_| vec![C4::default(); BATCH * n])
-                .collect()
-        };
-        Self {
-            scratch: vec![C4::default(); scratch_len],
-            inp: bufs(),
-            out: bufs(),
-        }
-    }
-}
-
-/// Read-only data shared by the workers during one step.
-struct Shared<'a> {
-    n: usize,
-    modes: &'a [ModeGroup],
-    /// kx of the four rows of each row group
-    kx_lanes: &'a [L4],
-    ktab: &'a [f32],
-    /// (cos ωt, sin ωt, ω) per frequency-table entry
-    cs: &'a [[f32; 3]],
-    lambda: f32,
-    fields: usize,
-    fft: &'a dyn Fft<L4>,
 }
 
 /// A Tessendorf FFT ocean on an N×N periodic grid: initial amplitudes, time evolution and
@@ -148,11 +87,18 @@ pub struct Ocean {
     n: usize,
     /// Wavenumber of array index i (same for x and z): 2π·m/L with m = i or i − N.
     ktab: Vec<f32>,
+    /// The rows of each row group and their kx (see module `step`).
+    rows: Vec<[usize; 4]>,
     kx_lanes: Vec<L4>,
     h0: Vec<[f32; 2]>,
     modes: Vec<ModeGroup>,
     freqs: Vec<Freq>,
-    cs: Vec<[f32; 3]>,
+    /// The rotation table: (cos ωt, sin ωt) and ω per distinct frequency, zero-padded to a
+    /// power of two (so that a masked index needs no bounds check).
+    cs: Vec<[f32; 2]>,
+    om: Vec<f32>,
+    /// Evaluate mirror row groups from their pair (module `step`); false only in tests.
+    mirror: bool,
     /// per-step scratch of the rotation: phases ωt, their sines and cosines
     phase: Vec<f64>,
     sin: Vec<f64>,
@@ -229,9 +175,13 @@ impl Ocean {
         }
 
         let groups = n / 4;
+        let rows = step::group_rows(n);
         let mut modes = vec![ModeGroup::default(); groups * n];
-        for a in 0..n {
-            let (g, r) = (a / 4, a % 4);
+        for (g, r, a) in rows
+            .iter()
+            .enumerate()
+            .flat_map(|(g, rs)| (0..4).map(move |r| (g, r, rs[r])))
+        {
             for b in 0..n {
                 let h = h0_64[a * n + b];
                 let hm = h0_64[((n - a) % n) * n + (n - b) % n];
@@ -250,16 +200,7 @@ impl Ocean {
                 mg.w[r] = slot[m * m + q * q];
             }
         }
-        let kx_lanes = (0..groups)
-            .map(|g| {
-                Lanes([
-                    ktab[4 * g],
-                    ktab[4 * g + 1],
-                    ktab[4 * g + 2],
-                    ktab[4 * g + 3],
-                ])
-            })
-            .collect();
+        let kx_lanes = rows.iter().map(|rs| Lanes(rs.map(|a| ktab[a]))).collect();
         let h0 = h0_64.iter().map(|v| [v[0] as f32, v[1] as f32]).collect();
 
         let fields = if params.velocity { 6 } else { 4 };
@@ -272,20 +213,27 @@ impl Ocean {
             .map(|_| vec![C4::default(); groups * n])
             .collect();
         let frame = OceanFrame::empty(n, params.patch, params.choppiness, params.velocity);
-        let cs = vec![[0.0; 3]; freqs.len()];
+        let table = freqs.len().next_power_of_two();
+        let mut om = vec![0.0; table];
+        for (o, f) in om.iter_mut().zip(&freqs) {
+            *o = f.omega as f32;
+        }
         Ok(Self {
             params,
             model,
             n,
             ktab,
+            rows,
             kx_lanes,
             h0,
             modes,
+            phase: vec![0.0; freqs.len()],
+            sin: vec![0.0; freqs.len()],
+            cos: vec![0.0; freqs.len()],
             freqs,
-            phase: vec![0.0; cs.len()],
-            sin: vec![0.0; cs.len()],
-            cos: vec![0.0; cs.len()],
-            cs,
+            cs: vec![[0.0; 2]; table],
+            om,
+            mirror: true,
             fft,
             spec,
             workers,
@@ -379,16 +327,19 @@ impl Ocean {
             n: self.n,
             modes: &self.modes,
             kx_lanes: &self.kx_lanes,
+            rows: &self.rows,
             ktab: &self.ktab,
             cs: &self.cs,
+            om: &self.om,
             lambda: self.params.choppiness as f32,
             fields: self.spec.len(),
             fft: &*self.fft,
+            mirror: self.mirror,
         };
-        run(&shared, &mut self.spec, &mut self.workers, frame);
+        step::run(&shared, &mut self.spec, &mut self.workers, frame);
     }
 
-    /// (cos ωt, sin ωt, ω) for every distinct frequency.
+    /// (cos ωt, sin ωt) for every distinct frequency.
     fn fill_rotations(&mut self, t: f64) {
         let t_over_period = self.params.loop_period.map(|p| t / p);
         let phase = |f: &Freq| match (f.multiple, t_over_period) {
@@ -403,361 +354,17 @@ impl Ocean {
             *x = phase(f);
         }
         trig::sincos_slice(&self.phase, &mut self.sin, &mut self.cos);
-        for (((out, f), &s), &c) in self
-            .cs
-            .iter_mut()
-            .zip(&self.freqs)
-            .zip(&self.sin)
-            .zip(&self.cos)
-        {
-            *out = [c as f32, s as f32, f.omega as f32];
+        for ((out, &s), &c) in self.cs.iter_mut().zip(&self.sin).zip(&self.cos) {
+            *out = [c as f32, s as f32];
         }
-    }
-}
-
-/// One step: pass 1 (fill + row transforms) and pass 2 (column transforms + unpack), each
-/// split over the workers by contiguous ranges of row groups.
-fn run(sh: &Shared<'_>, spec: &mut [Vec<C4>], workers: &mut [Worker], frame: &mut OceanFrame) {
-    let n = sh.n;
-    let groups = n / 4;
-    let threads = workers.len().min(groups / 2).max(1);
-
-    // Pass 1: row groups g of every packed spectrum, transformed along kz.
-    let per = groups.div_ceil(threads);
-    if threads == 1 {
-        let mut rows: Vec<&mut [C4]> = spec.iter_mut().map(|v| &mut v[..]).collect();
-        pass1(sh, &mut rows, 0, &mut workers[0]);
-    } else {
-        let mut chunks: Vec<Vec<&mut [C4]>> = (0..threads).map(|_| Vec::new()).collect();
-        for field in spec.iter_mut() {
-            for (t, c) in field.chunks_mut(per * n).enumerate() {
-                chunks[t].push(c);
-            }
-        }
-        std::thread::scope(|s| {
-            for (t, (mut rows, worker)) in chunks.into_iter().zip(workers.iter_mut()).enumerate() {
-                if rows.is_empty() {
-                    continue;
-                }
-                s.spawn(move || pass1(sh, &mut rows, t * per, worker));
-            }
-        });
-    }
-
-    // Pass 2: output row groups h (z = 4h..4h+3).
-    let spec: Vec<&[C4]> = spec.iter().map(|v| &v[..]).collect();
-    let spec = &spec[..];
-    let per = groups.div_ceil(threads);
-    let rows = per * 4 * n;
-    let disp = &mut frame.displacement_j[..];
-    let slopes = &mut frame.slopes[..];
-    let vel = frame.velocity.as_deref_mut();
-    if threads == 1 {
-        pass2(sh, spec, 0, disp, slopes, vel, &mut workers[0]);
-    } else {
-        let mut vel_chunks: Vec<Option<&mut [[f32; 4]]>> = match vel {
-            Some(v) => v.chunks_mut(rows).map(Some).collect(),
-            None => (0..threads).map(|_| None).collect(),
-        };
-        std::thread::scope(|s| {
-            for (t, ((d, sl), worker)) in disp
-                .chunks_mut(rows)
-                .zip(slopes.chunks_mut(rows))
-                .zip(workers.iter_mut())
-                .enumerate()
-            {
-                let v = vel_chunks.get_mut(t).and_then(|v| v.take());
-                s.spawn(move || pass2(sh, spec, t * per, d, sl, v, worker));
-            }
-        });
-    }
-}
-
-/// Fills row groups `g0..` of every packed spectrum (`rows[f]` holds them for field f) and
-/// transforms them along kz, in batches of [`BATCH`] row groups (filled into the worker's
-/// buffers, then transformed out of place into `rows`).
-fn pass1(sh: &Shared<'_>, rows: &mut [&mut [C4]], g0: usize, worker: &mut Worker) {
-    let n = sh.n;
-    let count = rows[0].len() / n;
-    let mut r = 0;
-    while r < count {
-        let batch = BATCH.min(count - r);
-        for q in 0..batch {
-            let g = g0 + r + q;
-            let o = q * n;
-            if sh.fields == 6 {
-                let [f0, f1, f2, f3, f4, f5] = &mut worker.inp[..] else {
-                    unreachable!()
-                };
-                let out: [&mut [C4]; 6] = [
-                    &mut f0[o..o + n],
-                    &mut f1[o..o + n],
-                    &mut f2[o..o + n],
-                    &mut f3[o..o + n],
-                    &mut f4[o..o + n],
-                    &mut f5[o..o + n],
-                ];
-                fill_group::<6>(sh, g, out);
-            } else {
-                let [f0, f1, f2, f3] = &mut worker.inp[..] else {
-                    unreachable!()
-                };
-                let out: [&mut [C4]; 4] = [
-                    &mut f0[o..o + n],
-                    &mut f1[o..o + n],
-                    &mut f2[o..o + n],
-                    &mut f3[o..o + n],
-                ];
-                fill_group::<4>(sh, g, out);
-            }
-        }
-        for (inp, field) in worker.inp.iter_mut().zip(rows.iter_mut()) {
-            sh.fft.process_outofplace_with_scratch(
-                &mut inp[..batch * n],
-                &mut field[r * n..(r + batch) * n],
-                &mut worker.scratch,
-            );
-        }
-        r += batch;
-    }
-}
-
-#[inline(always)]
-fn l4(v: f32) -> L4 {
-    Lanes::splat(v)
-}
-
-/// The packed spectra of row group g (four kx rows, all kz) at the current time; F = 4 or 6
-/// fields.
-#[inline]
-fn fill_group<const F: usize>(sh: &Shared<'_>, g: usize, out: [&mut [C4]; F]) {
-    let n = sh.n;
-    let kx = sh.kx_lanes[g];
-    let modes = &sh.modes[g * n..(g + 1) * n];
-    let one = l4(1.0);
-    for b in 0..n {
-        let m = &modes[b];
-        let kz = l4(sh.ktab[b]);
-        let mut c = [0.0f32; 4];
-        let mut s = [0.0f32; 4];
-        let mut om = [0.0f32; 4];
-        for r in 0..4 {
-            let e = sh.cs[m.w[r] as usize];
-            c[r] = e[0];
-            s[r] = e[1];
-            om[r] = e[2];
-        }
-        let (c, s) = (Lanes(c), Lanes(s));
-        // H = c·Σ + i·s·Δ
-        let hr = c * m.sr - s * m.di;
-        let hi = c * m.si + s * m.dr;
-        let ik = m.inv_k;
-        let kxn = kx * ik;
-        let kzn = kz * ik;
-        let u = kx * kxn;
-        let v = kz * kzn;
-        let q = kx * kzn;
-        // (Dx, Dz): (i·kx/k − kz/k)·H
-        out[0][b] = Complex {
-            re: -(kzn * hr) - kxn * hi,
-            im: kxn * hr - kzn * hi,
-        };
-        // (h, ∂Dx/∂z): (1 − i·kx·kz/k)·H
-        out[1][b] = Complex {
-            re: hr + q * hi,
-            im: hi - q * hr,
-        };
-        // (∂h/∂x, ∂h/∂z): (i·kx − kz)·H
-        out[2][b] = Complex {
-            re: -(kz * hr) - kx * hi,
-            im: kx * hr - kz * hi,
-        };
-        // (∂Dx/∂x, ∂Dz/∂z): −(kx²/k + i·kz²/k)·H
-        out[3][b] = Complex {
-            re: v * hi - u * hr,
-            im: -(u * hi) - v * hr,
-        };
-        if F == 6 {
-            // V = ∂H/∂t = iω(c·Δ + i·s·Σ)
-            let om = Lanes(om);
-            let vr = -(om * (c * m.di + s * m.sr));
-            let vi = om * (c * m.dr - s * m.si);
-            // (∂h/∂t, ∂Dx/∂t): (1 − kx/k)·V ; (∂Dz/∂t, 0): i·(kz/k)·V
-            let f = one - kxn;
-            out[4 % F][b] = Complex {
-                re: f * vr,
-                im: f * vi,
-            };
-            out[5 % F][b] = Complex {
-                re: -(kzn * vi),
-                im: kzn * vr,
-            };
-        }
-    }
-}
-
-/// 4×4 transpose of lanes: out[s].0[r] = inp[r].0[s]. Pure data movement (so it cannot
-/// change a bit of the result); SSE shuffles on x86-64, plain moves elsewhere.
-#[cfg(target_arch = "x86_64")]
-#[inline(always)]
-fn transpose4(inp: [L4; 4]) -> [L4; 4] {
-    use core::arch::x86_64::*;
-    // SAFETY: SSE is part of the x86-64 baseline; `Lanes<4>` is `repr(C, align(16))` around
-    // `[f32; 4]`, the same size and layout as `__m128`.
-    #[allow(unused_unsafe)]
-    unsafe {
-        let r: [__m128; 4] = core::mem::transmute(inp);
-        let t0 = _mm_unpacklo_ps(r[0], r[1]);
-        let t1 = _mm_unpacklo_ps(r[2], r[3]);
-        let t2 = _mm_unpackhi_ps(r[0], r[1]);
-        let t3 = _mm_unpackhi_ps(r[2], r[3]);
-        core::mem::transmute([
-            _mm_movelh_ps(t0, t1),
-            _mm_movehl_ps(t1, t0),
-            _mm_movelh_ps(t2, t3),
-            _mm_movehl_ps(t3, t2),
-        ])
-    }
-}
-
-/// 4×4 transpose of lanes (portable version).
-#[cfg(not(target_arch = "x86_64"))]
-#[inline(always)]
-fn transpose4(inp: [L4; 4]) -> [L4; 4] {
-    let [a, b, c, d] = [inp[0].0, inp[1].0, inp[2].0, inp[3].0];
-    [
-        Lanes([a[0], b[0], c[0], d[0]]),
-        Lanes([a[1], b[1], c[1], d[1]]),
-        Lanes([a[2], b[2], c[2], d[2]]),
-        Lanes([a[3], b[3], c[3], d[3]]),
-    ]
-}
-
-/// Output row groups `h0..` (as many as `disp` holds, four rows each): gathers and
-/// transposes the row-transformed spectra, transforms along kx and unpacks.
-fn pass2(
-    sh: &Shared<'_>,
-    spec: &[&[C4]],
-    h0: usize,
-    disp: &mut [[f32; 4]],
-    slopes: &mut [[f32; 4]],
-    mut vel: Option<&mut [[f32; 4]]>,
-    worker: &mut Worker,
-) {
-    let n = sh.n;
-    let count = disp.len() / (4 * n);
-    let mut h = 0;
-    while h < count {
-        let batch = BATCH.min(count - h);
-        // Gather: for field f, column block z = 4(h0+h+q)..+4, all row groups g.
-        for (f, cols) in spec.iter().zip(worker.inp.iter_mut()) {
-            for g in 0..n / 4 {
-                for q in 0..batch {
-                    let z0 = 4 * (h0 + h + q);
-                    let src = &f[g * n + z0..g * n + z0 + 4];
-                    let re = transpose4([src[0].re, src[1].re, src[2].re, src[3].re]);
-                    let im = transpose4([src[0].im, src[1].im, src[2].im, src[3].im]);
-                    let dst = &mut cols[q * n + 4 * g..q * n + 4 * g + 4];
-                    for r in 0..4 {
-                        dst[r] = Complex {
-                            re: re[r],
-                            im: im[r],
-                        };
-                    }
-                }
-            }
-        }
-        for (inp, out) in worker.inp.iter_mut().zip(worker.out.iter_mut()) {
-            sh.fft.process_outofplace_with_scratch(
-                &mut inp[..batch * n],
-                &mut out[..batch * n],
-                &mut worker.scratch,
-            );
-        }
-        for q in 0..batch {
-            let o = (h + q) * 4 * n;
-            let c = &worker.out;
-            unpack_group(
-                sh.lambda,
-                [
-                    &c[0][q * n..(q + 1) * n],
-                    &c[1][q * n..(q + 1) * n],
-                    &c[2][q * n..(q + 1) * n],
-                    &c[3][q * n..(q + 1) * n],
-                ],
-                n,
-                &mut disp[o..o + 4 * n],
-                &mut slopes[o..o + 4 * n],
-            );
-            if let Some(v) = vel.as_deref_mut() {
-                let lam = l4(sh.lambda);
-                let (p5, p6) = (&c[4][q * n..(q + 1) * n], &c[5][q * n..(q + 1) * n]);
-                let out = &mut v[o..o + 4 * n];
-                for x in 0..n {
-                    let t = transpose4([lam * p5[x].im, p5[x].re, lam * p6[x].re, l4(0.0)]);
-                    for s in 0..4 {
-                        out[s * n + x] = t[s].0;
-                    }
-                }
-            }
-        }
-        h += batch;
-    }
-}
-
-/// The four rows of `v` (`4 * n` long), each exactly `n` long (so indexing them by x < n
-/// needs no bounds checks).
-#[inline(always)]
-fn rows4<T>(v: &mut [T], n: usize) -> [&mut [T]; 4] {
-    let (a, rest) = v[..4 * n].split_at_mut(n);
-    let (b, rest) = rest.split_at_mut(n);
-    let (c, d) = rest.split_at_mut(n);
-    [a, b, c, d]
-}
-
-/// Height, displacement, Jacobian and normal of four output rows (lanes = rows).
-#[inline]
-fn unpack_group(
-    lambda: f32,
-    p: [&[C4]; 4],
-    n: usize,
-    disp: &mut [[f32; 4]],
-    slopes: &mut [[f32; 4]],
-) {
-    let lam = l4(lambda);
-    let one = l4(1.0);
-    let [p0, p1, p2, p3] = [&p[0][..n], &p[1][..n], &p[2][..n], &p[3][..n]];
-    let [d0, d1, d2, d3] = rows4(disp, n);
-    let [s0, s1, s2, s3] = rows4(slopes, n);
-    for x in 0..n {
-        let (dx, dz) = (p0[x].re, p0[x].im);
-        let (h, dxz) = (p1[x].re, p1[x].im);
-        let (hx, hz) = (p2[x].re, p2[x].im);
-        let (dxx, dzz) = (p3[x].re, p3[x].im);
-        let a = one + lam * dxx;
-        let b = one + lam * dzz;
-        let c = lam * dxz;
-        let j = a * b - c * c;
-        // Normal (unnormalised) of the displaced surface: ∂P/∂z × ∂P/∂x = (nx, J, nz).
-        let nx = c * hz - b * hx;
-        let nz = c * hx - a * hz;
-        let d = transpose4([lam * dx, h, lam * dz, j]);
-        let s = transpose4([hx, hz, nx, nz]);
-        d0[x] = d[0].0;
-        d1[x] = d[1].0;
-        d2[x] = d[2].0;
-        d3[x] = d[3].0;
-        s0[x] = s[0].0;
-        s1[x] = s[1].0;
-        s2[x] = s[2].0;
-        s3[x] = s[3].0;
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rustfft::num_complex::Complex32;
+    use crate::step::transpose4;
+    use rustfft::num_complex::{Complex, Complex32};
 
     #[test]
     fn transpose4_transposes() {
@@ -767,6 +374,49 @@ mod tests {
         for r in 0..4 {
             for s in 0..4 {
                 assert_eq!(t[s].0[r], m[r].0[s]);
+            }
+        }
+    }
+
+    /// The mirror-pair evaluation of pass 1 (module `step`) gives the same bytes as
+    /// evaluating every row group directly, with and without velocities, on 1 and 2 threads.
+    #[test]
+    fn mirror_pairs_match_direct_evaluation_bit_for_bit() {
+        for (n, velocity) in [
+            (16, false),
+            (32, true),
+            (64, false),
+            (64, true),
+            (128, false),
+        ] {
+            for threads in [1, 2] {
+                let p = OceanParams {
+                    size: n,
+                    velocity,
+                    choppiness: 0.9,
+                    threads,
+                    seed: 5,
+                    ..OceanParams::default()
+                };
+                let mut fast = Ocean::new(p.clone()).expect("valid");
+                let mut direct = Ocean::new(p).expect("valid");
+                direct.mirror = false;
+                for t in [0.0, 2.75, 1234.5] {
+                    let a = fast.step(t).clone();
+                    let b = direct.step(t);
+                    assert!(
+                        a.displacement_j_bytes() == b.displacement_j_bytes(),
+                        "N={n} t={t}"
+                    );
+                    assert!(a.slopes_bytes() == b.slopes_bytes(), "N={n} t={t}");
+                    assert_eq!(
+                        a.velocity()
+                            .map(|v| v.iter().map(|x| x.map(f32::to_bits)).collect::<Vec<_>>()),
+                        b.velocity()
+                            .map(|v| v.iter().map(|x| x.map(f32::to_bits)).collect::<Vec<_>>()),
+                        "N={n} t={t}"
+                    );
+                }
             }
         }
     }

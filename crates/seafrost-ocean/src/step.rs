@@ -1,0 +1,607 @@
+//! One step of the ocean, after the rotation table: pass 1 (the packed spectra of a row
+//! group, transformed along kz) and pass 2 (gather, transform along kx, unpack), on one or
+//! several threads. The algorithm is described on [`crate::Ocean`]; this module is how it is
+//! laid out in memory and split into work.
+//!
+//! # Row groups
+//!
+//! Every packed spectrum is stored as N/4 *row groups* × N columns of `Complex<Lanes<4>>`:
+//! lane r of group g is spectrum row (kx index) `rows[g][r]`. Pass 2 transposes 4×4 blocks
+//! and writes each row to its place in the kx sequence, so the rows of a group need not be
+//! adjacent, and they are chosen so that half of pass 1 costs only additions:
+//!
+//! * every field is real, so its spectrum is Hermitian, F(−k) = F(k)*, and H(−k) = H(k)*
+//!   (bit for bit: Σ(−k) = Σ(k)*, Δ(−k) = −Δ(k)* are stored exactly so, and negating an
+//!   operand of × or + negates the rounded result);
+//! * groups come in *mirror pairs* G = (a₀, a₁, a₂, a₃), G' = (N−a₀, N−a₁, N−a₂, N−a₃): the
+//!   mode of G' at column N−b is −k of the mode of G at column b, lane for lane. The products
+//!   that make G's packed values at b (kx·H, kz/k·H, …) also make G''s at N−b, with other
+//!   signs; [`Terms`] computes them once and [`Terms::direct`] / [`Terms::mirror`] combine
+//!   them. Every value is the same IEEE operation on the same operands as a direct
+//!   evaluation would do (the unit tests compare all output bytes with direct evaluation);
+//! * the columns b = 0 and b = N/2 are their own mirrors, so G' is evaluated directly there,
+//!   and so are the two self-mirrored groups (0, N/2, N/4, 3N/4) and
+//!   (N/8, 7N/8, 3N/8, 5N/8), which hold the rows without a partner (0 and the Nyquist row
+//!   N/2). The other rows, 1…N/2−1 without the multiples of N/8, form the pairs.
+//!
+//! # Work units and threads
+//!
+//! Pass 1 has one unit per self-mirrored group and one per pair; pass 2 one per group of
+//! four output rows. Threads claim units from an atomic counter, so a thread that the
+//! operating system holds back (a busy machine) does not hold up the others: whoever is
+//! running takes the next unit. Which thread runs a unit never changes its bytes.
+
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rustfft::Fft;
+use rustfft::num_complex::Complex;
+
+use crate::frame::OceanFrame;
+use crate::lanes::Lanes;
+
+pub(crate) type L4 = Lanes<4>;
+pub(crate) type C4 = Complex<L4>;
+
+/// Constants of four modes (the four rows of a group, one kz index).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct ModeGroup {
+    /// Σ = h̃₀(k) + h̃₀*(−k), real and imaginary parts
+    pub sr: L4,
+    pub si: L4,
+    /// Δ = h̃₀(k) − h̃₀*(−k)
+    pub dr: L4,
+    pub di: L4,
+    /// 1/|k| (0 at k = 0)
+    pub inv_k: L4,
+    /// indices into the rotation table
+    pub w: [u32; 4],
+}
+
+/// The rows of each group (see the module docs): self-mirrored groups 0 and 1, then the
+/// pairs (2, 3), (4, 5), … with `rows[2p + 3][r] = N − rows[2p + 2][r]`.
+pub(crate) fn group_rows(n: usize) -> Vec<[usize; 4]> {
+    let e = n / 8;
+    let mut rows = vec![[0, n / 2, n / 4, 3 * n / 4], [e, 7 * e, 3 * e, 5 * e]];
+    let rest: Vec<usize> = (1..n / 2).filter(|a| a % e != 0).collect();
+    for c in rest.chunks_exact(4) {
+        let g = [c[0], c[1], c[2], c[3]];
+        rows.push(g);
+        rows.push(g.map(|a| n - a));
+    }
+    debug_assert_eq!(rows.len(), n / 4);
+    rows
+}
+
+/// Pass-1 units: (first group, group count); self-mirrored groups alone, pairs together.
+fn pass1_units(n: usize) -> impl Iterator<Item = (usize, usize)> {
+    [(0, 1), (1, 1)]
+        .into_iter()
+        .chain((2..n / 4).step_by(2).map(|g| (g, 2)))
+}
+
+/// Read-only data of one step, shared by the threads.
+pub(crate) struct Shared<'a> {
+    pub n: usize,
+    /// `groups × N`, group-major
+    pub modes: &'a [ModeGroup],
+    /// kx of the four rows of each group
+    pub kx_lanes: &'a [L4],
+    pub rows: &'a [[usize; 4]],
+    /// wavenumber of column b
+    pub ktab: &'a [f32],
+    /// (cos ωt, sin ωt) per rotation-table entry, padded to a power of two
+    pub cs: &'a [[f32; 2]],
+    /// ω per rotation-table entry (same padding)
+    pub om: &'a [f32],
+    pub lambda: f32,
+    /// packed spectra: 4, or 6 with velocities
+    pub fields: usize,
+    pub fft: &'a dyn Fft<L4>,
+    /// Evaluate mirror groups from their pair (false: every group directly; for tests).
+    pub mirror: bool,
+}
+
+/// Scratch space of one worker thread.
+pub(crate) struct Worker {
+    scratch: Vec<C4>,
+    /// per packed spectrum: the 2N inputs of a pass-1 unit; the first N are pass 2's gather
+    inp: Vec<Vec<C4>>,
+    /// per packed spectrum: N transformed values of pass 2
+    out: Vec<Vec<C4>>,
+}
+
+impl Worker {
+    pub(crate) fn new(fields: usize, n: usize, scratch_len: usize) -> Self {
+        Self {
+            scratch: vec![C4::default(); scratch_len],
+            inp: (0..fields).map(|_| vec![C4::default(); 2 * n]).collect(),
+            out: (0..fields).map(|_| vec![C4::default(); n]).collect(),
+        }
+    }
+}
+
+/// Runs `job` on every unit, on `workers.len()` threads (the calling thread is one of them),
+/// each thread claiming the next unclaimed unit until none is left.
+pub(crate) fn parallel<U: Send, W: Send>(
+    workers: &mut [W],
+    units: Vec<U>,
+    job: &(dyn Fn(U, &mut W) + Sync),
+) {
+    let slots: Vec<Mutex<Option<U>>> = units.into_iter().map(|u| Mutex::new(Some(u))).collect();
+    let next = AtomicUsize::new(0);
+    let work = |w: &mut W| {
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            let Some(slot) = slots.get(i) else { break };
+            let unit = slot.lock().ok().and_then(|mut u| u.take());
+            if let Some(u) = unit {
+                job(u, w);
+            }
+        }
+    };
+    let Some((first, rest)) = workers.split_first_mut() else {
+        return;
+    };
+    std::thread::scope(|s| {
+        for w in rest {
+            s.spawn(|| work(w));
+        }
+        work(first);
+    });
+}
+
+/// The most packed spectra (with velocities).
+const MAX_FIELDS: usize = 6;
+
+/// The rows `g0·N .. (g0+len)·N` of every packed spectrum.
+type Rows<'a> = [&'a mut [C4]; MAX_FIELDS];
+
+/// Splits each spectrum into the pass-1 units' rows.
+fn pass1_rows(spec: &mut [Vec<C4>], n: usize) -> Vec<(usize, usize, Rows<'_>)> {
+    let mut units: Vec<(usize, usize, Rows<'_>)> = pass1_units(n)
+        .map(|(g, len)| (g, len, Default::default()))
+        .collect();
+    for (f, field) in spec.iter_mut().enumerate() {
+        let mut rest = &mut field[..];
+        for u in &mut units {
+            let (head, tail) = rest.split_at_mut(u.1 * n);
+            u.2[f] = head;
+            rest = tail;
+        }
+    }
+    units
+}
+
+/// One step: pass 1 (fill + transforms along kz) and pass 2 (gather + transforms along kx
+/// + unpack).
+pub(crate) fn run(
+    sh: &Shared<'_>,
+    spec: &mut [Vec<C4>],
+    workers: &mut [Worker],
+    frame: &mut OceanFrame,
+) {
+    let n = sh.n;
+    let threads = workers.len().clamp(1, n / 8);
+    let workers = &mut workers[..threads];
+
+    // Pass 1.
+    if threads == 1 {
+        let w = &mut workers[0];
+        for (g, len) in pass1_units(n) {
+            let mut rows: Rows<'_> = Default::default();
+            for (r, field) in rows.iter_mut().zip(spec.iter_mut()) {
+                *r = &mut field[g * n..(g + len) * n];
+            }
+            pass1(sh, g, len, rows, w);
+        }
+    } else {
+        let units = pass1_rows(spec, n);
+        parallel(workers, units, &|(g, len, rows), w| {
+            pass1(sh, g, len, rows, w)
+        });
+    }
+
+    // Pass 2: output rows z = 4h..4h+3.
+    let mut sp: [&[C4]; MAX_FIELDS] = Default::default();
+    for (s, field) in sp.iter_mut().zip(spec.iter()) {
+        *s = &field[..];
+    }
+    let spec = &sp[..sh.fields];
+    let rows = 4 * n;
+    let disp = frame.displacement_j.chunks_mut(rows);
+    let slopes = frame.slopes.chunks_mut(rows);
+    if threads == 1 {
+        let w = &mut workers[0];
+        let mut vel = frame.velocity.as_deref_mut().map(|v| v.chunks_mut(rows));
+        for (h, (d, s)) in disp.zip(slopes).enumerate() {
+            let v = vel.as_mut().and_then(|v| v.next());
+            pass2(sh, spec, h, d, s, v, w);
+        }
+    } else {
+        let mut vel = frame.velocity.as_deref_mut().map(|v| v.chunks_mut(rows));
+        let units: Vec<_> = disp
+            .zip(slopes)
+            .enumerate()
+            .map(|(h, (d, s))| (h, d, s, vel.as_mut().and_then(|v| v.next())))
+            .collect();
+        parallel(workers, units, &|(h, d, s, v), w| {
+            pass2(sh, spec, h, d, s, v, w)
+        });
+    }
+}
+
+/// Fills the packed spectra of groups `g..g+len` (a self-mirrored group or a pair) and
+/// transforms them along kz into `rows`.
+fn pass1(sh: &Shared<'_>, g: usize, len: usize, mut rows: Rows<'_>, w: &mut Worker) {
+    let n = sh.n;
+    let mut out: Rows<'_> = Default::default();
+    for (o, inp) in out.iter_mut().zip(w.inp.iter_mut()) {
+        *o = &mut inp[..len * n];
+    }
+    match (sh.fields, len == 2 && sh.mirror) {
+        (6, true) => fill_pair::<6>(sh, g, first_n(out)),
+        (_, true) => fill_pair::<4>(sh, g, first_n(out)),
+        (fields, false) => {
+            for q in 0..len {
+                let o = q * n..(q + 1) * n;
+                let [a, b, c, d, e, f] = out
+                    .each_mut()
+                    .map(|r| r.get_mut(o.clone()).unwrap_or_default());
+                if fields == 6 {
+                    fill_direct::<6>(sh, g + q, 0..n, 0, [a, b, c, d, e, f]);
+                } else {
+                    fill_direct::<4>(sh, g + q, 0..n, 0, [a, b, c, d]);
+                }
+            }
+        }
+    }
+    // One transform call per group, as the FFT floor makes them.
+    for (inp, field) in w.inp.iter_mut().zip(rows.iter_mut()).take(sh.fields) {
+        for q in 0..len {
+            let o = q * n..(q + 1) * n;
+            sh.fft.process_outofplace_with_scratch(
+                &mut inp[o.clone()],
+                &mut field[o],
+                &mut w.scratch,
+            );
+        }
+    }
+}
+
+/// The first `F` of the row slices.
+#[inline(always)]
+fn first_n<'a, const F: usize>(rows: Rows<'a>) -> [&'a mut [C4]; F] {
+    let mut it = rows.into_iter();
+    core::array::from_fn(|_| it.next().unwrap_or_default())
+}
+
+#[inline(always)]
+fn l4(v: f32) -> L4 {
+    Lanes::splat(v)
+}
+
+/// The products shared by a mode k of a group and the mode −k of its mirror group.
+struct Terms {
+    hr: L4,
+    hi: L4,
+    /// kzn·hr, kxn·hi, kxn·hr, kzn·hi (kxn = kx/k, kzn = kz/k)
+    p0: [L4; 4],
+    /// q·hi, q·hr (q = kx·kz/k)
+    p1: [L4; 2],
+    /// kz·hr, kx·hi, kx·hr, kz·hi
+    p2: [L4; 4],
+    /// v·hi, u·hr, u·hi, v·hr (u = kx²/k, v = kz²/k)
+    p3: [L4; 4],
+    /// velocity: ∂H/∂t = (vr, vi), kx/k, kz/k
+    vr: L4,
+    vi: L4,
+    kxn: L4,
+    kzn: L4,
+}
+
+impl Terms {
+    /// The mode constants `m` at row wavenumbers `kx` and column wavenumber `kz`.
+    #[inline(always)]
+    fn new<const F: usize>(sh: &Shared<'_>, kx: L4, m: &ModeGroup, kz: f32) -> Self {
+        // The table length is a power of two, so the masked index needs no bounds check.
+        let mask = sh.cs.len() - 1;
+        let (cs, om) = (&sh.cs[..=mask], &sh.om[..=mask]);
+        let e = m.w.map(|w| cs[w as usize & mask]);
+        let c = Lanes([e[0][0], e[1][0], e[2][0], e[3][0]]);
+        let s = Lanes([e[0][1], e[1][1], e[2][1], e[3][1]]);
+        let kz = l4(kz);
+        // H = c·Σ + i·s·Δ
+        let hr = c * m.sr - s * m.di;
+        let hi = c * m.si + s * m.dr;
+        let ik = m.inv_k;
+        let kxn = kx * ik;
+        let kzn = kz * ik;
+        let u = kx * kxn;
+        let v = kz * kzn;
+        let q = kx * kzn;
+        let (vr, vi) = if F == 6 {
+            // V = ∂H/∂t = iω(c·Δ + i·s·Σ)
+            let om = Lanes(m.w.map(|w| om[w as usize & mask]));
+            (-(om * (c * m.di + s * m.sr)), om * (c * m.dr - s * m.si))
+        } else {
+            (L4::default(), L4::default())
+        };
+        Self {
+            hr,
+            hi,
+            p0: [kzn * hr, kxn * hi, kxn * hr, kzn * hi],
+            p1: [q * hi, q * hr],
+            p2: [kz * hr, kx * hi, kx * hr, kz * hi],
+            p3: [v * hi, u * hr, u * hi, v * hr],
+            vr,
+            vi,
+            kxn,
+            kzn,
+        }
+    }
+
+    /// The packed values at k:
+    /// (Dx, Dz) = (i·kx/k − kz/k)·H, (h, ∂Dx/∂z) = (1 − i·kx·kz/k)·H,
+    /// (∂h/∂x, ∂h/∂z) = (i·kx − kz)·H, (∂Dx/∂x, ∂Dz/∂z) = −(kx²/k + i·kz²/k)·H; with
+    /// velocities (∂h/∂t, ∂Dx/∂t) = (1 − kx/k)·V and (∂Dz/∂t, 0) = i·(kz/k)·V.
+    #[inline(always)]
+    fn direct<const F: usize>(&self) -> [C4; F] {
+        let (a, b, c, d) = (self.p0[0], self.p0[1], self.p0[2], self.p0[3]);
+        let (g1, g2, g3, g4) = (self.p2[0], self.p2[1], self.p2[2], self.p2[3]);
+        let (i1, i2, i3, i4) = (self.p3[0], self.p3[1], self.p3[2], self.p3[3]);
+        let mut o = [C4::default(); F];
+        o[0] = Complex {
+            re: -a - b,
+            im: c - d,
+        };
+        o[1] = Complex {
+            re: self.hr + self.p1[0],
+            im: self.hi - self.p1[1],
+        };
+        o[2] = Complex {
+            re: -g1 - g2,
+            im: g3 - g4,
+        };
+        o[3] = Complex {
+            re: i1 - i2,
+            im: -i3 - i4,
+        };
+        if F == 6 {
+            let f = l4(1.0) - self.kxn;
+            o[4 % F] = Complex {
+                re: f * self.vr,
+                im: f * self.vi,
+            };
+            o[5 % F] = Complex {
+                re: -(self.kzn * self.vi),
+                im: self.kzn * self.vr,
+            };
+        }
+        o
+    }
+
+    /// The packed values of the mirror mode −k: the same formulas with kx, kz, kx/k, kz/k
+    /// and hi negated (q, u, v, hr and 1/k unchanged), written with the products of k.
+    #[inline(always)]
+    fn mirror<const F: usize>(&self) -> [C4; F] {
+        let (a, b, c, d) = (self.p0[0], self.p0[1], self.p0[2], self.p0[3]);
+        let (g1, g2, g3, g4) = (self.p2[0], self.p2[1], self.p2[2], self.p2[3]);
+        let (i1, i2, i3, i4) = (self.p3[0], self.p3[1], self.p3[2], self.p3[3]);
+        let mut o = [C4::default(); F];
+        // −((−kzn)·hr) − (−kxn)·(−hi), (−kxn)·hr − (−kzn)·(−hi)
+        o[0] = Complex {
+            re: a - b,
+            im: -c - d,
+        };
+        // hr + q·(−hi), (−hi) − q·hr
+        o[1] = Complex {
+            re: self.hr - self.p1[0],
+            im: -self.hi - self.p1[1],
+        };
+        o[2] = Complex {
+            re: g1 - g2,
+            im: -g3 - g4,
+        };
+        // v·(−hi) − u·hr, −(u·(−hi)) − v·hr
+        o[3] = Complex {
+            re: -i1 - i2,
+            im: i3 - i4,
+        };
+        if F == 6 {
+            // V(−k) = V(k)*; 1 − (−kx/k) = 1 + kx/k
+            let f = l4(1.0) + self.kxn;
+            o[4 % F] = Complex {
+                re: f * self.vr,
+                im: -(f * self.vi),
+            };
+            // −((−kzn)·(−vi)), (−kzn)·vr
+            o[5 % F] = Complex {
+                re: -(self.kzn * self.vi),
+                im: -(self.kzn * self.vr),
+            };
+        }
+        o
+    }
+}
+
+/// Group `g` at columns `cols`, evaluated directly, into `out[f][b - cols.start + at]`.
+#[inline]
+fn fill_direct<const F: usize>(
+    sh: &Shared<'_>,
+    g: usize,
+    cols: core::ops::Range<usize>,
+    at: usize,
+    out: [&mut [C4]; F],
+) {
+    let n = sh.n;
+    let kx = sh.kx_lanes[g];
+    let modes = &sh.modes[g * n..(g + 1) * n];
+    let start = cols.start;
+    for b in cols {
+        let v = Terms::new::<F>(sh, kx, &modes[b], sh.ktab[b]).direct::<F>();
+        for f in 0..F {
+            out[f][b - start + at] = v[f];
+        }
+    }
+}
+
+/// A pair: group `g` into `out[f][..N]` and its mirror `g + 1` into `out[f][N..2N]`.
+#[inline]
+fn fill_pair<const F: usize>(sh: &Shared<'_>, g: usize, mut out: [&mut [C4]; F]) {
+    let n = sh.n;
+    let kx = sh.kx_lanes[g];
+    let modes = &sh.modes[g * n..(g + 1) * n];
+    for b in 0..n {
+        let t = Terms::new::<F>(sh, kx, &modes[b], sh.ktab[b]);
+        let v = t.direct::<F>();
+        for f in 0..F {
+            out[f][b] = v[f];
+        }
+        if b != 0 && b != n / 2 {
+            let v = t.mirror::<F>();
+            for f in 0..F {
+                out[f][2 * n - b] = v[f];
+            }
+        }
+    }
+    // Columns 0 and N/2 are their own mirrors: evaluate the mirror group there.
+    for b in [0, n / 2] {
+        let rows = out.each_mut().map(|r| &mut r[n..]);
+        fill_direct::<F>(sh, g + 1, b..b + 1, b, rows);
+    }
+}
+
+/// 4×4 transpose of lanes: out[s].0[r] = inp[r].0[s]. Pure data movement (so it cannot
+/// change a bit of the result); SSE shuffles on x86-64, plain moves elsewhere.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) fn transpose4(inp: [L4; 4]) -> [L4; 4] {
+    use core::arch::x86_64::*;
+    // SAFETY: SSE is part of the x86-64 baseline; `Lanes<4>` is `repr(C, align(16))` around
+    // `[f32; 4]`, the same size and layout as `__m128`.
+    #[allow(unused_unsafe)]
+    unsafe {
+        let r: [__m128; 4] = core::mem::transmute(inp);
+        let t0 = _mm_unpacklo_ps(r[0], r[1]);
+        let t1 = _mm_unpacklo_ps(r[2], r[3]);
+        let t2 = _mm_unpackhi_ps(r[0], r[1]);
+        let t3 = _mm_unpackhi_ps(r[2], r[3]);
+        core::mem::transmute([
+            _mm_movelh_ps(t0, t1),
+            _mm_movehl_ps(t1, t0),
+            _mm_movelh_ps(t2, t3),
+            _mm_movehl_ps(t3, t2),
+        ])
+    }
+}
+
+/// 4×4 transpose of lanes (portable version).
+#[cfg(not(target_arch = "x86_64"))]
+#[inline(always)]
+pub(crate) fn transpose4(inp: [L4; 4]) -> [L4; 4] {
+    let [a, b, c, d] = [inp[0].0, inp[1].0, inp[2].0, inp[3].0];
+    [
+        Lanes([a[0], b[0], c[0], d[0]]),
+        Lanes([a[1], b[1], c[1], d[1]]),
+        Lanes([a[2], b[2], c[2], d[2]]),
+        Lanes([a[3], b[3], c[3], d[3]]),
+    ]
+}
+
+/// Output rows z = 4h..4h+3 (`disp`, `slopes`, `vel`: those rows of the frame): gathers and
+/// transposes the row-transformed spectra into kx order, transforms along kx and unpacks.
+fn pass2(
+    sh: &Shared<'_>,
+    spec: &[&[C4]],
+    h: usize,
+    disp: &mut [[f32; 4]],
+    slopes: &mut [[f32; 4]],
+    vel: Option<&mut [[f32; 4]]>,
+    w: &mut Worker,
+) {
+    let n = sh.n;
+    let z0 = 4 * h;
+    // Gather: the 4×4 block (rows of group g) × (z0..z0+4) becomes four kx-sequence entries
+    // with lanes over z.
+    for (f, cols) in spec.iter().zip(w.inp.iter_mut()) {
+        let cols = &mut cols[..n];
+        for (g, rows) in sh.rows.iter().enumerate() {
+            let src = &f[g * n + z0..g * n + z0 + 4];
+            let re = transpose4([src[0].re, src[1].re, src[2].re, src[3].re]);
+            let im = transpose4([src[0].im, src[1].im, src[2].im, src[3].im]);
+            for r in 0..4 {
+                cols[rows[r]] = Complex {
+                    re: re[r],
+                    im: im[r],
+                };
+            }
+        }
+    }
+    for (inp, out) in w.inp.iter_mut().zip(w.out.iter_mut()) {
+        sh.fft
+            .process_outofplace_with_scratch(&mut inp[..n], &mut out[..n], &mut w.scratch);
+    }
+    let c = &w.out;
+    unpack_group(sh.lambda, [&c[0], &c[1], &c[2], &c[3]], n, disp, slopes);
+    if let Some(v) = vel {
+        let lam = l4(sh.lambda);
+        let [v0, v1, v2, v3] = rows4(v, n);
+        for (x, (p5, p6)) in c[4][..n].iter().zip(&c[5][..n]).enumerate() {
+            let t = transpose4([lam * p5.im, p5.re, lam * p6.re, l4(0.0)]);
+            v0[x] = t[0].0;
+            v1[x] = t[1].0;
+            v2[x] = t[2].0;
+            v3[x] = t[3].0;
+        }
+    }
+}
+
+/// The four rows of `v` (`4 * n` long), each exactly `n` long (so indexing them by x < n
+/// needs no bounds checks).
+#[inline(always)]
+fn rows4<T>(v: &mut [T], n: usize) -> [&mut [T]; 4] {
+    let (a, rest) = v[..4 * n].split_at_mut(n);
+    let (b, rest) = rest.split_at_mut(n);
+    let (c, d) = rest.split_at_mut(n);
+    [a, b, c, d]
+}
+
+/// Height, displacement, Jacobian and normal of four output rows (lanes = rows).
+#[inline]
+fn unpack_group(
+    lambda: f32,
+    p: [&[C4]; 4],
+    n: usize,
+    disp: &mut [[f32; 4]],
+    slopes: &mut [[f32; 4]],
+) {
+    let lam = l4(lambda);
+    let one = l4(1.0);
+    let [p0, p1, p2, p3] = [&p[0][..n], &p[1][..n], &p[2][..n], &p[3][..n]];
+    let [d0, d1, d2, d3] = rows4(disp, n);
+    let [s0, s1, s2, s3] = rows4(slopes, n);
+    for x in 0..n {
+        let (dx, dz) = (p0[x].re, p0[x].im);
+        let (h, dxz) = (p1[x].re, p1[x].im);
+        let (hx, hz) = (p2[x].re, p2[x].im);
+        let (dxx, dzz) = (p3[x].re, p3[x].im);
+        let a = one + lam * dxx;
+        let b = one + lam * dzz;
+        let c = lam * dxz;
+        let j = a * b - c * c;
+        // Normal (unnormalised) of the displaced surface: ∂P/∂z × ∂P/∂x = (nx, J, nz).
+        let nx = c * hz - b * hx;
+        let nz = c * hx - a * hz;
+        let d = transpose4([lam * dx, h, lam * dz, j]);
+        let s = transpose4([hx, hz, nx, nz]);
+        d0[x] = d[0].0;
+        d1[x] = d[1].0;
+        d2[x] = d[2].0;
+        d3[x] = d[3].0;
+        s0[x] = s[0].0;
+        s1[x] = s[1].0;
+        s2[x] = s[2].0;
+        s3[x] = s[3].0;
+    }
+}
