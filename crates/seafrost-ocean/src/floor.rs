@@ -7,7 +7,7 @@
 //! place from a batch buffer into a worker's output buffer. That is 2N scalar length-N
 //! complex transforms, one N×N complex 2-D FFT, per packed spectrum. The floor makes the
 //! same calls with the same plan, batch size, scratch and thread split, but skips the
-//! spectrum fill, the 4×4 gathers and the unpacking, so `step / floor` measures what the
+//! spectrum fill, the 4×4 transposes and the unpacking, so `step / floor` measures what the
 //! non-FFT work costs.
 
 use std::sync::Arc;
@@ -124,7 +124,7 @@ impl FftFloor {
                                 &mut w.scratch,
                             );
                         } else {
-                            // Pass 2: spectrum rows (where the step would gather a batch)
+                            // Pass 2: spectrum rows
                             // → batch output buffer.
                             fft.process_outofplace_with_scratch(
                                 rows,

@@ -52,10 +52,10 @@ struct Freq {
 /// * Each packed spectrum is stored as `Complex<Lanes<4>>` whose four lanes are four
 ///   *adjacent rows* (kx indices 4g..4g+3) of that spectrum, so every per-mode formula runs
 ///   on four modes at once, and rustfft's scalar algorithms transform four rows per call
-///   (module `lanes`). Pass 1 fills row group g and transforms it along kz. Pass 2 takes
-///   four output rows (z indices 4h..4h+3) at a time: 4×4 lane transposes turn the column
-///   of row groups into a sequence over kx with lanes over z, which is transformed along kx
-///   and unpacked, again four texels per operation, into the output rows.
+///   (module `lanes`). Pass 1 fills row group g, transforms it along kz, and 4×4 lane
+///   transposes write it in blocks of four output rows (z indices 4h..4h+3), each block a
+///   sequence over kx with lanes over z. Pass 2 transforms each block along kx and unpacks
+///   it, again four texels per operation, into the output rows.
 ///
 /// The sign of D: with the inverse transform f(x) = Σ F(k)e^{ik·x} that Tessendorf and
 /// this crate use, his D = Σ −i(k/k)h̃e^{ik·x} moves surface points *away* from crests (a

@@ -1,5 +1,6 @@
 //! One step of the ocean, after the rotation table: pass 1 (the packed spectra of a row
-//! group, transformed along kz) and pass 2 (gather, transform along kx, unpack), on one or
+//! group, transformed along kz and transposed into pass-2 order) and pass 2 (transform
+//! along kx, unpack), on one or
 //! several threads. The algorithm is described on [`crate::Ocean`]; this module is how it is
 //! laid out in memory and split into work.
 //!
@@ -26,8 +27,10 @@
 //!
 //! # Work units and threads
 //!
-//! Pass 1 has one unit per self-mirrored group and one per pair; pass 2 one per group of
-//! four output rows. Threads claim units from an atomic counter, so a thread that the
+//! Pass 1 has one unit per self-mirrored group and one per pair: it fills and transforms
+//! them, then transposes each transformed group in 4×4 blocks and writes block h (output rows z = 4h..4h+3) to `spec[f][h·N + kx]`, so that pass 2
+//! finds each of its kx sequences contiguous and transforms it from there, with no gather,
+//! like the FFT floor. Pass 2 has one unit per group of four output rows. Threads claim units from an atomic counter, so a thread that the
 //! operating system holds back (a busy machine) does not hold up the others: whoever is
 //! running takes the next unit. Which thread runs a unit never changes its bytes.
 
@@ -105,9 +108,9 @@ pub(crate) struct Shared<'a> {
 /// Scratch space of one worker thread.
 pub(crate) struct Worker {
     scratch: Vec<C4>,
-    /// per packed spectrum: the 2N inputs of a pass-1 unit; the first N are pass 2's gather
+    /// per packed spectrum: the 2N inputs of a pass-1 unit
     inp: Vec<Vec<C4>>,
-    /// per packed spectrum: N transformed values of pass 2
+    /// per packed spectrum: N transformed values (of one pass-1 group, or of pass 2)
     out: Vec<Vec<C4>>,
 }
 
@@ -154,27 +157,57 @@ pub(crate) fn parallel<U: Send, W: Send>(
 /// The most packed spectra (with velocities).
 const MAX_FIELDS: usize = 6;
 
-/// The rows `g0·N .. (g0+len)·N` of every packed spectrum.
+/// The fill buffers of one pass-1 unit: `len · N` values per packed spectrum.
 type Rows<'a> = [&'a mut [C4]; MAX_FIELDS];
 
-/// Splits each spectrum into the pass-1 units' rows.
-fn pass1_rows(spec: &mut [Vec<C4>], n: usize) -> Vec<(usize, usize, Rows<'_>)> {
-    let mut units: Vec<(usize, usize, Rows<'_>)> = pass1_units(n)
-        .map(|(g, len)| (g, len, Default::default()))
-        .collect();
-    for (f, field) in spec.iter_mut().enumerate() {
-        let mut rest = &mut field[..];
-        for u in &mut units {
-            let (head, tail) = rest.split_at_mut(u.1 * n);
-            u.2[f] = head;
-            rest = tail;
-        }
-    }
-    units
+/// Write access to the pass-2-ordered spectra during pass 1, shared by the threads.
+///
+/// Pass 1 of a row group produces, per packed spectrum, N values with lanes over the four
+/// rows of the group; pass 2 wants, per block of four output rows z = 4h..4h+3, the N
+/// values of the kx sequence with lanes over z. Pass 1 therefore transposes its output in
+/// 4×4 blocks and writes block h of row a to `spec[f][h·N + a]`: the rows of one unit are
+/// spread over every block h, so the units' writes interleave in memory, which no safe
+/// split of the slices can express. They never overlap: every row a belongs to exactly one
+/// group, and every group to exactly one unit.
+struct Scatter<'a> {
+    ptr: [*mut C4; MAX_FIELDS],
+    /// length of every spectrum
+    len: usize,
+    _spec: core::marker::PhantomData<&'a mut [C4]>,
 }
 
-/// One step: pass 1 (fill + transforms along kz) and pass 2 (gather + transforms along kx
-/// + unpack).
+// SAFETY: the threads write disjoint elements (see the type's docs) and nothing reads the
+// spectra until `std::thread::scope` has joined them all.
+unsafe impl Sync for Scatter<'_> {}
+
+impl<'a> Scatter<'a> {
+    fn new(spec: &'a mut [Vec<C4>]) -> Self {
+        let mut ptr = [core::ptr::null_mut(); MAX_FIELDS];
+        let len = spec.first().map_or(0, |f| f.len());
+        for (p, f) in ptr.iter_mut().zip(spec.iter_mut()) {
+            assert_eq!(f.len(), len);
+            *p = f.as_mut_ptr();
+        }
+        Self {
+            ptr,
+            len,
+            _spec: core::marker::PhantomData,
+        }
+    }
+
+    /// Writes `v` to element `i` of spectrum `f`. Callers write every element at most once
+    /// per pass (see the type's docs).
+    #[inline(always)]
+    fn write(&self, f: usize, i: usize, v: C4) {
+        assert!(i < self.len && !self.ptr[f].is_null());
+        // SAFETY: in bounds (checked above) of a live, exclusively borrowed allocation;
+        // no other thread writes or reads element i during the pass.
+        unsafe { self.ptr[f].add(i).write(v) }
+    }
+}
+
+/// One step: pass 1 (fill, transforms along kz, 4×4 transposes into pass-2 order) and
+/// pass 2 (transforms along kx straight from the spectra, unpack).
 pub(crate) fn run(
     sh: &Shared<'_>,
     spec: &mut [Vec<C4>],
@@ -186,66 +219,65 @@ pub(crate) fn run(
     let workers = &mut workers[..threads];
 
     // Pass 1.
-    if threads == 1 {
-        let w = &mut workers[0];
-        for (g, len) in pass1_units(n) {
-            let mut rows: Rows<'_> = Default::default();
-            for (r, field) in rows.iter_mut().zip(spec.iter_mut()) {
-                *r = &mut field[g * n..(g + len) * n];
+    {
+        let out = Scatter::new(spec);
+        if threads == 1 {
+            let w = &mut workers[0];
+            for (g, len) in pass1_units(n) {
+                pass1(sh, g, len, &out, w);
             }
-            pass1(sh, g, len, rows, w);
+        } else {
+            let units: Vec<_> = pass1_units(n).collect();
+            parallel(workers, units, &|(g, len), w| pass1(sh, g, len, &out, w));
         }
-    } else {
-        let units = pass1_rows(spec, n);
-        parallel(workers, units, &|(g, len, rows), w| {
-            pass1(sh, g, len, rows, w)
-        });
     }
 
-    // Pass 2: output rows z = 4h..4h+3.
-    let mut sp: [&[C4]; MAX_FIELDS] = Default::default();
-    for (s, field) in sp.iter_mut().zip(spec.iter()) {
-        *s = &field[..];
-    }
-    let spec = &sp[..sh.fields];
+    // Pass 2: output rows z = 4h..4h+3, from the contiguous blocks h·N..(h+1)·N.
+    let mut fields = spec.iter_mut();
+    let mut blocks: [Option<core::slice::ChunksMut<'_, C4>>; MAX_FIELDS] =
+        core::array::from_fn(|_| fields.next().map(|f| f.chunks_mut(n)));
     let rows = 4 * n;
     let disp = frame.displacement_j.chunks_mut(rows);
     let slopes = frame.slopes.chunks_mut(rows);
+    let mut vel = frame.velocity.as_deref_mut().map(|v| v.chunks_mut(rows));
+    let units = disp.zip(slopes).map(|(d, s)| {
+        let mut inp: Rows<'_> = Default::default();
+        for (i, b) in inp.iter_mut().zip(blocks.iter_mut()) {
+            *i = b.as_mut().and_then(|b| b.next()).unwrap_or_default();
+        }
+        (inp, d, s, vel.as_mut().and_then(|v| v.next()))
+    });
     if threads == 1 {
         let w = &mut workers[0];
-        let mut vel = frame.velocity.as_deref_mut().map(|v| v.chunks_mut(rows));
-        for (h, (d, s)) in disp.zip(slopes).enumerate() {
-            let v = vel.as_mut().and_then(|v| v.next());
-            pass2(sh, spec, h, d, s, v, w);
+        for (inp, d, s, v) in units {
+            pass2(sh, inp, d, s, v, w);
         }
     } else {
-        let mut vel = frame.velocity.as_deref_mut().map(|v| v.chunks_mut(rows));
-        let units: Vec<_> = disp
-            .zip(slopes)
-            .enumerate()
-            .map(|(h, (d, s))| (h, d, s, vel.as_mut().and_then(|v| v.next())))
-            .collect();
-        parallel(workers, units, &|(h, d, s, v), w| {
-            pass2(sh, spec, h, d, s, v, w)
+        let units: Vec<_> = units.collect();
+        parallel(workers, units, &|(inp, d, s, v), w| {
+            pass2(sh, inp, d, s, v, w)
         });
     }
 }
 
-/// Fills the packed spectra of groups `g..g+len` (a self-mirrored group or a pair) and
-/// transforms them along kz into `rows`.
-fn pass1(sh: &Shared<'_>, g: usize, len: usize, mut rows: Rows<'_>, w: &mut Worker) {
+/// Fills the packed spectra of groups `g..g+len` (a self-mirrored group or a pair),
+/// transforms them along kz and writes them, transposed, in pass-2 order. Each group is
+/// written while its transform output is still in L1 (transforming the whole unit first and
+/// writing afterwards, or tiles of eight groups, measured slower at 64² and no faster at
+/// 512²).
+fn pass1(sh: &Shared<'_>, g: usize, len: usize, spec: &Scatter<'_>, w: &mut Worker) {
     let n = sh.n;
-    let mut out: Rows<'_> = Default::default();
-    for (o, inp) in out.iter_mut().zip(w.inp.iter_mut()) {
+    let mut fill: Rows<'_> = Default::default();
+    for (o, inp) in fill.iter_mut().zip(w.inp.iter_mut()) {
         *o = &mut inp[..len * n];
     }
     match (sh.fields, len == 2 && sh.mirror) {
-        (6, true) => fill_pair::<6>(sh, g, first_n(out)),
-        (_, true) => fill_pair::<4>(sh, g, first_n(out)),
+        (6, true) => fill_pair::<6>(sh, g, first_n(fill)),
+        (_, true) => fill_pair::<4>(sh, g, first_n(fill)),
         (fields, false) => {
             for q in 0..len {
                 let o = q * n..(q + 1) * n;
-                let [a, b, c, d, e, f] = out
+                let [a, b, c, d, e, f] = fill
                     .each_mut()
                     .map(|r| r.get_mut(o.clone()).unwrap_or_default());
                 if fields == 6 {
@@ -256,15 +288,25 @@ fn pass1(sh: &Shared<'_>, g: usize, len: usize, mut rows: Rows<'_>, w: &mut Work
             }
         }
     }
-    // One transform call per group, as the FFT floor makes them.
-    for (inp, field) in w.inp.iter_mut().zip(rows.iter_mut()).take(sh.fields) {
-        for q in 0..len {
-            let o = q * n..(q + 1) * n;
-            sh.fft.process_outofplace_with_scratch(
-                &mut inp[o.clone()],
-                &mut field[o],
-                &mut w.scratch,
-            );
+    // One transform call per group and spectrum, as the FFT floor makes them.
+    for q in 0..len {
+        let rows = sh.rows[g + q];
+        for (f, (inp, out)) in w.inp.iter_mut().zip(w.out.iter_mut()).enumerate() {
+            let (inp, out) = (&mut inp[q * n..(q + 1) * n], &mut out[..n]);
+            sh.fft
+                .process_outofplace_with_scratch(inp, out, &mut w.scratch);
+            // Block h: lanes over the four rows × z = 4h..4h+3 → lanes over z, at kx = rows[r].
+            for (h, src) in out.chunks_exact(4).enumerate() {
+                let re = transpose4([src[0].re, src[1].re, src[2].re, src[3].re]);
+                let im = transpose4([src[0].im, src[1].im, src[2].im, src[3].im]);
+                for r in 0..4 {
+                    let v = Complex {
+                        re: re[r],
+                        im: im[r],
+                    };
+                    spec.write(f, h * n + rows[r], v);
+                }
+            }
         }
     }
 }
@@ -509,38 +551,21 @@ pub(crate) fn transpose4(inp: [L4; 4]) -> [L4; 4] {
     ]
 }
 
-/// Output rows z = 4h..4h+3 (`disp`, `slopes`, `vel`: those rows of the frame): gathers and
-/// transposes the row-transformed spectra into kx order, transforms along kx and unpacks.
+/// Output rows z = 4h..4h+3 (`disp`, `slopes`, `vel`: those rows of the frame) from block
+/// h of every packed spectrum (`inp`, in kx order with lanes over z; used as scratch by the
+/// out-of-place transforms): transforms along kx and unpacks.
 fn pass2(
     sh: &Shared<'_>,
-    spec: &[&[C4]],
-    h: usize,
+    mut inp: Rows<'_>,
     disp: &mut [[f32; 4]],
     slopes: &mut [[f32; 4]],
     vel: Option<&mut [[f32; 4]]>,
     w: &mut Worker,
 ) {
     let n = sh.n;
-    let z0 = 4 * h;
-    // Gather: the 4×4 block (rows of group g) × (z0..z0+4) becomes four kx-sequence entries
-    // with lanes over z.
-    for (f, cols) in spec.iter().zip(w.inp.iter_mut()) {
-        let cols = &mut cols[..n];
-        for (g, rows) in sh.rows.iter().enumerate() {
-            let src = &f[g * n + z0..g * n + z0 + 4];
-            let re = transpose4([src[0].re, src[1].re, src[2].re, src[3].re]);
-            let im = transpose4([src[0].im, src[1].im, src[2].im, src[3].im]);
-            for r in 0..4 {
-                cols[rows[r]] = Complex {
-                    re: re[r],
-                    im: im[r],
-                };
-            }
-        }
-    }
-    for (inp, out) in w.inp.iter_mut().zip(w.out.iter_mut()) {
+    for (inp, out) in inp.iter_mut().zip(w.out.iter_mut()).take(sh.fields) {
         sh.fft
-            .process_outofplace_with_scratch(&mut inp[..n], &mut out[..n], &mut w.scratch);
+            .process_outofplace_with_scratch(inp, &mut out[..n], &mut w.scratch);
     }
     let c = &w.out;
     unpack_group(sh.lambda, [&c[0], &c[1], &c[2], &c[3]], n, disp, slopes);
