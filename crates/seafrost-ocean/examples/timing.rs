@@ -1,7 +1,8 @@
 //! Quick step/query timings without criterion: min and median over many runs (the minimum is
 //! robust to other load on the machine).
 //!
-//! `cargo run --release -p seafrost-ocean --example timing`
+//! `cargo run --release -p seafrost-ocean --example timing` (every case), or
+//! `... --example timing -- N THREADS [velocity]` for one step size and thread count.
 
 use seafrost_ocean::{FftFloor, Footprint, Ocean, OceanParams, WaterSurface};
 use std::hint::black_box;
@@ -82,6 +83,15 @@ fn time_step(n: usize, threads: usize, velocity: bool) {
 }
 
 fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if let [n, threads, rest @ ..] = &args[..] {
+        let (Ok(n), Ok(threads)) = (n.parse(), threads.parse()) else {
+            eprintln!("usage: timing [N THREADS [velocity]]");
+            std::process::exit(2);
+        };
+        time_step(n, threads, rest.first().is_some_and(|v| v == "velocity"));
+        return;
+    }
     time_step(64, 1, false);
     time_step(64, 1, true);
     time_step(256, 1, false);

@@ -1,7 +1,6 @@
 //! One step of the ocean, after the rotation table: pass 1 (the packed spectra of a row
 //! group, transformed along kz and transposed into pass-2 order) and pass 2 (transform
-//! along kx, unpack), on one or
-//! several threads. The algorithm is described on [`crate::Ocean`]; this module is how it is
+//! along kx, unpack), on one or several threads. The algorithm is described on [`crate::Ocean`]; this module is how it is
 //! laid out in memory and split into work.
 //!
 //! # Row groups
