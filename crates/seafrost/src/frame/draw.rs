@@ -75,7 +75,8 @@ impl FrameLayouts {
             material: mk(
                 "material",
                 &[
-                    layout::uniform(0, fs, false),
+                    // A storage buffer, not a uniform one: see `material` in scene.wgsl.
+                    layout::storage(0, fs, true),
                     layout::texture(1, fs, d2, true),
                     layout::texture(2, fs, d2, true),
                     layout::sampler(3, fs, wgpu::SamplerBindingType::Filtering),

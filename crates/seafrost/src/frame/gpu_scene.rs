@@ -227,7 +227,8 @@ pub fn upload_materials(
                 .create_buffer_init(&wgpu::util::BufferInitDescriptor {
                     label: Some(&m.name),
                     contents: bytemuck::bytes_of(&u),
-                    usage: wgpu::BufferUsages::UNIFORM,
+                    // Read-only storage: see `material` in scene.wgsl.
+                    usage: wgpu::BufferUsages::STORAGE,
                 });
             let base = m.base_color_texture.map(|i| &textures[i]).unwrap_or(&white);
             let normal = m.normal_texture.map(|i| &textures[i]).unwrap_or(&flat);

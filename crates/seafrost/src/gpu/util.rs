@@ -12,6 +12,18 @@ pub fn uniform_buffer(gpu: &Gpu, label: &str, size: usize) -> wgpu::Buffer {
     })
 }
 
+/// A buffer bound as read-only storage for data a shader branches on (see docs/RELIABILITY.md,
+/// "Memory and soak": Mesa's lavapipe recompiles, and leaks, shaders per draw that branch on
+/// uniform-buffer values).
+pub fn storage_buffer(gpu: &Gpu, label: &str, size: usize) -> wgpu::Buffer {
+    gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: (size.max(16) as u64).div_ceil(16) * 16,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
 /// A 1×1 texture of one colour (placeholder for "no texture").
 pub fn solid_texture(
     gpu: &Gpu,

@@ -18,7 +18,13 @@ struct Material {
     params: vec4f,     // roughness, metallic, f0, normal scale
     params2: vec4f,    // translucency, wrap, has normal map, unused
 };
-@group(2) @binding(0) var<uniform> material: Material;
+// Read-only storage, not uniform, on purpose: the shading branches on the material (its
+// shading model in `shade`, once per light, and its normal-map flag). Mesa's lavapipe 22.x
+// inlines uniform-buffer values that decide branches into a new copy of the shader, compiled
+// again at every draw whose uniform bindings changed and never freed; for `fs_add` that leaked
+// about 1 MB per additive draw per frame. It never does that with storage-buffer loads
+// (docs/RELIABILITY.md, "Memory and soak").
+@group(2) @binding(0) var<storage, read> material: Material;
 @group(2) @binding(1) var base_tex: texture_2d<f32>;
 @group(2) @binding(2) var normal_tex: texture_2d<f32>;
 @group(2) @binding(3) var mat_sampler: sampler;

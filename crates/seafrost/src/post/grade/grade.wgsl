@@ -55,7 +55,10 @@ const F_SHAPER: u32 = 1024u;
 const F_GRAIN: u32 = 2048u;
 const F_SRGB_OUT: u32 = 4096u;
 
-@group(0) @binding(0) var<uniform> g: Grade;
+// Read-only storage, not uniform: every stage of the grade is a branch on `g.flags`, and Mesa's
+// lavapipe 22.x recompiles (and leaks) a shader per draw that branches on uniform-buffer
+// values (docs/RELIABILITY.md, "Memory and soak").
+@group(0) @binding(0) var<storage, read> g: Grade;
 @group(0) @binding(1) var lut3d: texture_3d<f32>;
 @group(0) @binding(2) var shaper: texture_2d<f32>;
 @group(1) @binding(0) var src: texture_2d<f32>;

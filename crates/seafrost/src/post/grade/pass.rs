@@ -224,7 +224,8 @@ impl GradePass {
                     binding: 0,
                     visibility: wgpu::ShaderStages::FRAGMENT,
                     ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
+                        // Read-only storage: see `g` in grade.wgsl.
+                        ty: wgpu::BufferBindingType::Storage { read_only: true },
                         has_dynamic_offset: false,
                         min_binding_size: wgpu::BufferSize::new(
                             std::mem::size_of::<GradeUniforms>() as u64,
@@ -273,7 +274,7 @@ impl GradePass {
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("post.grade uniforms"),
             size: std::mem::size_of::<GradeUniforms>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
         let look_group = Self::make_look_group(gpu, &look_layout, &uniforms, None);

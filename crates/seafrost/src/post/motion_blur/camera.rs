@@ -150,7 +150,7 @@ impl CameraBlur {
         let velocity_layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("post.camera_blur.velocity"),
             entries: &[
-                layout::uniform(0, fs, false),
+                layout::storage(0, fs, true),
                 layout::texture(1, fs, d2, false),
                 layout::texture(2, fs, d2, false),
             ],
@@ -158,7 +158,7 @@ impl CameraBlur {
         let gather_layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("post.camera_blur.gather"),
             entries: &[
-                layout::uniform(0, fs, false),
+                layout::storage(0, fs, true),
                 layout::texture(3, fs, d2, false),
                 layout::texture(4, fs, d2, false),
             ],
@@ -188,7 +188,7 @@ impl CameraBlur {
             crate::gpu::formats::HDR_FORMAT,
             None,
         );
-        let uniforms = UniformPool::new(
+        let uniforms = UniformPool::storage(
             gpu,
             "post.camera_blur",
             4,

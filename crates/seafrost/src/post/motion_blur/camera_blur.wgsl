@@ -19,7 +19,10 @@ struct CameraBlurUniform {
     viewport: vec4f,
 };
 
-@group(0) @binding(0) var<uniform> cb: CameraBlurUniform;
+// Read-only storage, not uniform: the gather and the mask branch on these values, and Mesa's
+// lavapipe 22.x recompiles (and leaks) a shader per draw that branches on uniform-buffer
+// values (docs/RELIABILITY.md, "Memory and soak").
+@group(0) @binding(0) var<storage, read> cb: CameraBlurUniform;
 // Velocity pass inputs.
 @group(0) @binding(1) var depth_tex: texture_2d<f32>; // Depth32Float read as unfilterable float (GL has no textureLoad on depth)
 @group(0) @binding(2) var obj_vel: texture_2d<f32>;

@@ -240,6 +240,14 @@ impl UniformPool {
                 .collect(),
         }
     }
+    /// The same with read-only storage buffers ([`util::storage_buffer`]).
+    pub(crate) fn storage(gpu: &Gpu, label: &str, count: usize, size: usize) -> Self {
+        UniformPool {
+            buffers: (0..count)
+                .map(|_| util::storage_buffer(gpu, label, size))
+                .collect(),
+        }
+    }
     pub(crate) fn write<T: bytemuck::Pod>(&self, gpu: &Gpu, i: usize, v: &T) -> &wgpu::Buffer {
         gpu.queue
             .write_buffer(&self.buffers[i], 0, bytemuck::bytes_of(v));
