@@ -82,7 +82,8 @@ impl FrameLayouts {
                     layout::sampler(3, fs, wgpu::SamplerBindingType::Filtering),
                 ],
             ),
-            batch: mk("light_batch", &[layout::uniform(0, fs, true)]),
+            // A storage buffer, not a uniform one: see `batch` in scene.wgsl.
+            batch: mk("light_batch", &[layout::storage_dynamic(0, fs)]),
             shadow_view: mk(
                 "shadow_view",
                 &[layout::uniform(0, wgpu::ShaderStages::VERTEX, true)],
@@ -208,7 +209,7 @@ impl SceneGpu {
 
         let objects = UniformArray::new(gpu, "objects", drawables.len());
         let max_batches = scene.point_lights.len().div_ceil(LIGHTS_PER_PASS).max(1);
-        let batches = UniformArray::new(gpu, "light_batches", max_batches);
+        let batches = UniformArray::storage(gpu, "light_batches", max_batches);
         let shadow_views = UniformArray::new(gpu, "shadow_views", 4 + MAX_POINT_SHADOWS * 6);
         let frame_buf = util::uniform_buffer(gpu, "frame", std::mem::size_of::<FrameUniform>());
         let point_faces_buf = util::uniform_buffer(gpu, "point_faces", 48 * 64);

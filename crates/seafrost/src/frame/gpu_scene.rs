@@ -263,7 +263,8 @@ pub fn upload_materials(
         .collect()
 }
 
-/// A dynamic-offset uniform array with `count` records of [`UNIFORM_STRIDE`] bytes.
+/// A dynamic-offset array of `count` records of [`UNIFORM_STRIDE`] bytes: a uniform buffer
+/// ([`UniformArray::new`]) or a read-only storage buffer ([`UniformArray::storage`]).
 pub struct UniformArray {
     pub buffer: wgpu::Buffer,
     pub capacity: usize,
@@ -272,11 +273,18 @@ pub struct UniformArray {
 
 impl UniformArray {
     pub fn new(gpu: &Gpu, label: &str, capacity: usize) -> Self {
+        Self::with_usage(gpu, label, capacity, wgpu::BufferUsages::UNIFORM)
+    }
+    /// The records in a storage buffer (bound read-only, with a dynamic offset).
+    pub fn storage(gpu: &Gpu, label: &str, capacity: usize) -> Self {
+        Self::with_usage(gpu, label, capacity, wgpu::BufferUsages::STORAGE)
+    }
+    fn with_usage(gpu: &Gpu, label: &str, capacity: usize, usage: wgpu::BufferUsages) -> Self {
         let capacity = capacity.max(1);
         let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some(label),
             size: capacity as u64 * UNIFORM_STRIDE,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            usage: usage | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
         UniformArray {

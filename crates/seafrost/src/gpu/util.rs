@@ -250,6 +250,19 @@ pub mod layout {
             count: None,
         }
     }
+    /// A read-only storage buffer with a dynamic offset (an array of records picked per draw).
+    pub fn storage_dynamic(binding: u32, vis: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
+        wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: vis,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only: true },
+                has_dynamic_offset: true,
+                min_binding_size: None,
+            },
+            count: None,
+        }
+    }
     pub fn texture(
         binding: u32,
         vis: wgpu::ShaderStages,

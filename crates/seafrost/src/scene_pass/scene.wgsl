@@ -37,7 +37,10 @@ struct LightBatch {
     count: vec4u,
     lights: array<PointLight, 4>,
 };
-@group(3) @binding(0) var<uniform> batch: LightBatch;
+// Read-only storage too (see `material`): the light loop runs `count` times and branches on
+// each light's shadow slot. A pipeline whose first draw saw a batch with no lights, or none
+// with shadows, would be recompiled at every draw.
+@group(3) @binding(0) var<storage, read> batch: LightBatch;
 
 // Frozen surfaces (frozen/frozen.wgsl): the frost settings and its generated textures.
 @group(0) @binding(7) var<uniform> frost: Frost;
