@@ -1,5 +1,6 @@
 //! `seafrost bench`: render headless and report per-pass GPU time, draw calls, triangles and
 //! how many frames each pass ran, plus CPU time per stage. Medians over the measured frames.
+//! `--soak` runs the memory soak instead ([`super::soak`]).
 
 use super::common;
 use crate::error::{CliError, CliResult};
@@ -13,13 +14,15 @@ use std::time::Instant;
 pub struct BenchArgs {
     /// Scene file (TOML). Without it, the embedded island. `@courtyard` is a built-in test scene.
     pub scene: Option<PathBuf>,
-    #[arg(long, default_value_t = 1280)]
-    pub width: u32,
-    #[arg(long, default_value_t = 720)]
-    pub height: u32,
-    /// Measured frames (after `--warmup` unmeasured ones).
-    #[arg(long, default_value_t = 30)]
-    pub frames: u32,
+    /// Image width [default: 1280; 64 with --soak].
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Image height [default: 720; 36 with --soak].
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Measured frames (after `--warmup` unmeasured ones) [default: 30; 10000 with --soak].
+    #[arg(long)]
+    pub frames: Option<u32>,
     #[arg(long, default_value_t = 3)]
     pub warmup: u32,
     /// Scene time of the first frame.
@@ -33,6 +36,11 @@ pub struct BenchArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Memory soak: every effect on, settings changing along the way; fail (exit 1) if the RSS
+    /// or wgpu's allocator report grows more than 5 % after the warm-up, or on a validation
+    /// error (docs/RELIABILITY.md).
+    #[arg(long, conflicts_with_all = ["json", "warmup", "static_camera", "time"])]
+    pub soak: bool,
 }
 
 fn median(v: &mut [f64]) -> Option<f64> {
@@ -58,11 +66,17 @@ struct PassAcc {
 }
 
 pub fn run(a: &BenchArgs) -> CliResult {
-    common::check_size(a.width, a.height)?;
-    if a.frames == 0 || a.frames > 100_000 {
+    let (w, h, frames) = if a.soak {
+        (64, 36, 10_000)
+    } else {
+        (1280, 720, 30)
+    };
+    let (width, height) = (a.width.unwrap_or(w), a.height.unwrap_or(h));
+    let frames = a.frames.unwrap_or(frames);
+    common::check_size(width, height)?;
+    if frames == 0 || frames > 100_000 {
         return Err(CliError::input_msg(format!(
-            "--frames must be in 1..=100000, got {}",
-            a.frames
+            "--frames must be in 1..=100000, got {frames}"
         )));
     }
     if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 1000.0) {
@@ -71,10 +85,18 @@ pub fn run(a: &BenchArgs) -> CliResult {
             a.fps
         )));
     }
+    if a.soak {
+        return super::soak::run(&super::soak::SoakArgs {
+            scene: a.scene.as_deref(),
+            size: (width, height),
+            frames,
+            fps: a.fps,
+        });
+    }
     let Loaded { scene, settings } = common::load_scene(a.scene.as_deref())?;
     let gpu = common::gpu()?;
     let mut renderer =
-        Renderer::new(&gpu, &scene, (a.width, a.height), settings).map_err(common::render_error)?;
+        Renderer::new(&gpu, &scene, (width, height), settings).map_err(common::render_error)?;
     let mut passes: BTreeMap<String, PassAcc> = BTreeMap::new();
     let mut cpu: BTreeMap<String, Vec<f64>> = BTreeMap::new();
     let mut counters: BTreeMap<String, f64> = BTreeMap::new();
@@ -84,7 +106,7 @@ pub fn run(a: &BenchArgs) -> CliResult {
         .map(|n| (n.name.to_string(), 0))
         .collect();
     let (mut cpu_frame, mut gpu_frame, mut wall_frame) = (Vec::new(), Vec::new(), Vec::new());
-    for i in 0..(a.warmup + a.frames) {
+    for i in 0..(a.warmup + frames) {
         let input = FrameInput::from_scene(&scene, a.time, i as u64, a.fps, a.static_camera);
         let start = Instant::now();
         renderer
@@ -155,9 +177,9 @@ pub fn run(a: &BenchArgs) -> CliResult {
         let out = serde_json::json!({
             "adapter": adapter,
             "scene": scene.name,
-            "width": a.width,
-            "height": a.height,
-            "frames": a.frames,
+            "width": width,
+            "height": height,
+            "frames": frames,
             "frame_ms": {
                 "cpu_median": median(&mut cpu_frame),
                 "gpu_median": median(&mut gpu_frame),
@@ -180,7 +202,7 @@ pub fn run(a: &BenchArgs) -> CliResult {
         );
         println!(
             "scene: {}, {}x{}, {} frames (+{} warm-up)",
-            scene.name, a.width, a.height, a.frames, a.warmup
+            scene.name, width, height, frames, a.warmup
         );
         let f = |v: Option<f64>| v.map(|x| format!("{x:.3}")).unwrap_or_else(|| "n/a".into());
         println!(
@@ -211,7 +233,7 @@ pub fn run(a: &BenchArgs) -> CliResult {
         }
         let never: Vec<&str> = skipped
             .iter()
-            .filter(|(_, n)| **n as usize == a.frames as usize)
+            .filter(|(_, n)| **n as usize == frames as usize)
             .map(|(k, _)| k.as_str())
             .collect();
         if !never.is_empty() {

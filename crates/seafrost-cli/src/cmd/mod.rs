@@ -3,4 +3,5 @@ pub mod common;
 pub mod grade;
 pub mod ocean;
 pub mod render;
+pub mod soak;
 pub mod view;

@@ -5,4 +5,5 @@
 mod grade_cli;
 mod ocean_cli;
 mod render_cli;
+mod soak_cli;
 mod view_cli;

@@ -1,0 +1,305 @@
+//! `seafrost bench --soak`: render many frames with every effect on, changing settings along
+//! the way, and fail if memory grows. See docs/RELIABILITY.md, "Memory and soak".
+//!
+//! The frames run in cycles of six phases: all effects on; bloom and sun shafts off (Hable);
+//! camera and object blur and eye adaptation off, no grade (Reinhard); a 1.5× larger image,
+//! frost off, one point shadow; a half-size image, no sun shafts, no point shadows; all on
+//! again. At the end of each cycle (back on the starting settings) the process's resident set
+//! (`/proc/self/statm`) and wgpu's allocator report (`Device::generate_allocator_report`,
+//! Vulkan/DX12/Metal; the GL backend has none) are printed. The first third of the cycles (at least two) is the warm-up; the run fails when a
+//! later sample is more than [`LIMIT`] above the sample that ends the warm-up, or on any wgpu
+//! validation error.
+
+use super::common;
+use crate::error::{CliError, CliResult};
+use seafrost::render::settings::Tonemapper;
+use seafrost::render::{FrameInput, RenderSettings, Renderer};
+use seafrost::scene_file::Loaded;
+use std::path::Path;
+
+/// Largest growth after the warm-up (a fraction of the sample that ends it).
+pub const LIMIT: f64 = 0.05;
+/// Phases per cycle.
+const PHASES: u32 = 6;
+/// Fewest cycles of warm-up; a longer run warms up for its first third.
+const WARMUP_CYCLES: u32 = 2;
+/// Fewest cycles: the warm-up plus one to compare.
+const MIN_CYCLES: u32 = WARMUP_CYCLES + 1;
+
+/// Cycles of warm-up in a run of `cycles`: a third of them, at least [`WARMUP_CYCLES`].
+/// Each state (settings, renderer, camera position) compiles its shader variants the first
+/// time it is drawn, so memory settles over several cycles.
+pub fn warmup_cycles(cycles: u32) -> u32 {
+    (cycles / 3).max(WARMUP_CYCLES)
+}
+
+/// What the soak runs.
+pub struct SoakArgs<'a> {
+    pub scene: Option<&'a Path>,
+    pub size: (u32, u32),
+    pub frames: u32,
+    pub fps: f32,
+}
+
+/// Frames per phase for a run of `frames`: about a dozen cycles, 2..=50 frames a phase.
+pub fn phase_frames(frames: u32) -> u32 {
+    (frames / (PHASES * 12)).clamp(2, 50)
+}
+
+/// Memory at the end of one cycle.
+#[derive(Clone, Copy, Debug)]
+struct Sample {
+    frame: u32,
+    rss: u64,
+    /// wgpu's allocator report: (allocated, reserved) bytes.
+    alloc: Option<(u64, u64)>,
+}
+
+/// The growth of `values` after the first (the baseline): `(largest − baseline) / baseline`,
+/// with the index of the largest. 0 when nothing follows the baseline or it is 0.
+pub fn growth(values: &[u64]) -> (f64, usize) {
+    let Some((&base, rest)) = values.split_first() else {
+        return (0.0, 0);
+    };
+    let (i, &max) = rest
+        .iter()
+        .enumerate()
+        .max_by_key(|(_, v)| **v)
+        .map(|(i, v)| (i + 1, v))
+        .unwrap_or((0, &base));
+    if base == 0 || max <= base {
+        return (0.0, i);
+    }
+    ((max - base) as f64 / base as f64, i)
+}
+
+/// `Err` with a message when `values` (baseline first) grow more than `limit`.
+pub fn check_growth(what: &str, frames: &[u32], values: &[u64], limit: f64) -> Result<f64, String> {
+    let (g, i) = growth(values);
+    if g > limit {
+        return Err(format!(
+            "{what} grew {:.1} % after the warm-up: {} at frame {} -> {} at frame {} (limit {:.0} %)",
+            g * 100.0,
+            mb(values[0]),
+            frames[0],
+            mb(values[i]),
+            frames[i],
+            limit * 100.0
+        ));
+    }
+    Ok(g)
+}
+
+fn mb(bytes: u64) -> String {
+    format!("{:.1} MB", bytes as f64 / 1e6)
+}
+
+/// Resident set size of this process in bytes (`/proc/self/statm`, 4 KiB pages).
+pub fn rss_bytes() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/statm").ok()?;
+    let pages: u64 = s.split_whitespace().nth(1)?.parse().ok()?;
+    Some(pages * 4096)
+}
+
+/// Every effect on, as far as the scene has it.
+fn all_on(mut s: RenderSettings) -> RenderSettings {
+    s.bloom.enabled = true;
+    s.sun_shafts.enabled = true;
+    s.camera_blur.enabled = true;
+    s.object_blur.enabled = true;
+    s.exposure.auto = true;
+    s.frost.enabled = true;
+    s.water.enabled = true;
+    s.grade.enabled = true;
+    s
+}
+
+/// The settings of `phase` (see the module doc). None needs a new renderer: re-creating one
+/// costs lavapipe a few MB that it never gives back (docs/RELIABILITY.md), which is not what
+/// this soak is after.
+fn phase_settings(base: &RenderSettings, phase: u32) -> RenderSettings {
+    let mut s = base.clone();
+    match phase {
+        1 => {
+            s.bloom.enabled = false;
+            s.sun_shafts.enabled = false;
+            s.tonemapper = Tonemapper::Hable;
+        }
+        2 => {
+            s.camera_blur.enabled = false;
+            s.object_blur.enabled = false;
+            s.exposure.auto = false;
+            s.grade.enabled = false;
+            s.tonemapper = Tonemapper::Reinhard;
+        }
+        3 => {
+            s.frost.enabled = false;
+            s.shadows.max_point_shadows = s.shadows.max_point_shadows.min(1);
+        }
+        4 => {
+            s.sun_shafts.enabled = false;
+            s.shadows.max_point_shadows = 0;
+        }
+        _ => {}
+    }
+    s
+}
+
+pub fn run(a: &SoakArgs) -> CliResult {
+    let phase_len = phase_frames(a.frames);
+    let cycle = phase_len * PHASES;
+    if a.frames / cycle < MIN_CYCLES {
+        return Err(CliError::input_msg(format!(
+            "--soak needs --frames >= {} ({MIN_CYCLES} cycles of {PHASES} phases), got {}",
+            MIN_CYCLES * PHASES * phase_frames(0),
+            a.frames
+        )));
+    }
+    let Loaded { scene, settings } = common::load_scene(a.scene)?;
+    let base = all_on(settings);
+    base.validate().map_err(CliError::input_msg)?;
+    let gpu = common::gpu()?;
+    let adapter = gpu.summary();
+    let warmup = warmup_cycles(a.frames / cycle);
+    let big = (a.size.0 + a.size.0 / 2, a.size.1 + a.size.1 / 2);
+    let small = ((a.size.0 / 2).max(1), (a.size.1 / 2).max(1));
+    println!(
+        "soak: {}, {}x{}, {} frames on {} ({}); cycles of {PHASES} phases x {phase_len} frames, \
+         warm-up {} frames, limit +{:.0} %",
+        scene.name,
+        a.size.0,
+        a.size.1,
+        a.frames,
+        adapter.name,
+        adapter.backend,
+        warmup * cycle,
+        LIMIT * 100.0
+    );
+    if gpu.device.generate_allocator_report().is_none() {
+        println!(
+            "soak: the {} backend gives no wgpu allocator report; RSS only",
+            adapter.backend
+        );
+    }
+    let mut r = Renderer::new(&gpu, &scene, a.size, base.clone()).map_err(common::render_error)?;
+    let mut samples: Vec<Sample> = Vec::new();
+    for i in 0..a.frames {
+        if i % phase_len == 0 {
+            let phase = (i / phase_len) % PHASES;
+            r.settings = phase_settings(&base, phase);
+            let size = match phase {
+                3 => big,
+                4 => small,
+                _ => a.size,
+            };
+            r.resize(&gpu, size).map_err(common::render_error)?;
+        }
+        let input = FrameInput::from_scene(&scene, 0.0, i as u64, a.fps, false);
+        r.render(&gpu, &scene, &input)
+            .map_err(common::render_error)?;
+        r.finish_timings(&gpu);
+        gpu.check_errors()
+            .map_err(|e| CliError::runtime_msg(format!("soak failed at frame {}: {e}", i + 1)))?;
+        if (i + 1) % cycle == 0 {
+            let rep = gpu.device.generate_allocator_report();
+            let s = Sample {
+                frame: i + 1,
+                rss: rss_bytes().ok_or_else(|| {
+                    CliError::runtime_msg("soak: cannot read /proc/self/statm (Linux only)")
+                })?,
+                alloc: rep.map(|r| (r.total_allocated_bytes, r.total_reserved_bytes)),
+            };
+            let n = samples.len() as u32 + 1;
+            let tag = if n < warmup {
+                "  warm-up".to_string()
+            } else if n == warmup {
+                "  baseline".to_string()
+            } else {
+                let b = samples[warmup as usize - 1].rss;
+                format!(
+                    "  rss {:+.1} %",
+                    (s.rss as f64 - b as f64) / b as f64 * 100.0
+                )
+            };
+            let alloc = s
+                .alloc
+                .map(|(al, re)| format!("wgpu allocated {} reserved {}", mb(al), mb(re)))
+                .unwrap_or_else(|| "wgpu allocator report n/a".into());
+            println!("frame {:>6}  rss {:>9}  {alloc}{tag}", s.frame, mb(s.rss));
+            samples.push(s);
+        }
+    }
+    let after = &samples[warmup as usize - 1..];
+    let frames: Vec<u32> = after.iter().map(|s| s.frame).collect();
+    let mut failures = Vec::new();
+    let mut report = Vec::new();
+    let mut check = |what: &str, values: Vec<u64>| match check_growth(what, &frames, &values, LIMIT)
+    {
+        Ok(g) => report.push(format!("{what} {:+.1} %", g * 100.0)),
+        Err(e) => failures.push(e),
+    };
+    check("rss", after.iter().map(|s| s.rss).collect());
+    if after.iter().all(|s| s.alloc.is_some()) {
+        check(
+            "wgpu allocated",
+            after.iter().filter_map(|s| s.alloc).map(|a| a.0).collect(),
+        );
+        check(
+            "wgpu reserved",
+            after.iter().filter_map(|s| s.alloc).map(|a| a.1).collect(),
+        );
+    }
+    if !failures.is_empty() {
+        return Err(CliError::runtime_msg(format!(
+            "soak failed: {}",
+            failures.join("; ")
+        )));
+    }
+    println!(
+        "soak: pass: largest growth after the warm-up: {} (limit +{:.0} %), no validation errors",
+        report.join(", "),
+        LIMIT * 100.0
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flat_or_shrinking_memory_passes() {
+        let frames = [600, 900, 1200, 1500];
+        assert_eq!(growth(&[100, 100, 100, 100]).0, 0.0);
+        assert_eq!(growth(&[100, 90, 80, 95]).0, 0.0);
+        assert!(check_growth("rss", &frames, &[1000, 1010, 1040, 1049], LIMIT).is_ok());
+        assert!(check_growth("rss", &frames, &[1000], LIMIT).is_ok());
+    }
+
+    #[test]
+    fn growing_memory_fails() {
+        // A synthetic leak of 1 % a cycle: more than 5 % after six cycles.
+        let frames: Vec<u32> = (0..10).map(|i| 600 + 300 * i).collect();
+        let values: Vec<u64> = (0..10).map(|i| 200_000_000 + 2_000_000 * i).collect();
+        let (g, i) = growth(&values);
+        assert!((g - 0.09).abs() < 1e-9, "{g}");
+        assert_eq!(i, 9);
+        let e = check_growth("rss", &frames, &values, LIMIT).unwrap_err();
+        assert!(e.contains("rss grew 9.0 %"), "{e}");
+        assert!(e.contains("frame 600") && e.contains("frame 3300"), "{e}");
+        // A growth that comes back down still counts: the largest sample is compared.
+        let spike = [100, 100, 120, 100];
+        assert!(check_growth("wgpu allocated", &frames[..4], &spike, LIMIT).is_err());
+    }
+
+    #[test]
+    fn phases_fit_the_run() {
+        assert_eq!(phase_frames(10_000), 50);
+        assert_eq!(phase_frames(300), 4);
+        assert_eq!(phase_frames(10), 2);
+        assert!(300 / (phase_frames(300) * PHASES) >= MIN_CYCLES);
+        assert_eq!(warmup_cycles(3), 2);
+        assert_eq!(warmup_cycles(12), 4);
+        assert_eq!(warmup_cycles(33), 11);
+    }
+}
