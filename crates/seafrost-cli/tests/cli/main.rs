@@ -6,4 +6,5 @@ mod grade_cli;
 mod ocean_cli;
 mod reliability_cli;
 mod render_cli;
+mod soak_cli;
 mod view_cli;

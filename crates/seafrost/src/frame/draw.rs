@@ -75,13 +75,15 @@ impl FrameLayouts {
             material: mk(
                 "material",
                 &[
-                    layout::uniform(0, fs, false),
+                    // A storage buffer, not a uniform one: see `material` in scene.wgsl.
+                    layout::storage(0, fs, true),
                     layout::texture(1, fs, d2, true),
                     layout::texture(2, fs, d2, true),
                     layout::sampler(3, fs, wgpu::SamplerBindingType::Filtering),
                 ],
             ),
-            batch: mk("light_batch", &[layout::uniform(0, fs, true)]),
+            // A storage buffer, not a uniform one: see `batch` in scene.wgsl.
+            batch: mk("light_batch", &[layout::storage_dynamic(0, fs)]),
             shadow_view: mk(
                 "shadow_view",
                 &[layout::uniform(0, wgpu::ShaderStages::VERTEX, true)],
@@ -207,7 +209,7 @@ impl SceneGpu {
 
         let objects = UniformArray::new(gpu, "objects", drawables.len());
         let max_batches = scene.point_lights.len().div_ceil(LIGHTS_PER_PASS).max(1);
-        let batches = UniformArray::new(gpu, "light_batches", max_batches);
+        let batches = UniformArray::storage(gpu, "light_batches", max_batches);
         let shadow_views = UniformArray::new(gpu, "shadow_views", 4 + MAX_POINT_SHADOWS * 6);
         let frame_buf = util::uniform_buffer(gpu, "frame", std::mem::size_of::<FrameUniform>());
         let point_faces_buf = util::uniform_buffer(gpu, "point_faces", 48 * 64);
