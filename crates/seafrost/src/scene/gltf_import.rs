@@ -326,7 +326,7 @@ impl Importer<'_> {
                 // Nodes that share a glTF mesh share its data: an object per node, one mesh.
                 // (Only where the node has no skin and its placement has no shear; otherwise
                 // the data is changed per node.)
-                let place = placement(root_m * world[ni].unwrap_or(Mat4::IDENTITY));
+                let place = Transform::from_matrix(root_m * world[ni].unwrap_or(Mat4::IDENTITY));
                 if skin.is_none()
                     && let Some(transform) = place
                     && let Some(&mesh_index) = shared.get(&(mesh.index(), prim.index()))
@@ -373,7 +373,7 @@ impl Importer<'_> {
                         md.joints = None;
                         md.weights = None;
                         let m = root_m * world[ni].unwrap_or(Mat4::IDENTITY);
-                        match placement(m) {
+                        match Transform::from_matrix(m) {
                             Some(t) => (t, None),
                             None => {
                                 md.transform(m);
@@ -988,22 +988,4 @@ fn step_keys(times: Vec<f32>, values: ChannelValues) -> (Vec<f32>, ChannelValues
             (t, ChannelValues::Scale(v))
         }
     }
-}
-
-/// `m` as a [`Transform`], when it is one (no shear, finite); `None` when it is not, and the
-/// vertices must be transformed instead.
-fn placement(m: Mat4) -> Option<Transform> {
-    let (s, r, t) = m.to_scale_rotation_translation();
-    let back = Mat4::from_scale_rotation_translation(s, r, t);
-    let tol = 1e-4
-        * (1.0
-            + m.abs()
-                .to_cols_array()
-                .iter()
-                .fold(0.0f32, |a, &b| a.max(b)));
-    (back.abs_diff_eq(m, tol) && s.is_finite() && r.is_finite()).then_some(Transform {
-        translation: t,
-        rotation: r,
-        scale: s,
-    })
 }

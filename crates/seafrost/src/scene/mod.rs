@@ -67,6 +67,25 @@ impl Default for Transform {
 }
 
 impl Transform {
+    /// `m` as a transform, when it is one: no shear (within 1e-4 of its largest entry) and
+    /// finite. `None` when it is not, and vertices must be transformed by `m` instead.
+    pub fn from_matrix(m: glam::Mat4) -> Option<Transform> {
+        let (s, r, t) = m.to_scale_rotation_translation();
+        let back = glam::Mat4::from_scale_rotation_translation(s, r, t);
+        let largest = m
+            .abs()
+            .to_cols_array()
+            .iter()
+            .fold(0.0f32, |a, &b| a.max(b));
+        (back.abs_diff_eq(m, 1e-4 * (1.0 + largest)) && s.is_finite() && r.is_finite()).then_some(
+            Transform {
+                translation: t,
+                rotation: r,
+                scale: s,
+            },
+        )
+    }
+
     pub fn from_translation(t: Vec3) -> Self {
         Transform {
             translation: t,
