@@ -317,6 +317,9 @@ impl Importer<'_> {
                 .map(str::to_string)
                 .unwrap_or_else(|| format!("node{ni}"));
             let skin = node.skin().and_then(|s| skin_map.get(&s.index()).cloned());
+            // The node's placement, and whether a Transform can hold it (no shear).
+            let node_m = root_m * world[ni].unwrap_or(Mat4::IDENTITY);
+            let place = Transform::from_matrix(node_m);
             for prim in mesh.primitives() {
                 let what = format!(
                     "mesh '{}' primitive {}",
@@ -326,7 +329,6 @@ impl Importer<'_> {
                 // Nodes that share a glTF mesh share its data: an object per node, one mesh.
                 // (Only where the node has no skin and its placement has no shear; otherwise
                 // the data is changed per node.)
-                let place = Transform::from_matrix(root_m * world[ni].unwrap_or(Mat4::IDENTITY));
                 if skin.is_none()
                     && let Some(transform) = place
                     && let Some(&mesh_index) = shared.get(&(mesh.index(), prim.index()))
@@ -372,11 +374,10 @@ impl Importer<'_> {
                         // Not skinned (or skin data missing): drop stray skin attributes.
                         md.joints = None;
                         md.weights = None;
-                        let m = root_m * world[ni].unwrap_or(Mat4::IDENTITY);
-                        match Transform::from_matrix(m) {
+                        match place {
                             Some(t) => (t, None),
                             None => {
-                                md.transform(m);
+                                md.transform(node_m);
                                 (Transform::default(), None)
                             }
                         }

@@ -450,29 +450,14 @@ impl ObjectBlur {
         };
         gpu.queue
             .write_buffer(&self.velocity_params, 0, bytemuck::bytes_of(&p));
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("post.object_blur.velocity"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &self.velocity_views[0],
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: depth,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = crate::gpu::util::color_depth_pass(
+            encoder,
+            "post.object_blur.velocity",
+            &self.velocity_views[0],
+            wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+            depth,
+            None,
+        );
         pass.set_pipeline(&self.velocity_pipeline);
         pass.set_bind_group(2, &self.velocity_bind, &[]);
         pass
