@@ -348,10 +348,10 @@ fn paths_in_a_scene_stay_in_its_folder() {
         "'/etc/passwd' is an absolute path",
     );
     assert!(err.contains("abs.toml:3:8: textures.0.path"), "{err}");
-    let up = scene(
-        "up.toml",
-        "[[gltf]]\npath = \"../../../../../../etc/passwd\"\n",
-    );
+    // A file beside the scene's folder, reached by climbing out of it (a
+    // fixed number of `..` would depend on where the clone lives).
+    std::fs::write(d.parent().unwrap().join("outside-paths.glb"), b"junk").unwrap();
+    let up = scene("up.toml", "[[gltf]]\npath = \"../outside-paths.glb\"\n");
     expect(
         &["render", s(&up), "--out", s(&png)],
         2,
