@@ -115,7 +115,9 @@ pub fn run(a: &BenchArgs) -> CliResult {
         .map(|n| (n.name.to_string(), 0))
         .collect();
     let (mut cpu_frame, mut gpu_frame, mut wall_frame) = (Vec::new(), Vec::new(), Vec::new());
+    let faults = super::faults::Faults::from_env()?;
     for i in 0..(a.warmup + frames) {
+        faults.before_frame(&gpu, i as u64);
         let input = FrameInput::from_scene(&scene, a.time, i as u64, a.fps, a.static_camera);
         let start = Instant::now();
         renderer

@@ -72,6 +72,9 @@ pub struct GradeArgs {
     /// Exposure for EXR input, in stops (the colour is scaled by 2^exposure), -20..=20.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub exposure: f32,
+    /// Let the look's `[lut]` file be absolute or leave the look file's folder.
+    #[arg(long)]
+    pub allow_any_path: bool,
 }
 
 /// A decoded input image: display-referred RGBA, as 8-bit or float.
@@ -154,7 +157,16 @@ fn check_args(a: &GradeArgs) -> CliResult {
 /// The look from --look, with the --lut appended.
 fn build_look(a: &GradeArgs) -> CliResult<Look> {
     let mut look = match &a.look {
-        Some(p) => Look::load(p).map_err(|e| CliError::input(anyhow::anyhow!("{e}")))?,
+        Some(p) => {
+            let policy = if a.allow_any_path {
+                seafrost::limits::PathPolicy::Anywhere
+            } else {
+                seafrost::limits::PathPolicy::Confined
+            };
+            let dir = p.parent().unwrap_or(Path::new("."));
+            let assets = seafrost::limits::AssetDir::new(dir, policy);
+            Look::load_in(p, &assets).map_err(|e| CliError::input(anyhow::anyhow!("{e}")))?
+        }
         None => Look::default(),
     };
     if let Some(p) = &a.lut {

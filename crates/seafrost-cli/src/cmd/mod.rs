@@ -1,5 +1,6 @@
 pub mod bench;
 pub mod common;
+pub mod faults;
 pub mod grade;
 pub mod ocean;
 pub mod render;

@@ -67,8 +67,10 @@ pub fn run(a: &RenderArgs) -> CliResult {
     let gpu = common::gpu()?;
     let mut renderer =
         Renderer::new(&gpu, &scene, (a.width, a.height), settings).map_err(common::render_error)?;
+    let faults = super::faults::Faults::from_env()?;
     // Warm-up frames: the eye adapts as it would have in a running game.
     for i in 0..a.warmup {
+        faults.before_frame(&gpu, i as u64);
         let back = (a.warmup - i) as f32 / a.fps;
         let mut input = FrameInput::from_scene(&scene, a.time - back, 0, a.fps, a.static_camera);
         if a.static_camera {
@@ -91,6 +93,7 @@ pub fn run(a: &RenderArgs) -> CliResult {
     };
     let (w, h) = (a.width, a.height);
     for i in 0..a.frames {
+        faults.before_frame(&gpu, a.warmup as u64 + i);
         let input = FrameInput::from_scene(&scene, a.time, i, a.fps, a.static_camera);
         match a.motion_reference {
             Some(k) => {

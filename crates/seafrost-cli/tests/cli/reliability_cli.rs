@@ -458,3 +458,38 @@ fn a_legal_scene_of_much_geometry_renders() {
     let img = image::open(&out).unwrap().to_rgba8();
     assert_eq!(img.dimensions(), (32, 18));
 }
+
+/// A device lost mid-run (destroyed before frame 1 by `SEAFROST_FAULTS=lose-device@1`, as a
+/// driver reset would) ends `render` and `bench` with exit 1 and one clear line, and leaves no
+/// half-written image behind.
+#[test]
+fn a_lost_device_ends_render_and_bench_with_exit_1() {
+    let d = dir("lost");
+    let png = d.join("lost.png");
+    for args in [
+        vec![
+            "render",
+            "@courtyard",
+            "--frames",
+            "3",
+            "--warmup",
+            "0",
+            "--out",
+            s(&png),
+        ],
+        vec!["bench", "@courtyard", "--frames", "3", "--warmup", "0"],
+    ] {
+        let mut cmd = seafrost();
+        cmd.env("SEAFROST_FAULTS", "lose-device@1")
+            .args(&args)
+            .args(["--width", "32", "--height", "18"]);
+        let err = expect_cmd(cmd, 1, "GPU device lost: the device was destroyed");
+        assert!(!err.contains("validation"), "{args:?}: {err}");
+    }
+    // Frame 0 was written whole; frame 1 never was.
+    let names: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert_eq!(names, ["lost.0000.png"], "{names:?}");
+}

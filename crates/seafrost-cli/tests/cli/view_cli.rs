@@ -166,6 +166,58 @@ fn window_renders_under_xvfb() {
     check_screenshot(&shot);
 }
 
+/// The viewer goes on through what a driver and a window system do to it
+/// (`SEAFROST_FAULTS`, see `docs/RELIABILITY.md`): its device is destroyed at redraw 3 and
+/// re-made; its surface reads as lost at redraw 6 and outdated at 8; the window reads 0×0 (as a
+/// minimised window on Windows) for 30 redraws from 10; and for the first 24 redraws the window
+/// is asked for a new size every time, from 1×1 to 1000×700, before going back to 640×360. It
+/// must present all its frames, say once that it re-made the device, and end on a whole
+/// 640×360 picture of the scene with its panel.
+#[test]
+fn window_survives_device_loss_lost_surfaces_and_resize_storms() {
+    if !on_path("xvfb-run") {
+        eprintln!("skipped: `xvfb-run` is not on PATH (Debian/Ubuntu: apt-get install xvfb)");
+        return;
+    }
+    let shot = out_dir("view_faults").join("view.png");
+    let _ = std::fs::remove_file(&shot);
+    let mut cmd = Command::new("xvfb-run");
+    cmd.args(["-a", "-s", "-screen 0 1280x720x24"])
+        .env(
+            "SEAFROST_FAULTS",
+            "lose-device@3,lose-surface@6,outdated@8,zero-size@10,resize-storm",
+        )
+        .arg(env!("CARGO_BIN_EXE_seafrost"))
+        .args(["view", "@courtyard", "--width", "640", "--height", "360"])
+        .args(["--frames", "45", "--screenshot"])
+        .arg(&shot);
+    let o = output_within(cmd, Duration::from_secs(600));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "stderr:\n{err}");
+    assert!(!err.contains("panicked"), "panicked:\n{err}");
+    assert_eq!(
+        err.matches("the GPU device was lost (the device was destroyed); re-creating it")
+            .count(),
+        1,
+        "{err}"
+    );
+    assert!(!err.contains("validation"), "{err}");
+    check_screenshot(&shot);
+}
+
+/// A malformed `SEAFROST_FAULTS` is bad input, like any other.
+#[test]
+fn malformed_faults_are_bad_input() {
+    let o = Command::new(env!("CARGO_BIN_EXE_seafrost"))
+        .env("SEAFROST_FAULTS", "lose-device@soon")
+        .args(["render", "@courtyard", "--out", "/tmp/seafrost-never.png"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("SEAFROST_FAULTS: 'lose-device@soon'"), "{err}");
+}
+
 fn check_screenshot(path: &Path) {
     let len = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
     assert!(len > 0, "{}: screenshot missing or empty", path.display());

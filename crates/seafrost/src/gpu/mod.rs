@@ -58,6 +58,8 @@ pub struct Gpu {
     pub features: wgpu::Features,
     pub limits: wgpu::Limits,
     errors: Arc<Mutex<Vec<String>>>,
+    /// Why the device was lost, once it has been (a driver reset, a removed GPU, `destroy`).
+    lost: Arc<Mutex<Option<String>>>,
 }
 
 impl Gpu {
@@ -118,12 +120,20 @@ impl Gpu {
                 v.push(text);
             }
         }));
-        let lost = errors.clone();
+        // A lost device stays lost: every later call on it fails or does nothing, so the
+        // reason is kept apart from the errors (which are taken and cleared) and checked first.
+        let lost: Arc<Mutex<Option<String>>> = Arc::default();
+        let lost_sink = lost.clone();
         device.set_device_lost_callback(move |reason, msg| {
-            if reason != wgpu::DeviceLostReason::Destroyed {
-                if let Ok(mut v) = lost.lock() {
-                    v.push(format!("device lost: {msg}"));
-                }
+            let why = match (reason, msg.trim()) {
+                (wgpu::DeviceLostReason::Destroyed, "") => "the device was destroyed".to_string(),
+                (wgpu::DeviceLostReason::Destroyed, m) => format!("the device was destroyed: {m}"),
+                (_, "") => "the driver gave no reason".to_string(),
+                (_, m) => m.to_string(),
+            };
+            log::error!("wgpu: device lost: {why}");
+            if let Ok(mut l) = lost_sink.lock() {
+                l.get_or_insert(why);
             }
         });
         Ok(Gpu {
@@ -135,6 +145,7 @@ impl Gpu {
             features,
             limits,
             errors,
+            lost,
         })
     }
 
@@ -175,17 +186,33 @@ impl Gpu {
             .unwrap_or_default()
     }
 
-    /// Wait for the device, then fail if it reported any error.
+    /// Why the device was lost, if it was. A lost device does not come back: render with a new
+    /// [`Gpu`] (the viewer does), or stop (`render` and `bench` exit 1).
+    pub fn lost(&self) -> Option<String> {
+        // wgpu reports a loss from its maintenance, not at once: a non-blocking poll runs it.
+        let _ = self.device.poll(wgpu::PollType::Poll);
+        self.lost.lock().ok().and_then(|l| l.clone())
+    }
+
+    /// `Err(GpuError::Lost)` once the device is lost, `Ok` before.
+    pub fn check_lost(&self) -> Result<(), GpuError> {
+        match self.lost() {
+            Some(why) => Err(GpuError::Lost(why)),
+            None => Ok(()),
+        }
+    }
+
+    /// Wait for the device, then fail if it reported any error. A lost device is reported as
+    /// [`GpuError::Lost`] whatever else failed after it (every call on a lost device fails).
     pub fn check_errors(&self) -> Result<(), GpuError> {
         let _ = self.device.poll(wgpu::PollType::Wait {
             submission_index: None,
             timeout: None,
         });
         let errs = self.take_errors();
+        self.check_lost()?;
         if errs.is_empty() {
             Ok(())
-        } else if let Some(lost) = errs.iter().find(|e| e.starts_with("device lost")) {
-            Err(GpuError::Lost(lost.clone()))
         } else if let Some(oom) = errs.iter().find_map(|e| e.strip_prefix(OUT_OF_MEMORY)) {
             Err(GpuError::OutOfMemory(oom.to_string()))
         } else {

@@ -58,9 +58,14 @@ pub fn read_texture(gpu: &Gpu, texture: &wgpu::Texture, layer: u32) -> Result<Ve
         let _ = tx.send(r);
     });
     gpu.wait();
-    rx.recv()
-        .map_err(|e| GpuError::Readback(e.to_string()))?
-        .map_err(|e| GpuError::Readback(e.to_string()))?;
+    let mapped = rx
+        .recv()
+        .map_err(|e| e.to_string())
+        .and_then(|r| r.map_err(|e| e.to_string()));
+    if let Err(e) = mapped {
+        gpu.check_lost()?;
+        return Err(GpuError::Readback(e));
+    }
     let mut out = Vec::with_capacity((unpadded * h) as usize);
     {
         let view = buffer

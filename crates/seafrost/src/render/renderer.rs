@@ -73,6 +73,7 @@ impl Renderer {
         size: (u32, u32),
         settings: RenderSettings,
     ) -> Result<Renderer, RenderError> {
+        gpu.check_lost()?;
         check_size(gpu, size)?;
         settings.validate().map_err(RenderError::Settings)?;
         scene.validate()?;
@@ -288,6 +289,8 @@ impl Renderer {
         input: &FrameInput,
         reference_subframe: bool,
     ) -> Result<(), RenderError> {
+        // Nothing recorded on a lost device would run; say so instead of drawing nothing.
+        gpu.check_lost()?;
         let cpu_start = Instant::now();
         let mut stats = FrameStats::default();
         let s = self.settings.clone();

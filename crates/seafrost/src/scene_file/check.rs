@@ -26,9 +26,10 @@ pub(super) fn grade(
     };
     match (&g.looks, &g.look) {
         (Some(p), None) => match assets {
-            Assets::Dir(d) => LookSchedule::load(
+            Assets::Dir(d) => LookSchedule::load_in(
                 &d.resolve(&p.to_string_lossy())
                     .map_err(|m| derr("grade.looks", m))?,
+                d,
             )
             .map(Some)
             .map_err(|e| derr("grade.looks", msg(e))),
@@ -43,16 +44,18 @@ pub(super) fn grade(
                     })?;
                     Look::from_toml_str(s, Path::new("."))
                 };
-                LookSchedule::from_toml_str_with(src, Path::new("."), &load)
+                let here = crate::limits::AssetDir::new(Path::new("."), Default::default());
+                LookSchedule::from_toml_str_with(src, &here, &load)
                     .map(Some)
                     .map_err(|e| derr("grade.looks", msg(e)))
             }
         },
         (None, Some(p)) => {
             let look = match assets {
-                Assets::Dir(d) => Look::load(
+                Assets::Dir(d) => Look::load_in(
                     &d.resolve(&p.to_string_lossy())
                         .map_err(|m| derr("grade.look", m))?,
+                    d,
                 ),
                 Assets::Embedded => Look::from_toml_str(
                     embedded(p).map_err(|m| derr("grade.look", m))?,

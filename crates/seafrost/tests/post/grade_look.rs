@@ -552,3 +552,53 @@ fn the_documented_table_is_the_schema() {
     each::<Grain>(&rows, &numbers);
     each::<LookLut>(&rows, &numbers);
 }
+
+/// A look's `[lut]` file and a schedule's keyframe `file`s stay inside the folder of the file
+/// that names them (or the root a scene gives), like every path inside a scene: absolute paths
+/// and `..` out are refused at their line, and `PathPolicy::Anywhere` (`--allow-any-path`)
+/// lifts that.
+#[test]
+fn look_and_schedule_paths_stay_in_their_folder() {
+    use seafrost::limits::{AssetDir, PathPolicy};
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("grade_look_paths");
+    let inner = dir.join("looks");
+    std::fs::create_dir_all(&inner).unwrap();
+    let cube = "LUT_3D_SIZE 2\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n";
+    std::fs::write(dir.join("outside.cube"), cube).unwrap();
+    std::fs::write(dir.join("outside.toml"), "[adjust]\ncontrast = 1.2\n").unwrap();
+    let write = |name: &str, text: &str| {
+        let p = inner.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let abs = write("abs.toml", "\n[lut]\nfile = \"/etc/passwd\"\n");
+    let e = Look::load(&abs).unwrap_err();
+    assert_eq!(e.line(), Some(3), "{e}");
+    assert!(e.to_string().contains("is an absolute path"), "{e}");
+    let up = write("up.toml", "[lut]\nfile = \"../outside.cube\"\n");
+    let e = Look::load(&up).unwrap_err();
+    assert_eq!(e.line(), Some(2), "{e}");
+    assert!(e.to_string().contains("climbs out"), "{e}");
+    // Allowed anywhere, the file is read.
+    let any = AssetDir::new(&inner, PathPolicy::Anywhere);
+    let l = Look::load_in(&up, &any).unwrap_or_else(|e| panic!("{e}"));
+    assert!(l.lut_cube().is_some());
+    // A root above (a scene's folder that holds looks/) lets the look reach into it.
+    let scene_root = AssetDir::new(&dir, PathPolicy::Confined);
+    Look::load_in(&up, &scene_root).unwrap_or_else(|e| panic!("{e}"));
+    // Schedules: keyframe files and inline looks' LUTs.
+    let sched = write(
+        "sched.toml",
+        "[[keyframe]]\nhour = 1\nfile = \"../outside.toml\"\n",
+    );
+    let e = LookSchedule::load(&sched).unwrap_err();
+    assert_eq!(e.line(), Some(3), "{e}");
+    assert!(e.to_string().contains("keyframe[0].file"), "{e}");
+    LookSchedule::load_in(&sched, &scene_root).unwrap_or_else(|e| panic!("{e}"));
+    let inline = write(
+        "inline.toml",
+        "[[keyframe]]\nhour = 1\n[keyframe.look.lut]\nfile = \"/etc/passwd\"\n",
+    );
+    let e = LookSchedule::load(&inline).unwrap_err();
+    assert_eq!(e.line(), Some(4), "{e}");
+}

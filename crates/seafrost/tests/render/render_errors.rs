@@ -188,3 +188,38 @@ fn invalid_scenes_are_scene_errors() {
     }
     common::assert_no_gpu_errors(&gpu);
 }
+
+/// A device that is lost between frames (here destroyed, as a driver reset would) makes the
+/// next frame, its readback, the error check and a new renderer on it return
+/// [`seafrost::gpu::GpuError::Lost`], never a panic and never a "validation error".
+#[test]
+fn a_lost_device_is_an_error_not_a_panic() {
+    use seafrost::gpu::GpuError;
+    let gpu = seafrost::gpu::Gpu::headless().expect("a GPU");
+    let scene = small_scene();
+    let mut r = Renderer::new(&gpu, &scene, (32, 18), RenderSettings::default()).unwrap();
+    let input = FrameInput::from_scene(&scene, 0.0, 0, 30.0, false);
+    r.render(&gpu, &scene, &input).unwrap();
+    gpu.check_errors().unwrap();
+    assert_eq!(gpu.lost(), None);
+    gpu.device.destroy();
+    let lost = |what: &str, e: Option<String>| {
+        let e = e.unwrap_or_else(|| panic!("{what} on a lost device succeeded"));
+        assert!(
+            e.starts_with("GPU device lost: the device was destroyed"),
+            "{what}: {e}"
+        );
+    };
+    lost(
+        "render",
+        r.render(&gpu, &scene, &input).err().map(|e| e.to_string()),
+    );
+    let read = seafrost::gpu::readback::read_rgba8(&gpu, r.output());
+    assert!(matches!(read, Err(GpuError::Lost(_))), "{read:?}");
+    lost(
+        "check_errors",
+        gpu.check_errors().err().map(|e| e.to_string()),
+    );
+    let again = Renderer::new(&gpu, &scene, (32, 18), RenderSettings::default());
+    lost("Renderer::new", again.err().map(|e| e.to_string()));
+}

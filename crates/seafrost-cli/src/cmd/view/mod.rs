@@ -14,8 +14,10 @@ mod fly;
 mod fonts;
 mod panel;
 mod schema_ui;
+mod upkeep;
 
 use super::common;
+use super::faults::{self, Faults};
 use crate::error::{CliError, CliResult};
 use blit::Blit;
 use fly::FlyCamera;
@@ -243,6 +245,12 @@ struct Viewer {
     /// Redraws in a row that presented nothing (a --frames run gives up after many).
     idle_redraws: u64,
     message: Option<String>,
+    /// Device losses recovered from so far.
+    device_losses: u32,
+    /// Test hooks (`SEAFROST_FAULTS`, see `cmd::faults`).
+    faults: Faults,
+    /// Calls of `redraw`, whether they presented or not.
+    redraw_calls: u64,
 }
 
 /// The surface format to use: plain 8-bit unorm first (the output's encoded values copy through
@@ -295,48 +303,16 @@ impl Viewer {
                 os_error_text(&e.to_string())
             ))
         })?);
-        let surface = instance.create_surface(window.clone()).map_err(|e| {
-            CliError::runtime_msg(format!("cannot create a GPU surface for the window: {e}"))
-        })?;
-        let gpu = Gpu::with_instance(instance, Some(&surface)).map_err(common::gpu_error)?;
-        let caps = surface.get_capabilities(&gpu.adapter);
-        let format = pick_format(&caps.formats).ok_or_else(|| {
-            CliError::runtime_msg(format!(
-                "the GPU adapter '{}' cannot present to this window",
-                gpu.info.name
-            ))
-        })?;
-        let size = window.inner_size();
-        let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            format,
-            color_space: Default::default(),
-            width: size.width.max(1),
-            height: size.height.max(1),
-            present_mode: present_mode(true),
-            desired_maximum_frame_latency: 2,
-            alpha_mode: wgpu::CompositeAlphaMode::Auto,
-            view_formats: vec![],
-        };
-        let max = gpu.limits.max_texture_dimension_2d.min(common::MAX_SIDE);
         let options = ViewerOptions::default();
-        let rsize = render_size((config.width, config.height), options.render_scale, max);
-        let renderer =
-            Renderer::new(&gpu, &scene, rsize, settings.clone()).map_err(common::render_error)?;
-        let mut blit = Blit::new(&gpu, format);
-        blit.set_source(&gpu, renderer.output());
-        let egui_ctx = egui::Context::default();
-        fonts::install(&egui_ctx);
-        let egui_state = egui_winit::State::new(
-            egui_ctx.clone(),
-            egui::ViewportId::ROOT,
-            &window,
-            Some(window.scale_factor() as f32),
-            window.theme(),
-            Some(gpu.limits.max_texture_dimension_2d as usize),
-        );
-        let egui_renderer =
-            egui_wgpu::Renderer::new(&gpu.device, format, egui_wgpu::RendererOptions::default());
+        let upkeep::GpuParts {
+            gpu,
+            surface,
+            config,
+            renderer,
+            blit,
+            egui_renderer,
+        } = upkeep::GpuParts::new(instance, &window, &scene, settings.clone(), &options)?;
+        let (egui_ctx, egui_state) = upkeep::egui_for(&window, &gpu);
         let summary = gpu.summary();
         let adapter_label = format!("{} ({})", summary.name, summary.backend);
         let made_with = (
@@ -371,6 +347,9 @@ impl Viewer {
             presented: 0,
             idle_redraws: 0,
             message: None,
+            device_losses: 0,
+            faults: Faults::from_env()?,
+            redraw_calls: 0,
         })
     }
 
@@ -440,7 +419,18 @@ impl Viewer {
                 self.fly.scroll(lines);
             }
             WindowEvent::RedrawRequested => {
-                if self.redraw(args)? {
+                let drawn = match self.redraw(args) {
+                    Ok(drawn) => drawn,
+                    // A lost device is re-made, and the viewer goes on.
+                    Err(e) => match self.gpu.lost() {
+                        Some(why) => {
+                            self.recover_device(&why)?;
+                            false
+                        }
+                        None => return Err(e),
+                    },
+                };
+                if drawn {
                     self.presented += 1;
                     self.idle_redraws = 0;
                 } else {
@@ -463,28 +453,6 @@ impl Viewer {
         Ok(Flow::Continue)
     }
 
-    fn configure(&mut self) {
-        let size = self.window.inner_size();
-        self.config.width = size.width;
-        self.config.height = size.height;
-        self.config.present_mode = present_mode(self.options.vsync);
-        self.surface.configure(&self.gpu.device, &self.config);
-        self.reconfigure = false;
-    }
-
-    /// The surface was lost: make a new one for the same window.
-    fn recreate_surface(&mut self) -> CliResult<()> {
-        self.surface = self
-            .gpu
-            .instance
-            .create_surface(self.window.clone())
-            .map_err(|e| {
-                CliError::runtime_msg(format!("cannot re-create the window's GPU surface: {e}"))
-            })?;
-        self.reconfigure = true;
-        Ok(())
-    }
-
     /// One frame. Returns whether it reached the window.
     fn redraw(&mut self, args: &Options) -> CliResult<bool> {
         let cpu_start = Instant::now();
@@ -495,7 +463,13 @@ impl Viewer {
         };
         let frame_ms = (cpu_start - self.last_frame).as_secs_f64() * 1e3;
         self.last_frame = cpu_start;
-        let size = self.window.inner_size();
+        let call = self.redraw_calls;
+        self.redraw_calls += 1;
+        self.inject_faults(call, args);
+        let size = match self.faults.zero_size_at {
+            Some(z) if (z..z + faults::ZERO_SIZE_REDRAWS).contains(&call) => Default::default(),
+            _ => self.window.inner_size(),
+        };
         if size.width == 0 || size.height == 0 {
             return Ok(false); // minimised: never configure a 0-sized surface
         }
@@ -670,7 +644,10 @@ impl Viewer {
         }
         // Acquiring can block until the GPU frees a swapchain image; that wait is not CPU work.
         let acquire_start = Instant::now();
-        let acquired = self.surface.get_current_texture();
+        let acquired = match self.faults.surface_fault(call) {
+            Some(fault) => fault,
+            None => self.surface.get_current_texture(),
+        };
         let acquire_wait = acquire_start.elapsed();
         let frame = match acquired {
             wgpu::CurrentSurfaceTexture::Success(t) => t,
@@ -806,83 +783,6 @@ impl Viewer {
         for id in ids {
             self.egui_renderer.free_texture(id);
         }
-    }
-
-    /// Build a new renderer (shadow-map resolutions or water settings changed). On failure, keep
-    /// the old one and go back to the resolutions and water settings it has.
-    fn recreate_renderer(&mut self, size: (u32, u32)) -> CliResult<()> {
-        let settings = self.renderer.settings.clone();
-        match Renderer::new(&self.gpu, &self.scene, size, settings.clone()) {
-            Ok(r) => {
-                log::info!(
-                    "re-created the renderer for shadow maps {}² (sun) and {}² (points)",
-                    settings.shadows.cascade_resolution,
-                    settings.shadows.point_resolution
-                );
-                self.renderer = r;
-                self.made_with = (
-                    settings.shadows.cascade_resolution,
-                    settings.shadows.point_resolution,
-                );
-                self.water_made_with = settings.water.clone();
-                self.blit.set_source(&self.gpu, self.renderer.output());
-                self.message = None;
-            }
-            Err(e) => {
-                self.message = Some(format!("could not re-create the renderer: {e}"));
-                self.renderer.settings.shadows.cascade_resolution = self.made_with.0;
-                self.renderer.settings.shadows.point_resolution = self.made_with.1;
-                self.renderer.settings.water = self.water_made_with.clone();
-                if size != self.renderer.size() {
-                    self.renderer
-                        .resize(&self.gpu, size)
-                        .map_err(common::render_error)?;
-                    self.blit.set_source(&self.gpu, self.renderer.output());
-                }
-            }
-        }
-        Ok(())
-    }
-
-    /// Device loss always ends the viewer (exit 1); validation errors end a --frames run (they are
-    /// bugs, and tests should see them) and are shown in the panel otherwise.
-    fn check_gpu(&mut self, args: &Options) -> CliResult<()> {
-        let errors = self.gpu.take_errors();
-        if errors.is_empty() {
-            return Ok(());
-        }
-        if let Some(lost) = errors.iter().find(|e| e.starts_with("device lost")) {
-            return Err(common::gpu_error(seafrost::gpu::GpuError::Lost(
-                lost.clone(),
-            )));
-        }
-        if args.frames.is_some() {
-            return Err(common::gpu_error(seafrost::gpu::GpuError::Validation(
-                errors.join("\n"),
-            )));
-        }
-        self.message = Some(format!(
-            "GPU validation error (a bug): {}",
-            errors.join("; ")
-        ));
-        Ok(())
-    }
-
-    fn write_screenshot(&self, tex: &wgpu::Texture, path: &std::path::Path) -> CliResult<()> {
-        use wgpu::TextureFormat as F;
-        let mut px =
-            seafrost::gpu::readback::read_texture(&self.gpu, tex, 0).map_err(common::gpu_error)?;
-        match tex.format() {
-            F::Rgba8Unorm | F::Rgba8UnormSrgb => {}
-            F::Bgra8Unorm | F::Bgra8UnormSrgb => px.chunks_exact_mut(4).for_each(|p| p.swap(0, 2)),
-            f => {
-                return Err(CliError::runtime_msg(format!(
-                    "cannot write a screenshot of a {f:?} surface"
-                )));
-            }
-        }
-        px.chunks_exact_mut(4).for_each(|p| p[3] = 255);
-        common::write_png(path, tex.width(), tex.height(), &px)
     }
 }
 

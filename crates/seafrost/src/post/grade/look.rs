@@ -11,6 +11,7 @@
 
 use super::Cube;
 use super::{GradeError, issue_error, place_of_key, read_text, toml_error};
+use crate::limits::{AssetDir, PathPolicy};
 use crate::schema::{self, Mut, Ref, Settings};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -347,20 +348,35 @@ impl Look {
         Ok(())
     }
 
-    /// Parse a look from TOML. A `[lut]` file is resolved against `base_dir` and loaded.
-    /// Errors name the line.
+    /// Parse a look from TOML. A `[lut]` file is resolved against `base_dir`, and must stay
+    /// inside it (see [`Look::from_toml_str_in`] for another root or policy). Errors name the
+    /// line.
     pub fn from_toml_str(src: &str, base_dir: &Path) -> Result<Look, GradeError> {
+        Look::from_toml_str_in(src, &AssetDir::new(base_dir, PathPolicy::default()))
+    }
+
+    /// [`Look::from_toml_str`] with the `[lut]` file resolved by `assets`: relative to its
+    /// folder, inside its root unless its policy is [`PathPolicy::Anywhere`]
+    /// (`docs/RELIABILITY.md`, "Paths inside files").
+    pub fn from_toml_str_in(src: &str, assets: &AssetDir) -> Result<Look, GradeError> {
         let mut look: Look = toml::from_str(src).map_err(|e| toml_error(src, &e))?;
         look.validate().map_err(|i| issue_error(src, "", &i))?;
-        look.load_lut(src, "", base_dir)?;
+        look.load_lut(src, "", assets)?;
         Ok(look)
     }
 
-    /// Read and parse a look file (see [`Look::from_toml_str`]).
+    /// Read and parse a look file (see [`Look::from_toml_str`]): its LUT must be in its folder.
     pub fn load(path: &Path) -> Result<Look, GradeError> {
-        let src = read_text(path)?;
         let base = path.parent().unwrap_or(Path::new("."));
-        Look::from_toml_str(&src, base).map_err(|e| e.with_file(path))
+        Look::load_in(path, &AssetDir::new(base, PathPolicy::default()))
+    }
+
+    /// Read and parse a look file whose LUT is resolved relative to the look's folder, within
+    /// the root and policy of `assets` (a scene's, for a look the scene names).
+    pub fn load_in(path: &Path, assets: &AssetDir) -> Result<Look, GradeError> {
+        let src = read_text(path)?;
+        let here = assets.at(path.parent().unwrap_or(Path::new(".")));
+        Look::from_toml_str_in(&src, &here).map_err(|e| e.with_file(path))
     }
 
     /// The look as TOML (the LUT is referred to by its file name).
@@ -372,12 +388,15 @@ impl Look {
         &mut self,
         src: &str,
         prefix: &str,
-        base_dir: &Path,
+        assets: &AssetDir,
     ) -> Result<(), GradeError> {
         if let Some(lut) = &mut self.lut
             && lut.cube.is_none()
         {
-            let path = base_dir.join(&lut.file);
+            let key = format!("{prefix}lut.file");
+            let path = assets
+                .resolve(&lut.file.to_string_lossy())
+                .map_err(|m| GradeError::look(place_of_key(src, &key), format!("{key}: {m}")))?;
             let cube = Cube::load(&path).map_err(|e| match e {
                 GradeError::Io { path, source } => GradeError::look(
                     place_of_key(src, &format!("{prefix}lut.file")),

@@ -332,18 +332,36 @@ impl LookSchedule {
     }
 
     /// Parse a schedule from TOML (see the type's documentation). Look files and LUTs are
-    /// resolved against `base_dir`.
+    /// resolved against `base_dir`, and must stay inside it (see
+    /// [`LookSchedule::from_toml_str_in`]).
     pub fn from_toml_str(src: &str, base_dir: &Path) -> Result<LookSchedule, GradeError> {
-        Self::from_toml_str_with(src, base_dir, &|file: &Path| {
-            Look::load(&base_dir.join(file))
-        })
+        Self::from_toml_str_in(
+            src,
+            &crate::limits::AssetDir::new(base_dir, crate::limits::PathPolicy::default()),
+        )
     }
 
-    /// [`LookSchedule::from_toml_str`] with keyframe look files read by `load` (given the
-    /// path as written), e.g. from the project's embedded assets.
+    /// [`LookSchedule::from_toml_str`] with keyframe files and LUTs resolved by `assets`
+    /// (relative to its folder, inside its root unless its policy allows any path).
+    pub fn from_toml_str_in(
+        src: &str,
+        assets: &crate::limits::AssetDir,
+    ) -> Result<LookSchedule, GradeError> {
+        let load = |file: &Path| -> Result<Look, GradeError> {
+            let path = assets
+                .resolve(&file.to_string_lossy())
+                .map_err(|m| GradeError::look(None, m))?;
+            Look::load_in(&path, assets)
+        };
+        Self::from_toml_str_with(src, assets, &load)
+    }
+
+    /// [`LookSchedule::from_toml_str_in`] with keyframe look files read by `load` (given the
+    /// path as written), e.g. from the project's embedded assets. Inline looks' LUTs are
+    /// resolved by `assets`.
     pub fn from_toml_str_with(
         src: &str,
-        base_dir: &Path,
+        assets: &crate::limits::AssetDir,
         load: &dyn Fn(&Path) -> Result<Look, GradeError>,
     ) -> Result<LookSchedule, GradeError> {
         let raw: RawSchedule = toml::from_str(src).map_err(|e| toml_error(src, &e))?;
@@ -369,12 +387,19 @@ impl LookSchedule {
                         at("file"),
                         format!("{prefix}file: cannot read '{}': {source}", path.display()),
                     ),
+                    // A path refused before any file was read: its place is this key.
+                    GradeError::Look {
+                        file: None,
+                        line: None,
+                        message,
+                        ..
+                    } => GradeError::look(at("file"), format!("{prefix}file: {message}")),
                     e => e,
                 })?,
                 (None, Some(mut look)) => {
                     let p = format!("{prefix}look.");
                     look.validate().map_err(|i| issue_error(src, &p, &i))?;
-                    look.load_lut(src, &p, base_dir)?;
+                    look.load_lut(src, &p, assets)?;
                     look
                 }
                 _ => {
@@ -389,11 +414,22 @@ impl LookSchedule {
         LookSchedule::new(keys).map_err(|message| GradeError::look(None, message))
     }
 
-    /// Read and parse a schedule file.
+    /// Read and parse a schedule file; its look files and LUTs must be in its folder.
     pub fn load(path: &Path) -> Result<LookSchedule, GradeError> {
-        let src = read_text(path)?;
         let base = path.parent().unwrap_or(Path::new("."));
-        LookSchedule::from_toml_str(&src, base).map_err(|e| e.with_file(path))
+        let assets = crate::limits::AssetDir::new(base, crate::limits::PathPolicy::default());
+        LookSchedule::load_in(path, &assets)
+    }
+
+    /// Read and parse a schedule file whose files are resolved relative to its folder, within
+    /// the root and policy of `assets` (a scene's, for a schedule the scene names).
+    pub fn load_in(
+        path: &Path,
+        assets: &crate::limits::AssetDir,
+    ) -> Result<LookSchedule, GradeError> {
+        let src = read_text(path)?;
+        let here = assets.at(path.parent().unwrap_or(Path::new(".")));
+        LookSchedule::from_toml_str_in(&src, &here).map_err(|e| e.with_file(path))
     }
 }
 
