@@ -94,7 +94,9 @@ pub fn import_gltf_slice(
         err: &err,
         textures: HashMap::new(),
     };
-    let added = work.run(bytes, base_dir, root)?;
+    let added = work
+        .run(bytes, base_dir, root)
+        .map_err(|e| super::gltf_place::at_json_place(e, bytes))?;
     *scene = work.scene;
     Ok(added)
 }
@@ -322,7 +324,8 @@ impl Importer<'_> {
             let place = Transform::from_matrix(node_m);
             for prim in mesh.primitives() {
                 let what = format!(
-                    "mesh '{}' primitive {}",
+                    "mesh {} ('{}') primitive {}",
+                    mesh.index(),
                     mesh.name().unwrap_or("?"),
                     prim.index()
                 );

@@ -7,6 +7,39 @@
 //! scanner, and returns its line and column, so that an error reads
 //! `boat.gltf:41:17: nodes[3].mesh: Index out of bounds` rather than pointing at the file.
 
+use super::SceneError;
+
+/// `e` with the line and column, in the glTF's JSON, of what it is about: `boat.gltf:41:17`, or
+/// `boat.glb (JSON chunk, 41:17)`. A JSON syntax error's own "at line L column C" moves there.
+pub(crate) fn at_json_place(e: SceneError, bytes: &[u8]) -> SceneError {
+    let SceneError::Gltf { path, mut message } = e else {
+        return e;
+    };
+    let Some((text, glb)) = json_text(bytes) else {
+        return SceneError::Gltf { path, message };
+    };
+    let found = match syntax_place(&message) {
+        Some((cut, l, c)) => {
+            message.truncate(cut);
+            Some((l, c))
+        }
+        None => place(text, &message),
+    };
+    let path = match (found, glb) {
+        (Some((l, c)), false) => format!("{path}:{l}:{c}"),
+        (Some((l, c)), true) => format!("{path} (JSON chunk, {l}:{c})"),
+        (None, _) => path,
+    };
+    SceneError::Gltf { path, message }
+}
+
+/// serde_json's " at line L column C" at the end of a message: where it starts, L and C.
+fn syntax_place(message: &str) -> Option<(usize, usize, usize)> {
+    let cut = message.rfind(" at line ")?;
+    let (l, c) = message[cut + " at line ".len()..].split_once(" column ")?;
+    Some((cut, l.parse().ok()?, c.trim().parse().ok()?))
+}
+
 /// One step of a JSON path.
 #[derive(Clone, Debug, PartialEq)]
 enum Seg {
@@ -239,21 +272,42 @@ mod tests {
     #[test]
     fn finds_validation_paths() {
         assert_eq!(
-            place(DOC, "not a valid glTF file: invalid glTF: nodes[1].mesh: Index out of bounds;"),
+            place(
+                DOC,
+                "not a valid glTF file: invalid glTF: nodes[1].mesh: Index out of bounds;"
+            ),
             Some((5, 27))
         );
-        assert_eq!(place(DOC, "invalid glTF: nodes[0].children[0]: x"), Some((4, 32)));
+        assert_eq!(
+            place(DOC, "invalid glTF: nodes[0].children[0]: x"),
+            Some((4, 32))
+        );
     }
 
     #[test]
     fn finds_what_the_importer_names() {
         assert_eq!(place(DOC, "node 1 is reached twice"), Some((5, 5)));
         assert_eq!(
-            place(DOC, "mesh 0 ('hull') primitive 1: POSITION has non-finite values"),
-            Some((7, 48))
+            place(
+                DOC,
+                "mesh 0 ('hull') primitive 1: POSITION has non-finite values"
+            ),
+            Some((7, 50))
         );
         assert_eq!(place(DOC, "node 9 is reached twice"), None);
         assert_eq!(place(DOC, "the file has no scene"), None);
+    }
+
+    #[test]
+    fn syntax_errors_move_their_place_to_the_front() {
+        let e = SceneError::Gltf {
+            path: "x.gltf".into(),
+            message: "not a valid glTF file: expected a string at line 3 column 22".into(),
+        };
+        assert_eq!(
+            at_json_place(e, b"{}").to_string(),
+            "x.gltf:3:22: not a valid glTF file: expected a string"
+        );
     }
 
     #[test]

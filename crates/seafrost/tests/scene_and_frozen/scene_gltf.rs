@@ -289,7 +289,11 @@ fn gltf_json_with_external_and_embedded_buffers() {
 fn expect_gltf_error(r: Result<(Scene, Vec<usize>), SceneError>, word: &str) {
     match r {
         Err(SceneError::Gltf { path, message }) => {
-            assert_eq!(path, "test.glb");
+            // The file's name, with the line and column in its JSON where one is known.
+            assert!(
+                path == "test.glb" || path.starts_with("test.glb:"),
+                "{path}"
+            );
             assert!(message.contains(word), "{message:?} lacks {word:?}");
         }
         other => panic!(
@@ -397,4 +401,30 @@ fn truncated_and_damaged_flags_never_panic() {
         }
     }
     eprintln!("{loaded} of 400 damaged flags still imported");
+}
+
+/// Errors about a part of a glTF file say where in its JSON that part is (issue 17: node
+/// errors used to point at the file only): validation errors by their JSON path, the
+/// importer's own by the node, mesh primitive or accessor they name, syntax errors by
+/// serde's place.
+#[test]
+fn errors_point_at_their_line_and_column_in_the_json() {
+    let place = |text: &str| match import(text.as_bytes()) {
+        Err(SceneError::Gltf { path, message }) => format!("{path}: {message}"),
+        other => panic!("expected a glTF error, got {:?}", other.map(|(_, a)| a)),
+    };
+    let cycle = "{\n \"asset\": {\"version\": \"2.0\"},\n \"scenes\": [{\"nodes\": [0]}],\n \
+                 \"nodes\": [\n  {\"children\": [1]},\n  {\"children\": [0]}\n ]\n}";
+    let e = place(cycle);
+    assert!(
+        e.starts_with("test.glb:5:3: node 0 is reached twice"),
+        "{e}"
+    );
+    let bad_index = "{\n \"asset\": {\"version\": \"2.0\"},\n \"nodes\": [\n  {\"mesh\": 7}\n ]\n}";
+    let e = place(bad_index);
+    assert!(e.starts_with("test.glb:4:12: not a valid glTF file"), "{e}");
+    assert!(e.contains("nodes[0].mesh"), "{e}");
+    let wrong_type = "{\n \"asset\": {\"version\": \"2.0\"},\n \"nodes\": [{\"name\": 3}]\n}";
+    let e = place(wrong_type);
+    assert!(e.starts_with("test.glb:3:21: not a valid glTF file"), "{e}");
 }
