@@ -115,6 +115,10 @@ pub fn run(a: &BenchArgs) -> CliResult {
         .map(|n| (n.name.to_string(), 0))
         .collect();
     let (mut cpu_frame, mut gpu_frame, mut wall_frame) = (Vec::new(), Vec::new(), Vec::new());
+    // The floor: a full-screen pass that reads the HDR image once and writes it once
+    // (`seafrost::gpu::floor`), measured in the same frames as the passes it is compared to.
+    let floor = seafrost::gpu::floor::FloorPass::new(&gpu, (width, height));
+    let mut floor_ms = Vec::new();
     let faults = super::faults::Faults::from_env()?;
     for i in 0..(a.warmup + frames) {
         faults.before_frame(&gpu, i as u64);
@@ -132,6 +136,10 @@ pub fn run(a: &BenchArgs) -> CliResult {
         }
         cpu_frame.push(cpu_ms);
         wall_frame.push(wall_ms);
+        if let Some(ms) = floor.measure(&gpu) {
+            floor_ms.push(ms);
+        }
+        gpu.check_errors().map_err(common::gpu_error)?;
         let stats = &renderer.stats;
         for p in &stats.passes {
             let n = passes.len();
@@ -167,6 +175,11 @@ pub fn run(a: &BenchArgs) -> CliResult {
     }
     let mut rows: Vec<(String, PassAcc)> = passes.into_iter().collect();
     rows.sort_by_key(|r| r.1.order);
+    let floor_median = median(&mut floor_ms);
+    let pixels = width as f64 * height as f64;
+    // A pass's GPU time as a multiple of the floor, and in ns per pixel of the frame.
+    let ratio = |ms: Option<f64>| Some(ms? / floor_median.filter(|f| *f > 0.0)?);
+    let per_pixel = |ms: Option<f64>| ms.map(|m| m * 1e6 / pixels);
     let adapter = gpu.summary();
     // The report is printed at once at the end, and a failed write is an error.
     let mut out = String::new();
@@ -174,9 +187,12 @@ pub fn run(a: &BenchArgs) -> CliResult {
         let passes_json: Vec<serde_json::Value> = rows
             .iter_mut()
             .map(|(name, acc)| {
+                let gpu_ms = median(&mut acc.gpu);
                 serde_json::json!({
                     "name": name,
-                    "gpu_ms": median(&mut acc.gpu),
+                    "gpu_ms": gpu_ms,
+                    "floor_ratio": ratio(gpu_ms),
+                    "ns_per_pixel": per_pixel(gpu_ms),
                     "draw_calls": median(&mut acc.draws).unwrap_or(0.0),
                     "triangles": median(&mut acc.tris).unwrap_or(0.0),
                     "frames_run": acc.frames_run,
@@ -197,6 +213,11 @@ pub fn run(a: &BenchArgs) -> CliResult {
                 "cpu_median": median(&mut cpu_frame),
                 "gpu_median": median(&mut gpu_frame),
                 "wall_median": median(&mut wall_frame),
+            },
+            "floor": {
+                "gpu_ms": floor_median,
+                "ns_per_pixel": per_pixel(floor_median),
+                "what": "a full-screen pass reading the HDR image once and writing it once",
             },
             "cpu_ms": cpu_json,
             "passes": passes_json,
@@ -237,19 +258,31 @@ pub fn run(a: &BenchArgs) -> CliResult {
         );
         outln!(
             out,
-            "{:<28} {:>10} {:>8} {:>12} {:>8}",
+            "floor (read + write the HDR image once): gpu {} ms, {} ns/pixel",
+            f(floor_median),
+            f(per_pixel(floor_median))
+        );
+        let x = |v: Option<f64>| v.map(|x| format!("{x:.2}")).unwrap_or_else(|| "n/a".into());
+        outln!(
+            out,
+            "{:<28} {:>10} {:>8} {:>8} {:>8} {:>12} {:>8}",
             "pass",
             "gpu ms",
+            "x floor",
+            "ns/px",
             "draws",
             "triangles",
             "frames"
         );
         for (name, acc) in rows.iter_mut() {
+            let gpu_ms = median(&mut acc.gpu);
             outln!(
                 out,
-                "{:<28} {:>10} {:>8} {:>12} {:>8}",
+                "{:<28} {:>10} {:>8} {:>8} {:>8} {:>12} {:>8}",
                 name,
-                f(median(&mut acc.gpu)),
+                f(gpu_ms),
+                x(ratio(gpu_ms)),
+                x(per_pixel(gpu_ms)),
                 median(&mut acc.draws).unwrap_or(0.0),
                 median(&mut acc.tris).unwrap_or(0.0),
                 acc.frames_run

@@ -186,6 +186,25 @@ fn bench_json_has_the_documented_shape() {
     }
     let opaque = passes.iter().find(|p| p["name"] == "scene.opaque").unwrap();
     assert_eq!(opaque["frames_run"], 3);
+    // The floor, and every pass against it, when the adapter has timestamps.
+    let timestamps = v["adapter"]["timestamps"].as_bool().unwrap();
+    let floor = &v["floor"];
+    assert_eq!(floor["gpu_ms"].is_f64(), timestamps, "{floor}");
+    if timestamps {
+        let floor_ms = floor["gpu_ms"].as_f64().unwrap();
+        assert!(floor_ms > 0.0, "{floor}");
+        let per_px = floor["ns_per_pixel"].as_f64().unwrap();
+        assert!((per_px - floor_ms * 1e6 / (96.0 * 64.0)).abs() < 1e-6 * per_px.max(1.0));
+        for p in passes.iter().filter(|p| p["gpu_ms"].is_f64()) {
+            let ratio = p["floor_ratio"].as_f64().expect("a floor_ratio");
+            let ms = p["gpu_ms"].as_f64().unwrap();
+            assert!(
+                (ratio - ms / floor_ms).abs() <= 1e-9 * ratio.max(1.0),
+                "{p}"
+            );
+            assert!(p["ns_per_pixel"].is_f64(), "{p}");
+        }
+    }
     // 9 lights in the courtyard: when all are visible, 3 passes.
     assert!(v["counters"]["light_passes"].as_f64().unwrap() >= 3.0);
 }

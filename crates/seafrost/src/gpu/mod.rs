@@ -7,6 +7,7 @@
 //! wgpu validation errors are bugs: every error the device reports is collected, and
 //! [`Gpu::check_errors`] turns them into a [`GpuError::Validation`].
 
+pub mod floor;
 pub mod formats;
 pub mod readback;
 pub mod util;

@@ -6,6 +6,7 @@
 mod common;
 
 mod custom_pass;
+mod floor;
 mod layers;
 mod noise_perlin;
 mod render_errors;
