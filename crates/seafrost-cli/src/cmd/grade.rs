@@ -17,11 +17,11 @@
 
 use super::common::{self, OutKind};
 use crate::error::{CliError, CliResult};
-use anyhow::Context;
 use seafrost::gpu::Gpu;
 use seafrost::limits;
+use seafrost::post::grade::input::{self, GradeInput as Input, InputError, Pixels};
 use seafrost::post::grade::{Cube, GradePass, Look, LookLut, cpu};
-use seafrost::post::tonemap::{srgb_decode, tonemap_display};
+use seafrost::post::tonemap::srgb_decode;
 use seafrost::render::Tonemapper;
 use std::path::{Path, PathBuf};
 
@@ -72,19 +72,6 @@ pub struct GradeArgs {
     /// Exposure for EXR input, in stops (the colour is scaled by 2^exposure), -20..=20.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub exposure: f32,
-}
-
-/// A decoded input image: display-referred RGBA, as 8-bit or float.
-struct Input {
-    width: u32,
-    height: u32,
-    pixels: Pixels,
-    has_alpha: bool,
-}
-
-enum Pixels {
-    Rgba8(Vec<u8>),
-    Float(Vec<[f32; 4]>),
 }
 
 pub fn run(a: &GradeArgs) -> CliResult {
@@ -198,131 +185,24 @@ fn export_cube(look: &Look, a: &GradeArgs, path: &Path) -> CliResult {
 }
 
 /// Read the input image: a regular file within [`limits::FileKind::Image`]'s size limit,
-/// whose declared size is checked against [`limits::MAX_GRADE_PIXELS`] from its header,
-/// before any pixel is decoded (a 524 KB EXR may declare 65536² pixels).
+/// decoded by [`input::decode`], which checks the declared size against
+/// [`limits::MAX_GRADE_PIXELS`] from the header, before any pixel is decoded (a 524 KB EXR
+/// may declare 65536² pixels).
 fn read_input(path: &Path, a: &GradeArgs) -> CliResult<Input> {
     let bytes = limits::read_file(path, limits::FileKind::Image)
         .map_err(|e| CliError::input_msg(format!("reading {}: {e}", path.display())))?;
-    let too_big = |m: String| CliError::input_msg(format!("{}: {m}", path.display()));
-    if bytes.starts_with(&[0x76, 0x2f, 0x31, 0x01]) {
-        let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(&bytes), false)
-            .with_context(|| format!("reading OpenEXR {}", path.display()))
-            .map_err(CliError::input)?;
-        for header in &meta.headers {
-            let s = header.layer_size;
-            let (w, h) = (
-                u32::try_from(s.width()).unwrap_or(u32::MAX),
-                u32::try_from(s.height()).unwrap_or(u32::MAX),
-            );
-            limits::check_image(w, h, limits::MAX_GRADE_PIXELS).map_err(too_big)?;
+    let p = path.display();
+    input::decode(&bytes, a.tonemapper.into(), a.exposure).map_err(|e| match e {
+        InputError::Exr(e) => {
+            CliError::input(anyhow::Error::new(e).context(format!("reading OpenEXR {p}")))
         }
-        read_exr(path, &bytes, a)
-    } else {
-        read_image(path, &bytes)
-    }
-}
-
-fn read_image(path: &Path, bytes: &[u8]) -> CliResult<Input> {
-    let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
-        .with_guessed_format()
-        .with_context(|| format!("reading {}", path.display()))
-        .map_err(CliError::input)?;
-    let (w, h) = image::ImageReader::new(std::io::Cursor::new(bytes))
-        .with_guessed_format()
-        .with_context(|| format!("reading {}", path.display()))
-        .map_err(CliError::input)?
-        .into_dimensions()
-        .with_context(|| {
-            format!(
-                "decoding {} (PNG, JPEG or OpenEXR expected)",
-                path.display()
-            )
-        })
-        .map_err(CliError::input)?;
-    limits::check_image(w, h, limits::MAX_GRADE_PIXELS)
-        .map_err(|m| CliError::input_msg(format!("{}: {m}", path.display())))?;
-    let mut lim = image::Limits::default();
-    lim.max_image_width = Some(limits::MAX_IMAGE_SIDE);
-    lim.max_image_height = Some(limits::MAX_IMAGE_SIDE);
-    // RGBA in 16-bit channels, then the f32 copy: 8 + 16 bytes a pixel.
-    lim.max_alloc = Some(limits::MAX_GRADE_PIXELS * 24);
-    reader.limits(lim);
-    let decoded = reader
-        .decode()
-        .with_context(|| {
-            format!(
-                "decoding {} (PNG, JPEG or OpenEXR expected)",
-                path.display()
-            )
-        })
-        .map_err(CliError::input)?;
-    let (width, height) = (decoded.width(), decoded.height());
-    let has_alpha = decoded.color().has_alpha();
-    use image::DynamicImage as D;
-    let pixels = match &decoded {
-        D::ImageLuma8(_) | D::ImageLumaA8(_) | D::ImageRgb8(_) | D::ImageRgba8(_) => {
-            Pixels::Rgba8(decoded.to_rgba8().into_raw())
+        InputError::Format(e) => {
+            CliError::input(anyhow::Error::new(e).context(format!("reading {p}")))
         }
-        _ => Pixels::Float(decoded.to_rgba32f().pixels().map(|p| p.0).collect()),
-    };
-    Ok(Input {
-        width,
-        height,
-        pixels,
-        has_alpha,
-    })
-}
-
-fn read_exr(path: &Path, bytes: &[u8], a: &GradeArgs) -> CliResult<Input> {
-    use exr::prelude::*;
-    let image = read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .rgba_channels(
-            |res, _| {
-                (
-                    res.width(),
-                    vec![[0.0f32, 0.0, 0.0, 1.0]; res.width() * res.height()],
-                )
-            },
-            |px: &mut (usize, Vec<[f32; 4]>), pos, (r, g, b, al): (f32, f32, f32, f32)| {
-                px.1[pos.y() * px.0 + pos.x()] = [r, g, b, al];
-            },
-        )
-        .first_valid_layer()
-        .all_attributes()
-        .from_buffered(std::io::Cursor::new(bytes))
-        .with_context(|| format!("reading OpenEXR {}", path.display()))
-        .map_err(CliError::input)?;
-    let size = image.layer_data.size;
-    let has_alpha = image.layer_data.channel_data.channels.3.is_some();
-    let op: Tonemapper = a.tonemapper.into();
-    let exposure = 2f32.powf(a.exposure);
-    let pixels = image
-        .layer_data
-        .channel_data
-        .pixels
-        .1
-        .into_iter()
-        .map(|p| {
-            let finite = |v: f32| {
-                if v.is_finite() {
-                    v
-                } else if v > 0.0 {
-                    f32::MAX
-                } else {
-                    0.0
-                }
-            };
-            let d = tonemap_display([finite(p[0]), finite(p[1]), finite(p[2])], op, exposure);
-            [d[0], d[1], d[2], p[3].clamp(0.0, 1.0)]
-        })
-        .collect();
-    Ok(Input {
-        width: size.width() as u32,
-        height: size.height() as u32,
-        pixels: Pixels::Float(pixels),
-        has_alpha,
+        InputError::Decode(e) => CliError::input(
+            anyhow::Error::new(e).context(format!("decoding {p} (PNG, JPEG or OpenEXR expected)")),
+        ),
+        InputError::Size(m) => CliError::input_msg(format!("{p}: {m}")),
     })
 }
 

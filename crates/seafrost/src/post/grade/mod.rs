@@ -67,6 +67,7 @@
 
 pub mod cpu;
 pub mod cube;
+pub mod input;
 mod look;
 mod pass;
 
