@@ -8,6 +8,7 @@ mod common;
 mod frozen_cost;
 mod frozen_layer;
 mod frozen_render;
+mod fuzz_corpus;
 mod scene_assets;
 mod scene_file;
 mod scene_gltf;
