@@ -99,6 +99,23 @@ pub fn import_gltf_slice(
     Ok(added)
 }
 
+/// A GLB header must declare at least its own 12 bytes: the `gltf` crate subtracts 12 from the
+/// declared length unchecked (gltf 1.4.1, `binary.rs`), which panics where overflow is
+/// checked (debug builds, the fuzz targets) and wraps elsewhere. Found by `fuzz/` (gltf).
+fn check_glb_length(bytes: &[u8]) -> Result<(), String> {
+    if let Some(len) = bytes.strip_prefix(b"glTF").and_then(|b| b.get(4..8))
+        && let Ok(len) = <[u8; 4]>::try_from(len)
+        && u32::from_le_bytes(len) < 12
+    {
+        return Err(format!(
+            "the GLB header declares a length of {} bytes, less than the 12 bytes of the \
+             header itself",
+            u32::from_le_bytes(len)
+        ));
+    }
+    Ok(())
+}
+
 struct Importer<'a> {
     scene: Scene,
     prefix: String,
@@ -144,6 +161,7 @@ impl Importer<'_> {
     }
 
     fn load(&self, bytes: &[u8], base_dir: Option<&AssetDir>) -> Result<Loaded, SceneError> {
+        check_glb_length(bytes).map_err(|m| self.e(format!("not a valid glTF file: {m}")))?;
         let g = gltf::Gltf::from_slice(bytes)
             .map_err(|e| self.e(format!("not a valid glTF file: {e}")))?;
         if let Some(ext) = g.document.extensions_required().next() {

@@ -7,10 +7,17 @@
 #[allow(dead_code)]
 mod targets;
 
+use seafrost::scene::gltf_import::import_gltf_slice;
+use seafrost::scene::{Scene, SceneError, Transform};
 use std::path::{Path, PathBuf};
 
 fn corpus(target: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../fuzz/corpus/{target}"))
+}
+
+fn reproducer(target: &str, name: &str) -> Vec<u8> {
+    let p = corpus(target).join(name);
+    std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
 #[test]
@@ -29,4 +36,24 @@ fn every_corpus_file_replays_without_a_crash() {
             assert!(r.is_ok(), "{target}: {} crashed", f.display());
         }
     }
+}
+
+fn gltf_error(bytes: &[u8]) -> String {
+    let mut scene = Scene::default();
+    match import_gltf_slice(bytes, "x.glb", "x", None, &mut scene, Transform::default()) {
+        Err(SceneError::Gltf { message, .. }) => message,
+        other => panic!("expected a glTF error, got {other:?}"),
+    }
+}
+
+/// A GLB header that declares a length under its own 12 bytes: an overflow in the `gltf`
+/// crate (a panic where overflow is checked).
+#[test]
+fn glb_header_shorter_than_itself_is_an_error() {
+    let bytes = reproducer("gltf", "crash-glb-length-under-12");
+    assert_eq!(
+        gltf_error(&bytes),
+        "not a valid glTF file: the GLB header declares a length of 0 bytes, less than the 12 \
+         bytes of the header itself"
+    );
 }
