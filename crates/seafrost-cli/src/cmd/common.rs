@@ -198,33 +198,45 @@ pub fn write_png_as(
 /// and leaves the old file, if any, as it was, with no partial file. Anything else (a device,
 /// a FIFO) is written in place, and every write and the sync are checked.
 pub fn write_file(path: &Path, bytes: &[u8]) -> CliResult<()> {
+    write_file_with(path, |f| {
+        f.write_all(bytes)
+            .map_err(|e| CliError::runtime_msg(format!("writing {}: {e}", path.display())))
+    })
+}
+
+/// [`write_file`] with the contents written by `fill` (a stream): an error from `fill` (bad
+/// input found half-way, a failed write) removes the temporary file and is returned as it is.
+pub fn write_file_with(
+    path: &Path,
+    fill: impl FnOnce(&mut std::fs::File) -> CliResult<()>,
+) -> CliResult<()> {
     let fail =
         |e: std::io::Error| CliError::runtime_msg(format!("writing {}: {e}", path.display()));
     let target = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
     let regular = std::fs::metadata(&target).map_or(true, |m| m.is_file());
-    let write = |p: &Path| -> std::io::Result<()> {
-        let mut f = std::fs::File::create(p)?;
-        f.write_all(bytes)?;
-        f.flush()?;
+    let write = |p: &Path| -> CliResult<()> {
+        let mut f = std::fs::File::create(p).map_err(fail)?;
+        fill(&mut f)?;
+        f.flush().map_err(fail)?;
         match f.sync_all() {
             // Devices and pipes may not sync; their writes were checked.
             Err(e) if !regular && e.kind() == std::io::ErrorKind::InvalidInput => Ok(()),
-            r => r,
+            r => r.map_err(fail),
         }
     };
     if !regular {
-        return write(&target).map_err(fail);
+        return write(&target);
     }
     let name = target
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let tmp = target.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    let done = write(&tmp).and_then(|()| std::fs::rename(&tmp, &target));
+    let done = write(&tmp).and_then(|()| std::fs::rename(&tmp, &target).map_err(fail));
     if done.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
-    done.map_err(fail)
+    done
 }
 
 /// Print to standard output; a failed write (`> /dev/full`, a closed pipe) is an error.

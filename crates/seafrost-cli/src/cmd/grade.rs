@@ -20,7 +20,7 @@ use crate::error::{CliError, CliResult};
 use seafrost::gpu::Gpu;
 use seafrost::limits;
 use seafrost::post::grade::input::{self, GradeInput as Input, InputError, Pixels};
-use seafrost::post::grade::{Cube, GradePass, Look, LookLut, cpu};
+use seafrost::post::grade::{Cube, GradePass, Look, LookLut, cpu, stream};
 use seafrost::post::tonemap::srgb_decode;
 use seafrost::render::Tonemapper;
 use std::path::{Path, PathBuf};
@@ -75,6 +75,18 @@ pub struct GradeArgs {
     /// Let the look's `[lut]` file be absolute or leave the look file's folder.
     #[arg(long)]
     pub allow_any_path: bool,
+    /// Where to grade: `auto` streams an 8-bit PNG into a PNG on the CPU (the CPU twin, in
+    /// bands on every core) and uses the GPU for everything else; `cpu` and `gpu` force one.
+    #[arg(long, value_enum, default_value_t = DeviceArg::Auto)]
+    pub device: DeviceArg,
+}
+
+/// `--device`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DeviceArg {
+    Auto,
+    Cpu,
+    Gpu,
 }
 
 pub fn run(a: &GradeArgs) -> CliResult {
@@ -85,12 +97,49 @@ pub fn run(a: &GradeArgs) -> CliResult {
     }
     if let (Some(input), Some(out)) = (&a.input, &a.out) {
         let kind = common::out_kind(out)?;
-        let img = read_input(input, a)?;
-        let gpu = common::gpu()?;
-        let graded = grade_on_gpu(&gpu, &img, &look, a.frame, kind)?;
+        let bytes = limits::read_file(input, limits::FileKind::Image)
+            .map_err(|e| CliError::input_msg(format!("reading {}: {e}", input.display())))?;
+        if kind == OutKind::Png && a.device != DeviceArg::Gpu && stream::probe_png(&bytes).is_ok() {
+            return grade_png_stream(&bytes, input, out, &look, a.frame);
+        }
+        let img = decode_input(&bytes, input, a)?;
+        let graded = if a.device == DeviceArg::Cpu {
+            cpu::grade_image(
+                &cpu::Image::new(img.width, img.height, img_pixels(&img)),
+                &look,
+                a.frame,
+            )
+            .pixels
+        } else {
+            let gpu = common::gpu()?;
+            grade_on_gpu(&gpu, &img, &look, a.frame, kind)?
+        };
         write_output(out, kind, &img, &graded)?;
     }
     Ok(())
+}
+
+/// The input's pixels as float RGBA (8-bit as v/255).
+fn img_pixels(img: &Input) -> Vec<[f32; 4]> {
+    match &img.pixels {
+        Pixels::Rgba8(b) => cpu::Image::from_rgba8(img.width, img.height, b).pixels,
+        Pixels::Float(p) => p.clone(),
+    }
+}
+
+/// PNG in, PNG out, on the CPU in bands ([`stream::grade_png`]), written like every output.
+fn grade_png_stream(bytes: &[u8], input: &Path, out: &Path, look: &Look, frame: u32) -> CliResult {
+    let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+    common::write_file_with(out, |f| {
+        stream::grade_png(bytes, f, look, frame, threads)
+            .map(|_| ())
+            .map_err(|e| match e {
+                stream::StreamError::Output(m) => {
+                    CliError::runtime_msg(format!("writing {}: {m}", out.display()))
+                }
+                e => CliError::input_msg(format!("{}: {e}", input.display())),
+            })
+    })
 }
 
 fn check_args(a: &GradeArgs) -> CliResult {
@@ -200,11 +249,9 @@ fn export_cube(look: &Look, a: &GradeArgs, path: &Path) -> CliResult {
 /// decoded by [`input::decode`], which checks the declared size against
 /// [`limits::MAX_GRADE_PIXELS`] from the header, before any pixel is decoded (a 524 KB EXR
 /// may declare 65536² pixels).
-fn read_input(path: &Path, a: &GradeArgs) -> CliResult<Input> {
-    let bytes = limits::read_file(path, limits::FileKind::Image)
-        .map_err(|e| CliError::input_msg(format!("reading {}: {e}", path.display())))?;
+fn decode_input(bytes: &[u8], path: &Path, a: &GradeArgs) -> CliResult<Input> {
     let p = path.display();
-    input::decode(&bytes, a.tonemapper.into(), a.exposure).map_err(|e| match e {
+    input::decode(bytes, a.tonemapper.into(), a.exposure).map_err(|e| match e {
         InputError::Exr(e) => {
             CliError::input(anyhow::Error::new(e).context(format!("reading OpenEXR {p}")))
         }

@@ -372,6 +372,76 @@ fn bad_images_are_bad_input() {
         2,
         "truncated.png",
     );
+    // The stream found it half-way: no output and no temporary file are left.
+    let half = d.join("half.png");
+    let _ = std::fs::remove_file(&half);
+    assert_exit(
+        &[s(&trunc), "--look", s(&look), "--out", s(&half)],
+        2,
+        "truncated.png",
+    );
+    assert!(!half.exists());
+    let leftovers: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    // Not a device.
+    assert_exit(
+        &[
+            s(&good),
+            "--look",
+            s(&look),
+            "--device",
+            "tpu",
+            "--out",
+            s(&out),
+        ],
+        2,
+        "invalid value 'tpu'",
+    );
+}
+
+/// PNG to PNG streams on the CPU (`--device auto`, the default): the same pixels as the CPU
+/// twin on the whole image (`--device cpu`), and within one 8-bit step of the GPU pass
+/// (`--device gpu`; their float arithmetic rounds differently in a few values).
+#[test]
+fn the_cpu_stream_the_cpu_twin_and_the_gpu_agree() {
+    let d = dir("devices");
+    let input = d.join("in.png");
+    write_test_png(&input);
+    let look = looks().join("crysis.toml");
+    let mut outs = vec![];
+    for device in ["auto", "cpu", "gpu"] {
+        let out = d.join(format!("{device}.png"));
+        assert_exit(
+            &[
+                s(&input),
+                "--look",
+                s(&look),
+                "--device",
+                device,
+                "--out",
+                s(&out),
+            ],
+            0,
+            "",
+        );
+        outs.push(read_png(&out));
+    }
+    assert_eq!(outs[0], outs[1], "the stream is not the CPU twin");
+    let mut max = 0i32;
+    let mut off = 0;
+    for (a, b) in outs[0].pixels().zip(outs[2].pixels()) {
+        for c in 0..3 {
+            let diff = (a.0[c] as i32 - b.0[c] as i32).abs();
+            max = max.max(diff);
+            off += (diff > 0) as usize;
+        }
+    }
+    assert!(max <= 1, "CPU and GPU differ by {max} steps");
+    assert!(off * 1000 <= 64 * 48 * 3, "{off} values differ by one step");
 }
 
 #[test]

@@ -227,6 +227,19 @@ pub fn grade_point(c: Vec3, look: &Look) -> Vec3 {
 
 /// Grade one pixel: every step, as the GPU pass does. Alpha is kept.
 pub fn grade_pixel(img: &Image, x: u32, y: u32, look: &Look, frame: u32) -> [f32; 4] {
+    grade_pixel_at(img, x, y, y, look, frame)
+}
+
+/// [`grade_pixel`] of a band of an image: `y` is the row in `img` (whose rows around it are
+/// the sharpen's neighbours), `image_y` the row in the whole image (the grain's coordinate).
+pub fn grade_pixel_at(
+    img: &Image,
+    x: u32,
+    y: u32,
+    image_y: u32,
+    look: &Look,
+    frame: u32,
+) -> [f32; 4] {
     let p = img.get(x as i64, y as i64);
     let mut c = load(img, x as i64, y as i64);
     if !look.sharpen.is_identity() {
@@ -234,7 +247,7 @@ pub fn grade_pixel(img: &Image, x: u32, y: u32, look: &Look, frame: u32) -> [f32
     }
     c = grade_point(c, look);
     if !look.grain.is_identity() {
-        c = grain(c, x, y, frame, &look.grain);
+        c = grain(c, x, image_y, frame, &look.grain);
     }
     [c.x, c.y, c.z, p[3]]
 }

@@ -70,6 +70,7 @@ pub mod cube;
 pub mod input;
 mod look;
 mod pass;
+pub mod stream;
 
 pub use cube::{Cube, CubeError, Lut1d, Lut3d};
 pub use look::{Adjust, Grain, Levels, Look, LookIssue, LookLut, PhotoFilter, Selective, Sharpen};
