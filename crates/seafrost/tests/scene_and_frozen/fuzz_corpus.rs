@@ -57,3 +57,60 @@ fn glb_header_shorter_than_itself_is_an_error() {
          bytes of the header itself"
     );
 }
+
+/// A primitive whose POSITION names an accessor that does not exist (the file's
+/// `accessors` key was mutated to `.accessors`): the `gltf` crate's validation indexed the
+/// accessors with it, a panic in every build.
+#[test]
+fn position_naming_a_missing_accessor_is_an_error() {
+    let bytes = reproducer("gltf", "crash-position-accessor-missing.gltf");
+    assert_eq!(
+        gltf_error(&bytes),
+        "not a valid glTF file: meshes[0].primitives[0].attributes.POSITION: accessor 0 does \
+         not exist (the file has 0)"
+    );
+}
+
+/// An animation channel whose target path is not a property (`flag.glb` with "translation"
+/// mutated to "titraoon"): the `gltf` crate does not validate channel targets, and unwrapped
+/// it, a panic in every build.
+#[test]
+fn animation_channel_with_a_bad_path_is_an_error() {
+    let bytes = reproducer("gltf", "crash-animation-target-path.glb");
+    assert_eq!(
+        gltf_error(&bytes),
+        "not a valid glTF file: animations[0].channels[1].target.path: not one of \
+         translation, rotation, scale, weights"
+    );
+}
+
+/// The other holes in the `gltf` crate's validation that its readers unwrap (found reading
+/// its code after the two above): a channel's target node, and an image's source.
+#[test]
+fn unvalidated_gltf_fields_are_errors() {
+    let seed: serde_json::Value =
+        serde_json::from_slice(&reproducer("gltf", "triangle.gltf")).unwrap();
+    let with = |edit: &dyn Fn(&mut serde_json::Value)| {
+        let mut doc = seed.clone();
+        edit(&mut doc);
+        gltf_error(&serde_json::to_vec(&doc).unwrap())
+    };
+    assert_eq!(
+        with(&|d| {
+            d["animations"] = serde_json::json!([{
+                "channels": [{"sampler": 0, "target": {"node": 9, "path": "rotation"}}],
+                "samplers": [{"input": 0, "output": 0}],
+            }])
+        }),
+        "not a valid glTF file: animations[0].channels[0].target.node: node 9 does not exist \
+         (the file has 2)"
+    );
+    assert_eq!(
+        with(&|d| d["images"][0] = serde_json::json!({"bufferView": 0})),
+        "not a valid glTF file: images[0]: a bufferView needs a mimeType"
+    );
+    assert_eq!(
+        with(&|d| d["images"][0] = serde_json::json!({"name": "none"})),
+        "not a valid glTF file: images[0]: neither a uri nor a bufferView"
+    );
+}
