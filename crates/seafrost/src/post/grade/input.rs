@@ -8,7 +8,7 @@
 
 use crate::limits;
 use crate::post::tonemap::tonemap_display;
-use crate::render::Tonemapper;
+use crate::post::tonemap::Tonemapper;
 use std::fmt;
 
 /// A decoded input image: display-referred RGBA, as 8-bit or float.
