@@ -21,8 +21,11 @@ use seafrost::scene_file::parse_scene_with;
 use std::path::{Component, Path, PathBuf};
 use std::sync::OnceLock;
 
+/// A target's body.
+pub type Target = fn(&[u8]);
+
 /// The targets, by name.
-pub const TARGETS: [(&str, fn(&[u8])); 5] = [
+pub const TARGETS: [(&str, Target); 5] = [
     ("scene_file", scene_file),
     ("look", look),
     ("cube", cube),

@@ -7,8 +7,8 @@
 //! `grade_image` calls [`decode`] on its bytes.
 
 use crate::limits;
-use crate::post::tonemap::tonemap_display;
 use crate::post::tonemap::Tonemapper;
+use crate::post::tonemap::tonemap_display;
 use std::fmt;
 
 /// A decoded input image: display-referred RGBA, as 8-bit or float.
