@@ -71,6 +71,9 @@ pub trait Choice {
 /// A type a setting can have.
 pub trait Setting {
     const KIND: Kind;
+    /// Names of a choice that are planned but not built: the scene file's reader refuses them
+    /// with a message that says so (instead of "unknown variant").
+    const PLANNED: &'static [&'static str] = &[];
     fn as_ref(&self) -> Ref<'_>;
     fn as_mut(&mut self) -> Mut<'_>;
 }
@@ -124,6 +127,8 @@ pub struct Field<S: 'static> {
     /// The field's doc comment.
     pub doc: &'static str,
     pub kind: Kind,
+    /// A choice's planned names ([`Setting::PLANNED`]), refused as not built yet.
+    pub planned: &'static [&'static str],
     /// Range of `Int`, `Float` and `Floats` (each element); unbounded when not declared.
     pub min: f32,
     pub max: f32,
@@ -198,6 +203,9 @@ pub trait Settings: Default + Sized + 'static {
     /// Every key of its scene-file table: the fields', then the nested tables'.
     const KEYS: &'static [&'static str];
     const FIELDS: &'static [Field<Self>];
+    /// The key that a bare value stands for, when the table may be written as one value
+    /// (`antialiasing = "fxaa"` for `[antialiasing] mode = "fxaa"`); None: tables only.
+    const SHORTHAND: Option<&'static str> = None;
 
     /// The field named `key`.
     fn field(key: &str) -> Option<&'static Field<Self>> {
@@ -428,7 +436,8 @@ impl<S: Settings> Overrides<S> {
     ) -> Result<(), A::Error> {
         match key {
             Key::Field(i) => {
-                let v = map.next_value_seed(ValueSeed(S::FIELDS[i].kind))?;
+                let f = &S::FIELDS[i];
+                let v = map.next_value_seed(ValueSeed(f.kind, f.planned))?;
                 self.insert(i, v);
                 Ok(())
             }
@@ -485,8 +494,25 @@ impl<'de, S: Settings> Deserialize<'de> for Overrides<S> {
                 }
                 Ok(o)
             }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Overrides<S>, E> {
+                let i = S::SHORTHAND
+                    .and_then(|k| S::FIELDS.iter().position(|f| f.key == k))
+                    .ok_or_else(|| E::invalid_type(de::Unexpected::Str(v), &self))?;
+                let f = &S::FIELDS[i];
+                let Kind::Choice(names) = f.kind else {
+                    return Err(E::invalid_type(de::Unexpected::Str(v), &self));
+                };
+                let c = ChoiceVisitor(names, f.planned).visit_str(v)?;
+                let mut o = Overrides::default();
+                o.insert(i, Value::Choice(c));
+                Ok(o)
+            }
         }
-        d.deserialize_map(V(PhantomData))
+        if S::SHORTHAND.is_some() {
+            d.deserialize_any(V(PhantomData))
+        } else {
+            d.deserialize_map(V(PhantomData))
+        }
     }
 }
 
@@ -559,7 +585,7 @@ impl<'de, S: Settings> DeserializeSeed<'de> for KeySeed<S> {
 }
 
 /// Reads one value of a field of this kind.
-pub struct ValueSeed(pub Kind);
+pub struct ValueSeed(pub Kind, pub &'static [&'static str]);
 
 impl<'de> DeserializeSeed<'de> for ValueSeed {
     type Value = Value;
@@ -569,7 +595,9 @@ impl<'de> DeserializeSeed<'de> for ValueSeed {
             Kind::Int => u32::deserialize(d).map(Value::Int),
             Kind::Float => f32::deserialize(d).map(Value::Float),
             Kind::Floats(n) => d.deserialize_seq(FloatsVisitor(n)).map(Value::Floats),
-            Kind::Choice(names) => d.deserialize_str(ChoiceVisitor(names)).map(Value::Choice),
+            Kind::Choice(names) => d
+                .deserialize_str(ChoiceVisitor(names, self.1))
+                .map(Value::Choice),
         }
     }
 }
@@ -635,7 +663,8 @@ impl<'de> Visitor<'de> for FloatsVisitor {
     }
 }
 
-struct ChoiceVisitor(&'static [&'static str]);
+/// A choice's names, and its planned names (refused as not built yet).
+struct ChoiceVisitor(&'static [&'static str], &'static [&'static str]);
 
 impl Visitor<'_> for ChoiceVisitor {
     type Value = usize;
@@ -650,6 +679,15 @@ impl Visitor<'_> for ChoiceVisitor {
         Ok(())
     }
     fn visit_str<E: de::Error>(self, v: &str) -> Result<usize, E> {
+        if self.1.contains(&v) {
+            let mut built = String::new();
+            for (i, n) in self.0.iter().enumerate() {
+                built += &format!("{}\"{n}\"", if i > 0 { ", " } else { "" });
+            }
+            return Err(E::custom(format!(
+                "\"{v}\" is not built yet; one of {built}"
+            )));
+        }
         self.0
             .iter()
             .position(|n| *n == v)
@@ -681,6 +719,8 @@ impl Visitor<'_> for ChoiceVisitor {
 ///     }
 /// }
 /// ```
+/// `in "path" shorthand "key"` lets the scene file give the table as one value, the choice
+/// `key` (`antialiasing = "fxaa"` for `[antialiasing] mode = "fxaa"`).
 /// After `=>`: the viewer's label; then optionally `range(min, max)` (inclusive; for `u32`,
 /// `f32` and each element of `[f32; N]`), `log(smallest_positive)` (a logarithmic slider) and
 /// `step(s)`, in that order.
@@ -688,7 +728,7 @@ impl Visitor<'_> for ChoiceVisitor {
 macro_rules! settings_struct {
     (
         $(#[$sm:meta])*
-        pub struct $name:ident in $path:literal {
+        pub struct $name:ident in $path:literal $(shorthand $sh:literal)? {
             $(
                 $(#[doc = $doc:literal])*
                 pub $f:ident : $t:ty = $def:expr => $label:literal
@@ -724,6 +764,7 @@ macro_rules! settings_struct {
 
         impl $crate::schema::Settings for $name {
             const PATH: &'static str = $path;
+            const SHORTHAND: Option<&'static str> = $crate::__settings_or!($( Some($sh) )? ; None);
             const KEYS: &'static [&'static str] = &[
                 $( stringify!($f), )*
                 $($( stringify!($nf), )*)?
@@ -735,6 +776,7 @@ macro_rules! settings_struct {
                         label: $label,
                         doc: concat!($($doc, "\n",)*),
                         kind: <$t as $crate::schema::Setting>::KIND,
+                        planned: <$t as $crate::schema::Setting>::PLANNED,
                         min: $crate::__settings_or!($( ($lo) as f32 )? ; f32::NEG_INFINITY),
                         max: $crate::__settings_or!($( ($hi) as f32 )? ; f32::INFINITY),
                         log: $crate::__settings_or!($( Some(($sp) as f32) )? ; None),
@@ -761,10 +803,11 @@ macro_rules! __settings_or {
 }
 
 /// Makes a fieldless enum a setting: `settings_choice!(Tonemapper { AcesFitted = "aces_fitted",
-/// Hable = "hable" })`. The names are the scene file's (keep them equal to serde's).
+/// Hable = "hable" })`. The names are the scene file's (keep them equal to serde's). A trailing
+/// `planned ["taa"]` names choices that are not built yet: the reader refuses them, saying so.
 #[macro_export]
 macro_rules! settings_choice {
-    ($t:ty { $($v:ident = $n:literal),* $(,)? }) => {
+    ($t:ty { $($v:ident = $n:literal),* $(,)? } $(planned [$($p:literal),* $(,)?])?) => {
         impl $crate::schema::Choice for $t {
             fn index(&self) -> usize {
                 let all = [$(<$t>::$v),*];
@@ -780,6 +823,7 @@ macro_rules! settings_choice {
         impl $crate::schema::Setting for $t {
             const KIND: $crate::schema::Kind =
                 $crate::schema::Kind::Choice(&[$($n),*]);
+            const PLANNED: &'static [&'static str] = &[$($($p),*)?];
             fn as_ref(&self) -> $crate::schema::Ref<'_> {
                 $crate::schema::Ref::Choice($crate::schema::Choice::index(self))
             }
