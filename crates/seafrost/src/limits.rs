@@ -52,6 +52,9 @@ pub const MAX_BENCH_FRAMES: u32 = 100_000;
 pub const MAX_WARMUP: u32 = 10_000;
 /// Most sub-frames of `render --motion-reference`.
 pub const MAX_MOTION_REFERENCE: u32 = 4096;
+/// Largest factor of `seafrost render --supersample N` (N× width and height: 16 samples a
+/// pixel; the large image is held to [`MAX_RENDER_PIXELS`] and the device's texture size).
+pub const MAX_SUPERSAMPLE: u32 = 4;
 /// Most vertices of all the meshes of one scene, generated or imported (32 M, about 1 GB of
 /// vertex data). Larger scenes are refused before their geometry is built.
 pub const MAX_SCENE_VERTICES: u64 = 32 << 20;

@@ -42,6 +42,8 @@ pub struct BenchArgs {
     #[arg(long, conflicts_with_all = ["json", "warmup", "static_camera", "time"])]
     pub soak: bool,
     #[command(flatten)]
+    pub aa: common::AaArgs,
+    #[command(flatten)]
     pub assets: common::AssetArgs,
 }
 
@@ -102,7 +104,11 @@ pub fn run(a: &BenchArgs) -> CliResult {
             fps: a.fps,
         });
     }
-    let Loaded { scene, settings } = common::load_scene(a.scene.as_deref(), &a.assets)?;
+    let Loaded {
+        scene,
+        mut settings,
+    } = common::load_scene(a.scene.as_deref(), &a.assets)?;
+    a.aa.apply(&mut settings);
     let gpu = common::gpu()?;
     let mut renderer =
         Renderer::new(&gpu, &scene, (width, height), settings).map_err(common::render_error)?;

@@ -87,6 +87,28 @@ pub fn load_scene(path: Option<&Path>, assets: &AssetArgs) -> CliResult<Loaded> 
     }
 }
 
+/// `--aa MODE`: anti-aliasing, `off` or `fxaa` (a planned mode, `taa` or `smaa`, is refused as
+/// not built yet). clap reports a bad value as a usage error (exit 2).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct AaArgs {
+    /// Anti-aliasing: off or fxaa (replaces the scene's `[render] antialiasing`).
+    #[arg(long, value_name = "MODE", value_parser = parse_aa)]
+    pub aa: Option<seafrost::post::fxaa::Antialiasing>,
+}
+
+fn parse_aa(s: &str) -> Result<seafrost::post::fxaa::Antialiasing, String> {
+    seafrost::post::fxaa::Antialiasing::parse(s)
+}
+
+impl AaArgs {
+    /// Apply `--aa` to the scene's settings.
+    pub fn apply(&self, s: &mut seafrost::render::RenderSettings) {
+        if let Some(m) = self.aa {
+            s.antialiasing.mode = m;
+        }
+    }
+}
+
 /// A headless GPU, or exit 1 with one line saying what to install.
 pub fn gpu() -> CliResult<Gpu> {
     Gpu::headless().map_err(gpu_error)

@@ -2,8 +2,10 @@
 
 use super::common::{self, OutKind};
 use crate::error::{CliError, CliResult};
+use seafrost::gpu::Gpu;
 use seafrost::limits;
-use seafrost::render::{FrameInput, Renderer};
+use seafrost::render::{FrameInput, RenderError, Renderer, Supersampled};
+use seafrost::scene::Scene;
 use seafrost::scene_file::Loaded;
 use std::path::PathBuf;
 
@@ -39,8 +41,107 @@ pub struct RenderArgs {
     /// as usual. K in 1..=4096.
     #[arg(long, value_name = "K", allow_negative_numbers = true)]
     pub motion_reference: Option<u32>,
+    /// Ground truth for anti-aliasing: render at N× the width and height and box-filter each
+    /// N×N block down (in linear display light; `.exr`: the mean of the HDR), then grade at
+    /// the requested size. Settings in pixels scale with N; anti-aliasing is off. N in 1..=4.
+    #[arg(
+        long,
+        value_name = "N",
+        allow_negative_numbers = true,
+        default_value_t = 1
+    )]
+    pub supersample: u32,
+    #[command(flatten)]
+    pub aa: common::AaArgs,
     #[command(flatten)]
     pub assets: common::AssetArgs,
+}
+
+/// The renderer at the requested size, or at N× with its filter.
+enum Frames {
+    Plain(Box<Renderer>),
+    Super(Box<Supersampled>),
+}
+
+impl Frames {
+    fn renderer(&self) -> &Renderer {
+        match self {
+            Frames::Plain(r) => r,
+            Frames::Super(s) => &s.renderer,
+        }
+    }
+    fn render(&mut self, gpu: &Gpu, scene: &Scene, input: &FrameInput) -> Result<(), RenderError> {
+        match self {
+            Frames::Plain(r) => r.render(gpu, scene, input),
+            Frames::Super(s) => s.render(gpu, scene, input),
+        }
+    }
+    fn render_motion_reference(
+        &mut self,
+        gpu: &Gpu,
+        scene: &Scene,
+        subframes: &[FrameInput],
+    ) -> Result<(), RenderError> {
+        match self {
+            Frames::Plain(r) => r.render_motion_reference(gpu, scene, subframes),
+            Frames::Super(s) => s.render_motion_reference(gpu, scene, subframes),
+        }
+    }
+    fn output(&self) -> &wgpu::Texture {
+        match self {
+            Frames::Plain(r) => r.output(),
+            Frames::Super(s) => s.output(),
+        }
+    }
+    /// Linear HDR at the requested size, exposure not applied.
+    fn hdr_pixels(&self, gpu: &Gpu) -> Result<Vec<[f32; 4]>, seafrost::gpu::GpuError> {
+        match self {
+            Frames::Plain(r) => seafrost::gpu::readback::read_rgba_f32(gpu, r.hdr()),
+            Frames::Super(s) => s.hdr_pixels(gpu),
+        }
+    }
+}
+
+/// `--supersample N`: N in range, `--aa` not asked for with it, and the N× image within
+/// [`limits::MAX_RENDER_PIXELS`] and [`limits::MAX_IMAGE_SIDE`].
+fn check_supersample(a: &RenderArgs) -> CliResult<()> {
+    let n = a.supersample;
+    let max = limits::MAX_SUPERSAMPLE;
+    common::check_count("supersample", n.into(), 1, max.into())?;
+    if n > 1
+        && a.aa
+            .aa
+            .is_some_and(|m| m != seafrost::post::fxaa::Antialiasing::Off)
+    {
+        return Err(CliError::input_msg(format!(
+            "--aa with --supersample {n}: the supersampled image is the ground truth, rendered \
+             without anti-aliasing"
+        )));
+    }
+    let (w, h) = (
+        u64::from(a.width) * u64::from(n),
+        u64::from(a.height) * u64::from(n),
+    );
+    let (w, h) = (
+        u32::try_from(w).unwrap_or(u32::MAX),
+        u32::try_from(h).unwrap_or(u32::MAX),
+    );
+    limits::check_image(w, h, limits::MAX_RENDER_PIXELS)
+        .map_err(|m| CliError::input_msg(format!("--supersample {n}: the {n}× image {w}x{h}: {m}")))
+}
+
+/// The N× image within the device's largest texture.
+fn check_device(gpu: &Gpu, a: &RenderArgs) -> CliResult<()> {
+    let n = a.supersample;
+    let max = gpu.limits.max_texture_dimension_2d;
+    let (w, h) = (a.width * n, a.height * n);
+    if n > 1 && (w > max || h > max) {
+        return Err(CliError::input_msg(format!(
+            "--supersample {n}: the {n}× image {w}x{h} is larger than this device's textures \
+             ({max} per side)"
+        )));
+    }
+    Ok(())
 }
 
 pub fn run(a: &RenderArgs) -> CliResult {
@@ -57,7 +158,12 @@ pub fn run(a: &RenderArgs) -> CliResult {
             limits::MAX_MOTION_REFERENCE.into(),
         )?;
     }
-    let Loaded { scene, settings } = common::load_scene(a.scene.as_deref(), &a.assets)?;
+    check_supersample(a)?;
+    let Loaded {
+        scene,
+        mut settings,
+    } = common::load_scene(a.scene.as_deref(), &a.assets)?;
+    a.aa.apply(&mut settings);
     // The output folder, before any rendering (a sequence into a new folder just works).
     if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| {
@@ -65,8 +171,18 @@ pub fn run(a: &RenderArgs) -> CliResult {
         })?;
     }
     let gpu = common::gpu()?;
-    let mut renderer =
-        Renderer::new(&gpu, &scene, (a.width, a.height), settings).map_err(common::render_error)?;
+    check_device(&gpu, a)?;
+    let size = (a.width, a.height);
+    let mut renderer = if a.supersample > 1 {
+        Frames::Super(Box::new(
+            Supersampled::new(&gpu, &scene, size, settings, a.supersample)
+                .map_err(common::render_error)?,
+        ))
+    } else {
+        Frames::Plain(Box::new(
+            Renderer::new(&gpu, &scene, size, settings).map_err(common::render_error)?,
+        ))
+    };
     let faults = super::faults::Faults::from_env()?;
     // Warm-up frames: the eye adapts as it would have in a running game.
     for i in 0..a.warmup {
@@ -98,7 +214,7 @@ pub fn run(a: &RenderArgs) -> CliResult {
         match a.motion_reference {
             Some(k) => {
                 let camera_at = |t: f32| scene.camera_at(if a.static_camera { a.time } else { t });
-                let shutter = renderer.settings.camera_blur.shutter;
+                let shutter = renderer.renderer().settings.camera_blur.shutter;
                 let subframes = seafrost::post::motion_blur::reference::subframes(
                     &input, k, shutter, camera_at,
                 );
@@ -115,9 +231,11 @@ pub fn run(a: &RenderArgs) -> CliResult {
                 common::write_png(&path, w, h, &px)?;
             }
             OutKind::Exr => {
-                let exposure = renderer.current_exposure(&gpu).map_err(common::gpu_error)?;
-                let mut px = seafrost::gpu::readback::read_rgba_f32(&gpu, renderer.hdr())
+                let exposure = renderer
+                    .renderer()
+                    .current_exposure(&gpu)
                     .map_err(common::gpu_error)?;
+                let mut px = renderer.hdr_pixels(&gpu).map_err(common::gpu_error)?;
                 for p in &mut px {
                     for c in &mut p[..3] {
                         *c *= exposure;

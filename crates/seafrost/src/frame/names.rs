@@ -26,6 +26,8 @@ pub const BLOOM: &str = "post.bloom";
 pub const EXPOSURE: &str = "post.exposure";
 pub const TONEMAP: &str = "post.tonemap";
 pub const GRADE: &str = "post.grade";
+/// Spatial anti-aliasing (`crate::post::fxaa`), on the display output.
+pub const FXAA: &str = "post.fxaa";
 
 /// CPU stages of a frame (`FrameStats::cpu_ms`).
 pub const CPU_PREPARE: &str = "cpu.prepare";

@@ -3,7 +3,9 @@
 pub mod bloom;
 pub mod exposure;
 pub mod finish;
+pub mod fxaa;
 pub mod grade;
 pub mod motion_blur;
 pub mod sun_shafts;
+pub mod supersample;
 pub mod tonemap;

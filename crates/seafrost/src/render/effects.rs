@@ -2,6 +2,7 @@
 
 use crate::frame::{FrameContext, Recorder};
 use crate::post::finish::Finish;
+use crate::post::fxaa::FxaaPass;
 use crate::post::grade::Look;
 use crate::post::motion_blur::MotionBlur;
 use crate::post::motion_blur::reference::Accumulator;
@@ -22,11 +23,16 @@ pub struct Effects {
     pub motion_blur: MotionBlur,
     pub sun_shafts: SunShafts,
     pub finish: Finish,
+    /// `post.fxaa`, on the display output.
+    pub fxaa: FxaaPass,
     /// Sums of `--motion-reference` sub-frames (created on first use).
     pub reference: Option<Accumulator>,
     /// This frame's look (the scene's looks at the sun's hour, or the settings' override);
     /// None: no grade, tonemapping writes the output.
     pub look: Option<Look>,
+    /// Tonemap into the 16-bit LDR target even without a look (the supersampled reference
+    /// filters it before grading, `render::supersample`); the output is then not written.
+    pub keep_ldr: bool,
 }
 
 impl Effects {
@@ -43,6 +49,11 @@ impl Effects {
         let hdr = rec.targets.hdr_current();
         acc.add(ctx.gpu, rec.encoder, hdr);
         true
+    }
+
+    /// Whether tonemapping writes the LDR target (a grade follows, or `keep_ldr`).
+    pub fn tonemap_to_ldr(&self) -> bool {
+        self.look.is_some() || self.keep_ldr
     }
 
     /// `post.grade` with this frame's look.

@@ -10,9 +10,11 @@ pub mod prepare;
 pub mod renderer;
 pub mod schedule;
 pub mod settings;
+pub mod supersample;
 
 pub use renderer::{FrameInput, RenderError, Renderer};
 pub use settings::*;
+pub use supersample::Supersampled;
 
 // Paths of modules that moved down the layers (kept so that code using them still builds).
 pub use crate::camera;

@@ -129,8 +129,10 @@ impl Renderer {
                 settings.sun_shafts.downsample,
             ),
             finish: crate::post::finish::Finish::new(gpu, size),
+            fxaa: crate::post::fxaa::FxaaPass::for_output(gpu),
             reference: None,
             look: None,
+            keep_ldr: false,
             sky,
         };
         let profiler = wgpu_profiler::GpuProfiler::new(
@@ -270,6 +272,13 @@ impl Renderer {
         let (i, _) = schedule::find(after).ok_or_else(|| RenderError::UnknownPass(after.into()))?;
         self.custom.push((i, pass));
         Ok(())
+    }
+
+    /// Tonemap into the 16-bit LDR target ([`crate::frame::Slot::Ldr`]) even when no grade
+    /// follows; the grade, when there is one, still writes the output. For the supersampled
+    /// reference, which filters that image before grading (`render::supersample`).
+    pub fn set_keep_ldr(&mut self, on: bool) {
+        self.effects.keep_ldr = on;
     }
 
     /// Render one frame into [`Renderer::output`] and submit it.
@@ -489,7 +498,7 @@ fn run(
         }
         let index = first + k;
         for (_, pass) in custom.iter_mut().filter(|(i, _)| *i == index) {
-            if let Some(slot) = schedule::image_after(node, effects.look.is_some()) {
+            if let Some(slot) = schedule::image_after(node, effects.tonemap_to_ldr()) {
                 run_custom(pass.as_mut(), slot, ctx, rec);
             }
         }

@@ -60,9 +60,10 @@ pub const FRAME: &[Node] = &[
     node(names::EXPOSURE, &[Hdr], &[], |e, s, c, r| !c.reference_subframe && e.finish.record_exposure(c, r, &s.exposure)),
     node(names::TONEMAP, &[Hdr], &[Ldr, Output], |e, s, c, r| {
         !c.reference_subframe
-            && e.finish.record_tonemap(c, r, (&s.bloom, &s.exposure, s.tonemapper), e.look.is_some())
+            && e.finish.record_tonemap(c, r, (&s.bloom, &s.exposure, s.tonemapper), e.tonemap_to_ldr())
     }),
     node(names::GRADE, &[Ldr], &[Output], |e, _, c, r| !c.reference_subframe && e.record_grade(c, r)),
+    node(names::FXAA, &[Output], &[Output], |e, s, c, r| !c.reference_subframe && e.fxaa.record(c, r, &s.antialiasing)),
 ];
 
 /// The first node of the display part (the `--motion-reference` mean runs from here).

@@ -94,6 +94,9 @@ render_settings! {
         /// The frost layer of frozen objects (`crate::frozen`; an object's own frost is its
         /// `frost = { ... }`).
         frost: crate::frozen::FrostSettings,
+        /// Anti-aliasing (`crate::post::fxaa`): `[render] antialiasing = "fxaa"`, or the table
+        /// `[render.antialiasing]` with FXAA's parameters.
+        antialiasing: crate::post::fxaa::AntialiasingSettings,
     }
 }
 
@@ -179,7 +182,7 @@ mod tests {
         }
         let mut v = Keys(Vec::new());
         RenderSettings::default().panels(&mut v);
-        assert_eq!(v.0.len(), 8, "{:?}", v.0);
+        assert_eq!(v.0.len(), 9, "{:?}", v.0);
     }
 
     /// Every settings struct: keys once, a label and a range each, defaults in range.
@@ -196,6 +199,7 @@ mod tests {
         schema_is_sound::<crate::post::motion_blur::CameraBlurSettings>();
         schema_is_sound::<crate::post::motion_blur::ObjectBlurSettings>();
         schema_is_sound::<crate::post::sun_shafts::SunShaftsSettings>();
+        schema_is_sound::<crate::post::fxaa::AntialiasingSettings>();
         RenderSettings::default().validate().unwrap();
     }
 

@@ -5,6 +5,7 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+mod antialiasing;
 mod grade_cube;
 mod grade_gpu;
 mod grade_look;

@@ -9,6 +9,7 @@ mod frozen_cost;
 mod frozen_layer;
 mod frozen_render;
 mod fuzz_corpus;
+mod scene_antialiasing;
 mod scene_assets;
 mod scene_file;
 mod scene_gltf;
