@@ -112,6 +112,7 @@ fn all_on(mut s: RenderSettings) -> RenderSettings {
     s.frost.enabled = true;
     s.water.enabled = true;
     s.grade.enabled = true;
+    s.antialiasing.mode = seafrost::post::fxaa::Antialiasing::Fxaa;
     s
 }
 
@@ -131,6 +132,7 @@ fn phase_settings(base: &RenderSettings, phase: u32) -> RenderSettings {
             s.object_blur.enabled = false;
             s.exposure.auto = false;
             s.grade.enabled = false;
+            s.antialiasing.mode = seafrost::post::fxaa::Antialiasing::Off;
             s.tonemapper = Tonemapper::Reinhard;
         }
         3 => {
