@@ -94,7 +94,7 @@ fn hard_edges(w: u32, h: u32) -> Vec<u8> {
 /// `|luma_end| >= gradient / 4`, is an exact tie where a search tap lies on a pixel boundary
 /// half over a hard corner (then `luma_end` is exactly a quarter of the gradient), and the
 /// GPU's rounding (its division, fused multiply-adds) and the CPU's break the tie differently,
-/// ending the edge one step apart. On lavapipe that is no pixel with the defaults and 25 of
+/// ending the edge one step apart. On lavapipe that is no pixel with the defaults and 24 of
 /// 3072 with the sensitive parameters (the even rows along the blue block's right side, one
 /// pixel per step of its slope); on llvmpipe (GL) 4 and 28. At most 1.5 % of the pixels
 /// (46) may differ by more than one level.
@@ -221,7 +221,8 @@ fn supersampled(
 
 /// `Supersampled` at 1× is the plain frame: the box filter is the identity and the grade that
 /// runs after it (the island's day-cycle look) is the renderer's own. They differ only by the
-/// 8-bit step before the grade (the plain frame grades a 16-bit image).
+/// sRGB decode/encode round trip of the filter through the 16-bit target: FLIP mean 0.0027,
+/// worst one 8-bit level, on both backends.
 #[test]
 fn supersample_1_is_the_plain_frame() {
     let gpu = common::gpu();
@@ -249,7 +250,7 @@ fn supersample_1_is_the_plain_frame() {
         stats.mean
     );
     assert!(
-        stats.mean < 0.005 && worst <= 3,
+        stats.mean < 0.005 && worst <= 1,
         "FLIP {stats:?}, worst {worst}"
     );
 }
