@@ -283,3 +283,30 @@ fn fxaa_is_nearer_the_supersampled_image_than_off() {
         "fxaa {e_fxaa:?} against off {e_off:?}"
     );
 }
+
+/// With FXAA on, [`seafrost::render::Renderer::output`] stays the texture it was before the
+/// frame (the viewer binds it once), and it holds the filtered image.
+#[test]
+fn fxaa_keeps_the_output_texture() {
+    let gpu = common::gpu();
+    let scene = seafrost::testbed::harbour();
+    let (w, h) = (64, 36);
+    let mut fxaa = RenderSettings::default();
+    fxaa.antialiasing.mode = Antialiasing::Fxaa;
+    let mut r = seafrost::render::Renderer::new(&gpu, &scene, (w, h), fxaa).unwrap();
+    let before = r.output().clone();
+    let input = FrameInput::from_scene(&scene, 2.0, 0, 30.0, false);
+    for _ in 0..2 {
+        r.render(&gpu, &scene, &input).unwrap();
+        assert!(
+            *r.output() == before,
+            "post.fxaa moved the output to another texture"
+        );
+    }
+    common::assert_no_gpu_errors(&gpu);
+    let with = common::read_output_rgb8(&gpu, &r);
+    r.settings.antialiasing.mode = Antialiasing::Off;
+    r.render(&gpu, &scene, &input).unwrap();
+    let without = common::read_output_rgb8(&gpu, &r);
+    assert_ne!(with, without, "the output does not hold FXAA's image");
+}

@@ -201,19 +201,26 @@ impl FxaaPass {
         util::fullscreen_pass(encoder, names::FXAA, output, &self.pipeline, &group);
     }
 
-    /// `post.fxaa`: the output through FXAA into the output pair's other texture (skipped
-    /// when the mode is not FXAA).
+    /// `post.fxaa` (skipped when the mode is not FXAA): the output is copied into the output
+    /// pair's other texture and filtered back from there, so the output stays the texture it
+    /// was ([`crate::render::Renderer::output`] before the frame: the viewer binds it once).
+    /// The copy is in the pass's time.
     pub fn record(&self, ctx: &FrameContext, rec: &mut Recorder, s: &AntialiasingSettings) -> bool {
         if s.mode != Antialiasing::Fxaa {
             return false;
         }
         rec.targets.ensure_pair(ctx.gpu, Slot::Output);
         rec.scope(names::FXAA, |enc, stats, tg| {
-            let (read, write) = tg.pair_views(Slot::Output).expect("the output pair");
-            self.record_into(ctx.gpu, enc, read, write, ctx.size, s);
+            let (output, copy) = tg.pair_views(Slot::Output).expect("the output pair");
+            let size = output.texture().size();
+            enc.copy_texture_to_texture(
+                output.texture().as_image_copy(),
+                copy.texture().as_image_copy(),
+                size,
+            );
+            self.record_into(ctx.gpu, enc, copy, output, ctx.size, s);
             stats.draw(names::FXAA, 1);
         });
-        rec.targets.swap(Slot::Output);
         true
     }
 }
