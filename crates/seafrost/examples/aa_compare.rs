@@ -5,7 +5,7 @@
 //! cargo run -p seafrost --example aa_compare -- REF.png A.png B.png [--crop X,Y,W,H,ZOOM OUT.png]
 //! ```
 //! prints the FLIP mean (NVIDIA FLIP, 67 pixels per degree, as the tests) of each image
-//! against REF, and with `--crop` writes A, B, ..., REF side by side: the crop, zoomed ZOOM×
+//! against REF and its share of pixels over 0.1 (the image tests' `PIXEL_ERROR`), and with `--crop` writes A, B, ..., REF side by side: the crop, zoomed ZOOM×
 //! (nearest), with a 2-pixel gap. With `AA_COMPARE_MAPS=1`, each image's FLIP error map is
 //! written beside it (`A.flip.png`, magma colours).
 
@@ -43,9 +43,11 @@ fn run() -> Result<(), String> {
             nv_flip::DEFAULT_PIXELS_PER_DEGREE,
         );
         let v = map.to_vec();
+        let over = v.iter().filter(|&&e| e > 0.1).count() as f32 / v.len() as f32;
         println!(
-            "{t}: FLIP mean {:.5}",
-            v.iter().sum::<f32>() / v.len() as f32
+            "{t}: FLIP mean {:.5}, pixels over 0.1: {:.2} %",
+            v.iter().sum::<f32>() / v.len() as f32,
+            over * 100.0
         );
         if std::env::var_os("AA_COMPARE_MAPS").is_some() {
             let m = map.apply_color_lut(&nv_flip::magma_lut()).to_vec();
