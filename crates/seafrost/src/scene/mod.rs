@@ -12,6 +12,7 @@ pub mod animation;
 pub mod frost;
 pub mod gltf_export;
 pub mod gltf_import;
+mod gltf_parse;
 mod gltf_place;
 mod gltf_uri;
 pub mod mesh;
