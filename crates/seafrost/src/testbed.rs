@@ -161,6 +161,7 @@ pub fn courtyard(lights: usize) -> Scene {
         fov_y_deg: 55.0,
         near: 0.1,
         far: 500.0,
+        fps: 30.0,
         path: CameraPath {
             keys: vec![
                 CameraKey {
@@ -266,6 +267,7 @@ pub fn harbour() -> Scene {
         fov_y_deg: 55.0,
         near: 0.1,
         far: 2000.0,
+        fps: 30.0,
         path: CameraPath::fixed(Vec3::new(0.0, 2.2, 0.0), Vec3::new(0.0, -0.2, -14.0)),
     };
     s
@@ -309,6 +311,7 @@ fn dark_scene(name: &str) -> Scene {
         fov_y_deg: 60.0,
         near: 0.1,
         far: 500.0,
+        fps: 30.0,
         path: CameraPath::fixed(Vec3::new(0.0, 0.0, 10.0), Vec3::ZERO),
     };
     s
@@ -452,6 +455,7 @@ pub fn first_person_yard() -> Scene {
         fov_y_deg: 60.0,
         near: 0.05,
         far: 500.0,
+        fps: 30.0,
         path: CameraPath::fixed(Vec3::new(0.0, 1.6, 4.0), Vec3::new(0.0, 1.0, -8.0)),
     };
     s

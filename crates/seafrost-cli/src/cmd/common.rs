@@ -87,6 +87,20 @@ pub fn load_scene(path: Option<&Path>, assets: &AssetArgs) -> CliResult<Loaded> 
     }
 }
 
+/// The `[grade]` looks of the scene file at `path` (for a hot reload of its looks), with the
+/// errors [`load_scene`] gives for them.
+pub fn load_grade(
+    path: &Path,
+    assets: &AssetArgs,
+) -> CliResult<Option<seafrost::post::grade::LookSchedule>> {
+    seafrost::scene_file::load_grade_with(path, &assets.asset_dir(path)?).map_err(|e| match e {
+        SceneError::Io { .. }
+        | SceneError::Parse { .. }
+        | SceneError::Gltf { .. }
+        | SceneError::Invalid(_) => CliError::input(e),
+    })
+}
+
 /// `--aa MODE`: anti-aliasing, `off` or `fxaa` (a planned mode, `taa` or `smaa`, is refused as
 /// not built yet). clap reports a bad value as a usage error (exit 2).
 #[derive(clap::Args, Debug, Clone, Default)]

@@ -10,3 +10,4 @@ mod reliability_cli;
 mod render_cli;
 mod soak_cli;
 mod view_cli;
+mod view_tools_cli;

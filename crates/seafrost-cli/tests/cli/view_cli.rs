@@ -95,13 +95,13 @@ fn no_display_exits_1() {
     assert_eq!(lines.len(), 1, "one error line expected:\n{err}");
 }
 
-fn on_path(exe: &str) -> bool {
+pub(crate) fn on_path(exe: &str) -> bool {
     std::env::var_os("PATH")
         .is_some_and(|p| std::env::split_paths(&p).any(|d| d.join(exe).is_file()))
 }
 
 /// Run `cmd`, killing it after `limit`.
-fn output_within(mut cmd: Command, limit: Duration) -> Output {
+pub(crate) fn output_within(mut cmd: Command, limit: Duration) -> Output {
     let mut child = cmd
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -127,7 +127,7 @@ fn output_within(mut cmd: Command, limit: Duration) -> Output {
 /// Open a real window on a virtual X server, render frames with the panel and the overlay, and
 /// check the screenshot holds both the panel and the scene.
 ///
-/// `seafrost view @courtyard --frames N --screenshot PATH` under
+/// `seafrost view @courtyard --frames N --window-screenshot PATH` under
 /// `xvfb-run -s "-screen 0 1280x720x24"`, at 640×360 and 10 frames to keep the software
 /// rasteriser's time down (the panel and overlay settle after 2–3 frames).
 #[test]
@@ -152,7 +152,7 @@ fn window_renders_under_xvfb() {
             "360",
             "--frames",
             "10",
-            "--screenshot",
+            "--window-screenshot",
         ])
         .arg(&shot);
     let o = output_within(cmd, Duration::from_secs(600));
@@ -189,7 +189,7 @@ fn window_survives_device_loss_lost_surfaces_and_resize_storms() {
         )
         .arg(env!("CARGO_BIN_EXE_seafrost"))
         .args(["view", "@courtyard", "--width", "640", "--height", "360"])
-        .args(["--frames", "45", "--screenshot"])
+        .args(["--frames", "45", "--window-screenshot"])
         .arg(&shot);
     let o = output_within(cmd, Duration::from_secs(600));
     let err = String::from_utf8_lossy(&o.stderr);

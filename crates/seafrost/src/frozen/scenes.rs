@@ -172,6 +172,7 @@ pub fn props(hour: f32, amount: f32) -> Scene {
         fov_y_deg: 50.0,
         near: 0.05,
         far: 300.0,
+        fps: 30.0,
         path: CameraPath::fixed(Vec3::new(0.3, 1.7, 4.2), Vec3::new(0.0, 0.5, 0.0)),
     };
     s
@@ -234,6 +235,7 @@ pub fn cost_wall(model: ShadingModel, frozen: bool) -> Scene {
         fov_y_deg: 60.0,
         near: 0.1,
         far: 200.0,
+        fps: 30.0,
         path: CameraPath::fixed(Vec3::new(0.0, 0.0, 6.0), Vec3::ZERO),
     };
     s

@@ -383,6 +383,9 @@ crate::settings_struct! {
         pub near: f32 = 0.1 => "near plane (m)", range(0.001, 1000.0), log(0.001);
         /// Far plane distance, metres: the sky and the culling's reach.
         pub far: f32 = 2000.0 => "far plane (m)", range(0.01, 1e7), log(0.01);
+        /// The frame rate the scene is made for: a viewer renders motion (blur, velocities,
+        /// eye adaptation) over `1 / fps` seconds, as a game at that rate would.
+        pub fps: f32 = 30.0 => "nominal fps", range(1.0, 240.0);
     }
     nested {
         /// The flight through keyframes.

@@ -445,6 +445,7 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
             fov_y_deg: c.fov_y_deg,
             near: c.near,
             far: c.far,
+            fps: c.fps.unwrap_or(Camera::default().fps),
             ..Default::default()
         };
         by_schema(p, &optics)?;
@@ -470,6 +471,7 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
             fov_y_deg: c.fov_y_deg,
             near: c.near,
             far: c.far,
+            fps: optics.fps,
             path: CameraPath {
                 keys: c
                     .keys

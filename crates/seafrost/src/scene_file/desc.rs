@@ -218,6 +218,9 @@ pub struct CameraDesc {
     pub fov_y_deg: f32,
     pub near: f32,
     pub far: f32,
+    /// The nominal frame rate (see [`Camera::fps`]); absent: 30.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fps: Option<f32>,
     pub duration: f32,
     pub keys: Vec<KeyDesc>,
 }
@@ -229,6 +232,7 @@ impl Default for CameraDesc {
             fov_y_deg: c.fov_y_deg,
             near: c.near,
             far: c.far,
+            fps: None,
             duration: c.path.duration,
             keys: c
                 .path

@@ -117,6 +117,24 @@ pub fn load_scene(path: &Path) -> Result<Loaded, SceneError> {
 /// The file is read by [`crate::limits::read_text`]: a regular file within the size limit
 /// of scene files, UTF-8 (an error gives the line and column of the first bad byte).
 pub fn load_scene_with(path: &Path, assets: &AssetDir) -> Result<Loaded, SceneError> {
+    let (text, name) = read_scene_text(path)?;
+    parse_scene_with(&text, &name, assets)
+}
+
+/// Read a scene file and build only its `[grade]` looks, with the errors [`load_scene_with`]
+/// would give for them: for a viewer that reloads a changed look or LUT without rebuilding the
+/// scene.
+pub fn load_grade_with(
+    path: &Path,
+    assets: &AssetDir,
+) -> Result<Option<crate::post::grade::LookSchedule>, SceneError> {
+    let (text, name) = read_scene_text(path)?;
+    let file = parse_scene_file(&text, &name)?;
+    check::grade(&file.grade, &Assets::Dir(assets)).map_err(|e| located(&text, &name, &e))
+}
+
+/// A scene file's text and its name for messages.
+fn read_scene_text(path: &Path) -> Result<(String, String), SceneError> {
     let name = path.display().to_string();
     let text = read_text(path, FileKind::Scene).map_err(|e| match e {
         FileError::NotUtf8 { line, column } => SceneError::Parse {
@@ -130,7 +148,7 @@ pub fn load_scene_with(path: &Path, assets: &AssetDir) -> Result<Loaded, SceneEr
             error: e.into(),
         },
     })?;
-    parse_scene_with(&text, &name, assets)
+    Ok((text, name))
 }
 
 /// Parse and build scene-file text. `path_for_messages` names the file in errors; relative

@@ -276,6 +276,7 @@ fn sun_shadow_matches_analytic_prediction() {
         fov_y_deg: 55.0,
         near: 0.1,
         far: 200.0,
+        fps: 30.0,
         path: CameraPath::fixed(Vec3::new(2.0, 5.5, 6.5), Vec3::new(-1.8, 0.0, 1.4)),
     };
     let st = settings();
@@ -362,6 +363,7 @@ fn point_light_shadow_matches_analytic_prediction() {
         fov_y_deg: 60.0,
         near: 0.1,
         far: 200.0,
+        fps: 30.0,
         path: CameraPath::fixed(Vec3::new(2.0, 9.0, 6.0), Vec3::new(-1.0, 0.0, 0.5)),
     };
     let r = common::render_scene(&gpu, &scene, settings(), 0.0, (common::W, common::H));

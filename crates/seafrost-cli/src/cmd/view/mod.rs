@@ -1,19 +1,38 @@
 //! `seafrost view`: a window with the renderer's output, a fly camera, a settings panel for every
 //! subsystem and a stats overlay.
 //!
-//! Each frame: input → clock and camera → egui pass (the panel edits `renderer.settings`, the sun
-//! and the camera directly) → re-create or resize the renderer when needed → `Renderer::render`
-//! → blit its output to the surface → egui on top → present.
+//! Each frame (`frame.rs`): input → hot reload → clock and camera → egui pass (the panel edits
+//! `renderer.settings`, the sun and the camera directly) → the render scale → re-create or resize
+//! the renderer when needed → `Renderer::render` (unless the picture is settled) → blit its
+//! output to the surface (split for a look comparison) → egui on top → present.
 //!
-//! `--frames N [--screenshot PATH.png]` (for tests) renders N presented frames with a fixed
-//! 1/30 s step, writes the last composited frame (scene + panel, exactly what the window got)
-//! and exits.
+//! What makes it an artist's tool:
+//! - motion at a nominal frame rate, never the wall clock's (`motion.rs`);
+//! - an adaptive render scale that holds a target frame rate while anything moves and refines
+//!   to full resolution when all is still (`adaptive.rs`);
+//! - hot reload of the scene, its looks and LUTs (`reload.rs`);
+//! - looks side by side and scopes (`split.rs`, `scopes_view.rs`);
+//! - capture, recording and camera bookmarks (`capture.rs`, `bookmark.rs`).
+//!
+//! `--time T --pause --frames N --screenshot PATH.png` renders N presented frames with a fixed
+//! 1/30 s step, writes the 3D view of the last (without the panels, at full resolution) and
+//! exits: what tests and scripts use.
 
+mod adaptive;
 mod blit;
+mod bookmark;
+mod capture;
 mod fly;
 mod fonts;
+mod frame;
+mod motion;
 mod panel;
+mod reload;
 mod schema_ui;
+mod scopes_view;
+mod split;
+mod tools;
+mod ui;
 mod upkeep;
 
 use super::common;
@@ -21,9 +40,9 @@ use super::faults::{self, Faults};
 use crate::error::{CliError, CliResult};
 use blit::Blit;
 use fly::FlyCamera;
-use panel::{Clock, PanelState, Timings, ViewerOptions};
+use panel::{Clock, ViewerOptions};
 use seafrost::gpu::Gpu;
-use seafrost::render::{FrameInput, RenderSettings, Renderer};
+use seafrost::render::{RenderSettings, Renderer};
 use seafrost::scene::{CameraPose, Scene};
 use seafrost::scene_file::Loaded;
 use std::path::PathBuf;
@@ -48,12 +67,33 @@ pub struct ViewArgs {
     /// Scene time to start at, in seconds.
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     pub time: f32,
-    /// Testing: render this many frames (1/30 s apart) and exit.
-    #[arg(long, hide = true)]
+    /// Start with the clock paused.
+    #[arg(long)]
+    pub pause: bool,
+    /// Render every frame at the full render scale (no adaptive scale while moving).
+    #[arg(long)]
+    pub no_adaptive: bool,
+    /// Render this many frames (the clock in 1/30 s steps) and exit.
+    #[arg(long)]
     pub frames: Option<u64>,
+    /// Write the 3D view of the last frame (without the panels, at full resolution) to this
+    /// PNG. Needs --frames.
+    #[arg(long, requires = "frames")]
+    pub screenshot: Option<PathBuf>,
+    /// Open with looks side by side: `ungraded` (before/after grading), or a look file or one
+    /// of the project's looks (day.toml, sunset.toml, night.toml, crysis.toml) as look B.
+    #[arg(long, value_name = "LOOK")]
+    pub compare: Option<String>,
+    /// Open with the scopes window (luma histogram, RGB parade, vectorscope).
+    #[arg(long)]
+    pub scopes: bool,
     /// Testing: write the last window contents (scene and panel) to this PNG. Needs --frames.
     #[arg(long, hide = true, requires = "frames")]
-    pub screenshot: Option<PathBuf>,
+    pub window_screenshot: Option<PathBuf>,
+    /// Testing: a --frames run goes on past N frames until this many hot reloads were handled
+    /// (then 3 more frames), and fails if they do not come within a minute.
+    #[arg(long, hide = true, requires = "frames", default_value_t = 0)]
+    pub expect_reloads: u32,
     #[command(flatten)]
     pub assets: common::AssetArgs,
 }
@@ -67,15 +107,33 @@ pub fn run(a: &ViewArgs) -> CliResult {
             "--frames must be in 1..=1000000, got {n}"
         )));
     }
-    if let Some(p) = &a.screenshot
-        && common::out_kind(p)? != common::OutKind::Png
-    {
-        return Err(CliError::input_msg(format!(
-            "{}: --screenshot must end in .png",
-            p.display()
-        )));
+    for (flag, p) in [
+        ("--screenshot", &a.screenshot),
+        ("--window-screenshot", &a.window_screenshot),
+    ] {
+        if let Some(p) = p
+            && common::out_kind(p)? != common::OutKind::Png
+        {
+            return Err(CliError::input_msg(format!(
+                "{}: {flag} must end in .png",
+                p.display()
+            )));
+        }
     }
     common::check_time(a.time, 30.0)?;
+    // The comparison look is read now, so that a bad one is bad input (exit 2) before a window.
+    let mut tools = tools::Tools::default();
+    if let Some(c) = &a.compare {
+        if c == "ungraded" {
+            tools.split.compare = split::Compare::Ungraded;
+        } else {
+            tools
+                .split
+                .load_look_b(c)
+                .map_err(|e| CliError::input_msg(format!("--compare: {e}")))?;
+        }
+    }
+    tools.show_scopes = a.scopes;
     let scene = common::load_scene(a.scene.as_deref(), &a.assets)?;
     let event_loop = EventLoop::new().map_err(|e| {
         CliError::runtime_msg(format!(
@@ -93,9 +151,21 @@ pub fn run(a: &ViewArgs) -> CliResult {
             height: a.height,
             frames: a.frames,
             screenshot: a.screenshot.clone(),
+            window_screenshot: a.window_screenshot.clone(),
+            expect_reloads: a.expect_reloads,
+            pause: a.pause,
+            adaptive: !a.no_adaptive,
         },
+        tools: Some(tools),
         start_time: a.time,
         scene: Some(scene),
+        source: Source {
+            path: a
+                .scene
+                .clone()
+                .filter(|p| !p.to_string_lossy().starts_with('@')),
+            assets: a.assets.clone(),
+        },
         instance: Some(instance),
         viewer: None,
         result: Ok(()),
@@ -121,6 +191,16 @@ struct Options {
     height: u32,
     frames: Option<u64>,
     screenshot: Option<PathBuf>,
+    window_screenshot: Option<PathBuf>,
+    expect_reloads: u32,
+    pause: bool,
+    adaptive: bool,
+}
+
+/// Where the scene came from: its file (None for a built-in scene), for hot reload.
+struct Source {
+    path: Option<PathBuf>,
+    assets: common::AssetArgs,
 }
 
 struct App {
@@ -128,6 +208,9 @@ struct App {
     start_time: f32,
     /// Moved into the viewer once the window exists.
     scene: Option<Loaded>,
+    source: Source,
+    /// Moved into the viewer once the window exists.
+    tools: Option<tools::Tools>,
     instance: Option<wgpu::Instance>,
     viewer: Option<Viewer>,
     result: CliResult,
@@ -150,7 +233,15 @@ impl ApplicationHandler for App {
         let (Some(scene), Some(instance)) = (self.scene.take(), self.instance.take()) else {
             return;
         };
-        match Viewer::new(event_loop, instance, scene, &self.args, self.start_time) {
+        let tools = self.tools.take().unwrap_or_default();
+        match Viewer::new(
+            event_loop,
+            instance,
+            scene,
+            (&self.args, self.start_time),
+            &self.source,
+            tools,
+        ) {
             Ok(v) => {
                 v.window.request_redraw();
                 self.viewer = Some(v);
@@ -251,6 +342,34 @@ struct Viewer {
     faults: Faults,
     /// Calls of `redraw`, whether they presented or not.
     redraw_calls: u64,
+    /// The second blit: the split view's B side.
+    blit_b: Blit,
+    /// The vsync the surface was configured with.
+    vsync_configured: bool,
+    /// The sun and the split mode of the last frame (a change is motion).
+    last_sun: seafrost::scene::Sun,
+    last_compare: split::Compare,
+    adaptive: adaptive::AdaptiveScale,
+    /// Whether the last frame rendered (false: it held the settled picture).
+    rendered_last: bool,
+    /// The scene's file (None for a built-in scene) and its asset policy, for hot reload.
+    scene_path: Option<PathBuf>,
+    assets: common::AssetArgs,
+    reloader: Option<reload::Reloader>,
+    /// Hot reloads handled (applied or failed).
+    reloads: u32,
+    /// Presented frames when the expected reloads were all handled.
+    reloads_done_at: Option<u64>,
+    tools: tools::Tools,
+    recording: Option<capture::Recording>,
+    /// Work asked for by a key (F12), done in the next frame.
+    pending: Vec<tools::Action>,
+    /// The next frame renders at full scale and is saved.
+    capture_pending: bool,
+    scopes: scopes_view::ScopesView,
+    /// (frame ms, render size, held) of each frame of a --frames run.
+    frame_log: Vec<(f64, (u32, u32), bool)>,
+    started: Instant,
 }
 
 /// The surface format to use: plain 8-bit unorm first (the output's encoded values copy through
@@ -287,8 +406,9 @@ impl Viewer {
         event_loop: &ActiveEventLoop,
         instance: wgpu::Instance,
         loaded: Loaded,
-        args: &Options,
-        start_time: f32,
+        (args, start_time): (&Options, f32),
+        source: &Source,
+        tools: tools::Tools,
     ) -> CliResult<Viewer> {
         let Loaded { scene, settings } = loaded;
         let attrs = Window::default_attributes()
@@ -303,7 +423,11 @@ impl Viewer {
                 os_error_text(&e.to_string())
             ))
         })?);
-        let options = ViewerOptions::default();
+        let options = ViewerOptions {
+            nominal_fps: scene.camera.fps,
+            adaptive: args.adaptive,
+            ..ViewerOptions::default()
+        };
         let upkeep::GpuParts {
             gpu,
             surface,
@@ -319,6 +443,18 @@ impl Viewer {
             settings.shadows.cascade_resolution,
             settings.shadows.point_resolution,
         );
+        let blit_b = Blit::new(&gpu, config.format);
+        // Hot reload: a scene that cannot be watched still opens, and says so.
+        let (reloader, message) = match &source.path {
+            Some(p) => match reload::Reloader::new(p) {
+                Ok(r) => (Some(r), None),
+                Err(e) => (None, Some(format!("{e}; hot reload is off"))),
+            },
+            None => (None, None),
+        };
+        let mut clock = Clock::new(start_time);
+        clock.paused = args.pause;
+        let scene_sun = scene.sun.clone();
         Ok(Viewer {
             window,
             surface,
@@ -337,7 +473,8 @@ impl Viewer {
             egui_state,
             egui_renderer,
             fly: FlyCamera::new(),
-            clock: Clock::new(start_time),
+            clock,
+            vsync_configured: options.vsync,
             options,
             last_pose: None,
             cursor: None,
@@ -346,11 +483,38 @@ impl Viewer {
             frame_index: 0,
             presented: 0,
             idle_redraws: 0,
-            message: None,
+            message,
             device_losses: 0,
             faults: Faults::from_env()?,
             redraw_calls: 0,
+            blit_b,
+            last_sun: scene_sun,
+            last_compare: split::Compare::Off,
+            adaptive: adaptive::AdaptiveScale::default(),
+            rendered_last: false,
+            scene_path: source.path.clone(),
+            assets: source.assets.clone(),
+            reloader,
+            reloads: 0,
+            reloads_done_at: None,
+            tools,
+            recording: None,
+            pending: Vec::new(),
+            capture_pending: false,
+            scopes: scopes_view::ScopesView::new(),
+            frame_log: Vec::new(),
+            started: Instant::now(),
         })
+    }
+
+    /// Whether the frame about to be drawn is the last of a --frames run (the one saved).
+    fn is_last(&self, args: &Options) -> bool {
+        let Some(n) = args.frames else { return false };
+        let next = self.presented + 1;
+        if next < n {
+            return false;
+        }
+        args.expect_reloads == 0 || self.reloads_done_at.is_some_and(|at| next >= at + 3)
     }
 
     fn event(&mut self, event: WindowEvent, args: &Options) -> CliResult<Flow> {
@@ -385,6 +549,8 @@ impl Viewer {
                 } else if !egui_has_it && !repeat {
                     if code == KeyCode::Space {
                         self.clock.paused = !self.clock.paused;
+                    } else if code == KeyCode::F12 {
+                        self.pending.push(tools::Action::Capture);
                     } else {
                         self.fly.key(code, true, &current);
                     }
@@ -437,8 +603,26 @@ impl Viewer {
                     self.idle_redraws += 1;
                 }
                 if let Some(n) = args.frames {
-                    if self.presented >= n {
+                    if drawn && self.presented == 1 {
+                        eprintln!("seafrost: view: first frame presented");
+                    }
+                    if self.reloads >= args.expect_reloads && self.reloads_done_at.is_none() {
+                        self.reloads_done_at = Some(self.presented);
+                    }
+                    let reloads_done = self
+                        .reloads_done_at
+                        .is_some_and(|at| args.expect_reloads == 0 || self.presented >= at + 3);
+                    if self.presented >= n && reloads_done {
+                        if let Some(s) = self.frame_summary(20) {
+                            eprintln!("seafrost: {s}");
+                        }
                         return Ok(Flow::Exit);
+                    }
+                    if !reloads_done && self.started.elapsed() > Duration::from_secs(60) {
+                        return Err(CliError::runtime_msg(format!(
+                            "--expect-reloads {}: only {} hot reloads came within a minute",
+                            args.expect_reloads, self.reloads
+                        )));
                     }
                     if self.idle_redraws > 2000 {
                         return Err(CliError::runtime_msg(format!(
@@ -451,338 +635,6 @@ impl Viewer {
             _ => {}
         }
         Ok(Flow::Continue)
-    }
-
-    /// One frame. Returns whether it reached the window.
-    fn redraw(&mut self, args: &Options) -> CliResult<bool> {
-        let cpu_start = Instant::now();
-        let wall_dt = if args.frames.is_some() {
-            1.0 / 30.0
-        } else {
-            (cpu_start - self.last_frame).as_secs_f32()
-        };
-        let frame_ms = (cpu_start - self.last_frame).as_secs_f64() * 1e3;
-        self.last_frame = cpu_start;
-        let call = self.redraw_calls;
-        self.redraw_calls += 1;
-        self.inject_faults(call, args);
-        let size = match self.faults.zero_size_at {
-            Some(z) if (z..z + faults::ZERO_SIZE_REDRAWS).contains(&call) => Default::default(),
-            _ => self.window.inner_size(),
-        };
-        if size.width == 0 || size.height == 0 {
-            return Ok(false); // minimised: never configure a 0-sized surface
-        }
-        if self.reconfigure || self.config.width != size.width || self.config.height != size.height
-        {
-            self.configure();
-        }
-
-        // ---- clock and camera
-        let scene_dt = self.clock.advance(wall_dt);
-        self.fly.update(wall_dt);
-        let cut = std::mem::take(&mut self.clock.jumped) || self.last_pose.is_none();
-        let pose_now = |v: &Viewer| {
-            if v.fly.follow_path {
-                v.scene.camera_at(v.clock.time)
-            } else {
-                v.fly.pose()
-            }
-        };
-        let pose_before_ui = pose_now(self);
-
-        // ---- UI
-        let raw = self.egui_state.take_egui_input(&self.window);
-        let stats_timings = Timings {
-            frame_ms: self.timings.frame_ms.unwrap_or(frame_ms),
-            cpu_ms: self.timings.cpu_ms.unwrap_or(0.0),
-            gpu_ms: self.timings.gpu_ms,
-        };
-        let max_texture = self.gpu.limits.max_texture_dimension_2d;
-        let old_options = self.options.clone();
-        let mut full = {
-            let Viewer {
-                renderer,
-                initial_settings,
-                scene,
-                fly,
-                clock,
-                options,
-                message,
-                adapter_label,
-                egui_ctx,
-                ..
-            } = self;
-            let rsize = renderer.size();
-            let stats = renderer.stats.clone();
-            let gpu_times = renderer.gpu_times.clone();
-            let gpu_available = !gpu_times.is_empty();
-            let scene_name = scene.name.clone();
-            // The scene's look at the current hour: where a live grade edit starts from.
-            let scheduled_look = renderer
-                .settings
-                .grade
-                .looks
-                .as_ref()
-                .map(|l| l.sample(scene.sun.hour_at(clock.time)));
-            let Scene { sun, camera, .. } = scene;
-            egui_ctx.run_ui(raw, |ui| {
-                egui::Panel::left("settings")
-                    .default_size(340.0)
-                    .resizable(true)
-                    .show(ui, |ui| {
-                        let mut p = PanelState {
-                            settings: &mut renderer.settings,
-                            initial: initial_settings,
-                            sun,
-                            camera,
-                            fly,
-                            current_pose: pose_before_ui,
-                            clock,
-                            viewer: options,
-                            max_texture,
-                            message: message.as_deref(),
-                            scene_name: &scene_name,
-                            scheduled_look: scheduled_look.as_ref(),
-                        };
-                        panel::settings_panel(ui, &mut p);
-                    });
-                if options.show_stats {
-                    // Translucent, so that the scene shows through on small windows.
-                    let frame =
-                        egui::Frame::window(ui.style()).fill(egui::Color32::from_black_alpha(150));
-                    egui::Window::new("Stats")
-                        .anchor(egui::Align2::RIGHT_TOP, [-8.0, 8.0])
-                        .frame(frame)
-                        .resizable(false)
-                        .collapsible(true)
-                        .show(ui.ctx(), |ui| {
-                            let t = Timings {
-                                gpu_ms: if gpu_available {
-                                    stats_timings.gpu_ms
-                                } else {
-                                    None
-                                },
-                                ..stats_timings
-                            };
-                            panel::stats_ui(ui, adapter_label, rsize, &t, &stats, &gpu_times);
-                        });
-                }
-            })
-        };
-        self.egui_state
-            .handle_platform_output(&self.window, full.platform_output);
-        // Upload new egui textures now; free the old ones after painting. The delta counts as
-        // handled from here on, whatever happens later in the frame.
-        let mut textures = std::mem::take(&mut full.textures_delta);
-        for (id, deltas) in &textures.set {
-            for delta in deltas {
-                self.egui_renderer
-                    .update_texture(&self.gpu.device, &self.gpu.queue, *id, delta);
-            }
-        }
-        let to_free: Vec<egui::TextureId> = textures.free.iter().copied().collect();
-        textures.clear();
-
-        // ---- apply what the panel changed
-        if self.options.vsync != old_options.vsync {
-            self.reconfigure = true;
-        }
-        if let Err(e) = self.renderer.settings.validate() {
-            // The panel's ranges should make this impossible; never hand the renderer a bad value.
-            self.message = Some(format!("reverted an invalid setting: {e}"));
-            self.renderer.settings = self.last_valid.clone();
-        }
-        let max = self
-            .gpu
-            .limits
-            .max_texture_dimension_2d
-            .min(common::MAX_SIDE);
-        let rsize = render_size(
-            (self.config.width, self.config.height),
-            self.options.render_scale,
-            max,
-        );
-        let sh = &self.renderer.settings.shadows;
-        let wanted = (sh.cascade_resolution, sh.point_resolution);
-        // Water changes wait for the pointer's release (not every step of a slider drag).
-        let water_changed = self.renderer.settings.water != self.water_made_with
-            && !self.egui_ctx.input(|i| i.pointer.any_down());
-        if wanted != self.made_with || water_changed {
-            self.recreate_renderer(rsize)?;
-        } else if rsize != self.renderer.size() {
-            self.renderer
-                .resize(&self.gpu, rsize)
-                .map_err(common::render_error)?;
-            self.blit.set_source(&self.gpu, self.renderer.output());
-        }
-        self.last_valid = self.renderer.settings.clone();
-
-        // ---- render the scene
-        let pose = pose_now(self);
-        let prev = if cut {
-            pose
-        } else {
-            self.last_pose.unwrap_or(pose)
-        };
-        let input = FrameInput {
-            time: self.clock.time,
-            dt: scene_dt,
-            camera: pose,
-            prev_camera: prev,
-            frame_index: self.frame_index,
-        };
-        self.renderer
-            .render(&self.gpu, &self.scene, &input)
-            .map_err(common::render_error)?;
-        self.last_pose = Some(pose);
-        self.frame_index += 1;
-
-        // ---- composite onto the window
-        if self.reconfigure {
-            self.configure();
-        }
-        // Acquiring can block until the GPU frees a swapchain image; that wait is not CPU work.
-        let acquire_start = Instant::now();
-        let acquired = match self.faults.surface_fault(call) {
-            Some(fault) => fault,
-            None => self.surface.get_current_texture(),
-        };
-        let acquire_wait = acquire_start.elapsed();
-        let frame = match acquired {
-            wgpu::CurrentSurfaceTexture::Success(t) => t,
-            wgpu::CurrentSurfaceTexture::Suboptimal(t) => {
-                self.reconfigure = true;
-                t
-            }
-            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
-                self.free_egui_textures(&to_free);
-                return Ok(false);
-            }
-            wgpu::CurrentSurfaceTexture::Outdated => {
-                self.reconfigure = true;
-                self.free_egui_textures(&to_free);
-                return Ok(false);
-            }
-            wgpu::CurrentSurfaceTexture::Lost => {
-                self.recreate_surface()?;
-                self.free_egui_textures(&to_free);
-                return Ok(false);
-            }
-            wgpu::CurrentSurfaceTexture::Validation => {
-                self.message = Some("the surface reported a validation error; retrying".into());
-                self.reconfigure = true;
-                self.free_egui_textures(&to_free);
-                return Ok(false);
-            }
-        };
-        let ppp = full.pixels_per_point;
-        let jobs = self.egui_ctx.tessellate(full.shapes, ppp);
-        let screen = egui_wgpu::ScreenDescriptor {
-            size_in_pixels: [self.config.width, self.config.height],
-            pixels_per_point: ppp,
-        };
-        let mut encoder = self
-            .gpu
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("view.composite"),
-            });
-        let extra = self.egui_renderer.update_buffers(
-            &self.gpu.device,
-            &self.gpu.queue,
-            &mut encoder,
-            &jobs,
-            &screen,
-        );
-        let target = frame
-            .texture
-            .create_view(&wgpu::TextureViewDescriptor::default());
-        self.composite(&mut encoder, &target, &jobs, &screen);
-        // The last frame of a --screenshot run goes to an offscreen copy as well.
-        let last = args.frames.is_some_and(|n| self.presented + 1 >= n);
-        let shot = match (&args.screenshot, last) {
-            (Some(_), true) => {
-                let tex = self.gpu.device.create_texture(&wgpu::TextureDescriptor {
-                    label: Some("view.screenshot"),
-                    size: wgpu::Extent3d {
-                        width: self.config.width,
-                        height: self.config.height,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: self.config.format,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-                    view_formats: &[],
-                });
-                let view = tex.create_view(&wgpu::TextureViewDescriptor::default());
-                self.composite(&mut encoder, &view, &jobs, &screen);
-                Some(tex)
-            }
-            _ => None,
-        };
-        self.gpu
-            .queue
-            .submit(extra.into_iter().chain([encoder.finish()]));
-        let cpu_ms = cpu_start
-            .elapsed()
-            .saturating_sub(acquire_wait)
-            .as_secs_f64()
-            * 1e3;
-        self.window.pre_present_notify();
-        self.gpu.queue.present(frame);
-        self.free_egui_textures(&to_free);
-
-        if let (Some(tex), Some(path)) = (shot, &args.screenshot) {
-            self.write_screenshot(&tex, path)?;
-        }
-        self.check_gpu(args)?;
-
-        // ---- timings for the overlay
-        self.timings.frame_ms = ema(self.timings.frame_ms, frame_ms);
-        self.timings.cpu_ms = ema(self.timings.cpu_ms, cpu_ms);
-        if let Some(g) = panel::total_gpu_ms(&self.renderer.gpu_times) {
-            self.timings.gpu_ms = ema(self.timings.gpu_ms, g);
-        }
-        Ok(true)
-    }
-
-    /// Blit the renderer's output over `target`, then draw egui on top.
-    fn composite(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        target: &wgpu::TextureView,
-        jobs: &[egui::ClippedPrimitive],
-        screen: &egui_wgpu::ScreenDescriptor,
-    ) {
-        let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("view.composite"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: target,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        let mut pass = pass.forget_lifetime();
-        self.blit.draw(&mut pass);
-        self.egui_renderer.render(&mut pass, jobs, screen);
-    }
-
-    /// Free the textures egui no longer needs (after painting).
-    fn free_egui_textures(&mut self, ids: &[egui::TextureId]) {
-        for id in ids {
-            self.egui_renderer.free_texture(id);
-        }
     }
 }
 

@@ -19,11 +19,17 @@ use seafrost::schema::{Panel, PanelVisitor};
 /// Options of the viewer itself (not of the renderer).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ViewerOptions {
-    /// Renderer resolution as a fraction of the window's physical size (the blit upscales).
+    /// Renderer resolution as a fraction of the window's physical size (the blit upscales);
+    /// with the adaptive scale on, the most it renders at.
     pub render_scale: f32,
     /// Present with vsync (Fifo) or as fast as possible.
     pub vsync: bool,
     pub show_stats: bool,
+    /// The frame rate motion is rendered at (`super::motion`): the scene's `[camera] fps`.
+    pub nominal_fps: f32,
+    /// Lower the render scale while anything moves to hold `target_fps` (`super::adaptive`).
+    pub adaptive: bool,
+    pub target_fps: f32,
 }
 
 impl Default for ViewerOptions {
@@ -32,6 +38,9 @@ impl Default for ViewerOptions {
             render_scale: 1.0,
             vsync: true,
             show_stats: true,
+            nominal_fps: 30.0,
+            adaptive: true,
+            target_fps: super::adaptive::DEFAULT_TARGET_FPS,
         }
     }
 }
@@ -90,13 +99,17 @@ pub struct PanelState<'a> {
     pub scheduled_look: Option<&'a seafrost::post::grade::Look>,
 }
 
-/// The whole settings panel: viewer, time, camera, sun, then every renderer subsystem.
-pub fn settings_panel(ui: &mut Ui, p: &mut PanelState<'_>) {
+/// The whole settings panel: viewer, time, camera, sun, the tools (`tools`: compare, capture),
+/// then every renderer subsystem.
+pub fn settings_panel(ui: &mut Ui, p: &mut PanelState<'_>, tools: impl FnOnce(&mut Ui)) {
     ui.heading(format!("seafrost — {}", p.scene_name));
     if let Some(m) = p.message {
         ui.colored_label(egui::Color32::from_rgb(255, 120, 80), m);
     }
-    ui.label("WASD/QE move · right-drag look · shift fast · scroll speed · Esc quits");
+    ui.label(
+        "WASD/QE move · right-drag look · shift fast · scroll speed · space pauses · F12 saves \
+         a picture · Esc quits",
+    );
     ui.separator();
     egui::ScrollArea::vertical()
         .auto_shrink([false, false])
@@ -109,6 +122,7 @@ pub fn settings_panel(ui: &mut Ui, p: &mut PanelState<'_>) {
                 camera_ui(ui, p.fly, p.camera, &p.current_pose)
             });
             section(ui, "Sun", true, |ui| sun_ui(ui, p.sun, p.clock.time));
+            tools(ui);
             render_settings_ui(ui, p.settings, p.max_texture);
             section(ui, "Colour grading", false, |ui| {
                 grade_ui(ui, &mut p.settings.grade, p.scheduled_look)
@@ -160,6 +174,17 @@ fn slider(ui: &mut Ui, v: &mut f32, lo: f32, hi: f32, text: &str) -> egui::Respo
 
 pub fn viewer_ui(ui: &mut Ui, v: &mut ViewerOptions) {
     slider(ui, &mut v.render_scale, 0.25, 1.0, "render scale");
+    ui.checkbox(&mut v.adaptive, "adaptive scale while moving");
+    ui.add_enabled_ui(v.adaptive, |ui| {
+        slider(ui, &mut v.target_fps, 1.0, 60.0, "target fps while moving");
+    });
+    slider(
+        ui,
+        &mut v.nominal_fps,
+        1.0,
+        240.0,
+        "motion at fps (blur, velocity)",
+    );
     ui.checkbox(&mut v.vsync, "vsync");
     ui.checkbox(&mut v.show_stats, "stats overlay");
 }
@@ -420,6 +445,11 @@ pub struct Timings {
     pub cpu_ms: f64,
     /// Sum of the per-pass GPU times, when the adapter has timestamps.
     pub gpu_ms: Option<f64>,
+    /// The render scale of the last frame, whether the adaptive scale is on, and whether the
+    /// last frame held the settled picture instead of rendering.
+    pub scale: f32,
+    pub adaptive: bool,
+    pub held: bool,
 }
 
 /// The stats overlay: frame times, draw calls, triangles, and one row per pass. Small text, so
@@ -443,6 +473,16 @@ pub fn stats_ui(
     ui.label(format!(
         "{}×{} · frame {:.2} ms · {fps:.1} fps",
         size.0, size.1, t.frame_ms
+    ));
+    ui.label(format!(
+        "render scale {:.2}{}{}",
+        t.scale,
+        if t.adaptive { " (adaptive)" } else { "" },
+        if t.held {
+            " · settled, not re-rendering"
+        } else {
+            ""
+        }
     ));
     let gpu = t
         .gpu_ms
@@ -566,6 +606,7 @@ mod tests {
         let mut fly = FlyCamera::new();
         let mut clock = Clock::new(0.0);
         let mut viewer = ViewerOptions::default();
+        let mut tools = super::super::tools::Tools::default();
         for _ in 0..3 {
             let out = ctx.run_ui(egui::RawInput::default(), |ui| {
                 let mut p = PanelState {
@@ -586,7 +627,18 @@ mod tests {
                     scene_name: "test",
                     scheduled_look: None,
                 };
-                settings_panel(ui, &mut p);
+                // The tools' sections too (collapsed), with a recording in progress.
+                settings_panel(ui, &mut p, |ui| {
+                    let mut message = None;
+                    let actions = super::super::tools::tools_ui(
+                        ui,
+                        &mut tools,
+                        Some((0.5, "frame 3/6".into())),
+                        None,
+                        &mut message,
+                    );
+                    assert!(actions.is_empty(), "nothing was clicked");
+                });
                 stats_ui(
                     ui,
                     "adapter",
@@ -595,6 +647,9 @@ mod tests {
                         frame_ms: 16.0,
                         cpu_ms: 3.0,
                         gpu_ms: None,
+                        scale: 0.5,
+                        adaptive: true,
+                        held: false,
                     },
                     &FrameStats::default(),
                     &[],

@@ -139,6 +139,14 @@ impl Viewer {
         self.blit = parts.blit;
         self.egui_renderer = parts.egui_renderer;
         self.gpu = parts.gpu;
+        // Everything else that lived on the old device: the split view's pass and texture, the
+        // scopes, the B-side blit, and a recording in progress (its renderer).
+        self.blit_b = Blit::new(&self.gpu, self.config.format);
+        self.tools.split.drop_gpu();
+        self.scopes = super::scopes_view::ScopesView::new();
+        if self.recording.take().is_some() {
+            self.tools.last_written = Some("the recording stopped: the GPU device was lost".into());
+        }
         let (ctx, state) = egui_for(&self.window, &self.gpu);
         self.egui_ctx = ctx;
         self.egui_state = state;

@@ -46,6 +46,7 @@ pub(super) fn camera(ground: &Ground, pier: &PierFrame, mill: &MillSite) -> Came
         fov_y_deg: 55.0,
         near: 0.2,
         far: 2500.0,
+        fps: None,
         duration: 40.0,
         keys: vec![
             key([150.0, 14.0, 95.0], [40.0, 6.0, 5.0]),
