@@ -363,6 +363,13 @@ fn out_of_range_values_are_located() {
         "fov_y_deg = 500.0",
         &["fov_y_deg"],
     );
+    // The nominal frame rate (the viewer's motion step) is in [1, 240].
+    expect_error(
+        &base_with("fov_y_deg = 50.0", "fov_y_deg = 50.0\nfps = 0.0"),
+        d,
+        "fps = 0.0",
+        &["camera.fps", "[1, 240]"],
+    );
     // The camera's and the sun's ranges come from their schema (`seafrost::scene::{Camera,
     // Sun}`): a near plane at 1e-38 (a black frame before) and a sun azimuth of 1e9 are located.
     expect_error(
