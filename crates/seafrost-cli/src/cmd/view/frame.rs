@@ -188,9 +188,8 @@ impl Viewer {
             }
             None => self.blit.set_source(&self.gpu, self.renderer.output()),
         }
-        if self.tools.show_scopes && !hold {
-            self.scopes
-                .record(&self.gpu, self.renderer.output(), self.renderer.size());
+        if self.tools.show_scopes && (!hold || self.scopes.needs_counts()) {
+            self.scopes.record(&self.gpu, self.renderer.output());
         }
         self.scopes.poll(&self.gpu);
         if self.capture_pending && !hold {
