@@ -6,6 +6,7 @@ pub mod finish;
 pub mod fxaa;
 pub mod grade;
 pub mod motion_blur;
+pub mod scopes;
 pub mod sun_shafts;
 pub mod supersample;
 pub mod tonemap;
