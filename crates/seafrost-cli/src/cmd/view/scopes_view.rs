@@ -104,7 +104,7 @@ impl ScopesView {
                         ui.small("luma");
                         ui.image((luma.id(), egui::vec2(192.0, 96.0)));
                         ui.small("RGB parade");
-                        ui.image((parade.id(), egui::vec2(192.0, 96.0)));
+                        ui.image((parade.id(), egui::vec2(288.0, 96.0)));
                     });
                     ui.vertical(|ui| {
                         ui.small("vectorscope");
