@@ -335,3 +335,57 @@ fn a_broken_look_keeps_the_last_good_picture() {
         "warning-coloured pixels in the panel: {with} with the error, {without} without"
     );
 }
+
+/// `--compare ungraded --scopes`: left of the divider the graded frame (this look is grey),
+/// right of it the same frame before grading (colourful), and the scopes window in the
+/// bottom-right corner (dark, where the scene there is lit). A look that does not load is bad
+/// input (exit 2) before any window opens.
+#[test]
+fn looks_side_by_side_and_scopes() {
+    let d = out_dir("view_compare");
+    let scene = write_scene(&d, "[adjust]\nsaturation = 0.0\n");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_seafrost"))
+        .arg("view")
+        .arg(&scene)
+        .args(["--compare", "no-such-look.toml", "--frames", "1"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("--compare") && err.contains("no-such-look.toml"), "{err}");
+    let Some(mut cmd) = xvfb() else { return };
+    let window = d.join("window.png");
+    cmd.arg("view")
+        .arg(&scene)
+        .args(["--width", "960", "--height", "540", "--time", "1", "--pause"])
+        .args(["--compare", "ungraded", "--scopes", "--frames", "6"])
+        .arg("--window-screenshot")
+        .arg(&window);
+    let o = output_within(cmd, Duration::from_secs(600));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "stderr:\n{err}");
+    assert!(!err.contains("validation"), "{err}");
+    let (w, h, px) = rgb(&window);
+    assert_eq!((w, h), (960, 540));
+    let region = |x0: u32, x1: u32, y0: u32, y1: u32| -> (f64, f64) {
+        let (mut chroma, mut dark, mut n) = (0.0, 0.0, 0.0);
+        for y in y0..y1 {
+            for x in x0..x1 {
+                let i = ((y * w + x) * 3) as usize;
+                let p = &px[i..i + 3];
+                chroma += f64::from(p.iter().max().unwrap() - p.iter().min().unwrap());
+                dark += f64::from(u8::from(p.iter().all(|&c| c < 40)));
+                n += 1.0;
+            }
+        }
+        (chroma / n, dark / n)
+    };
+    // The divider is at the middle (x = 480); the panel covers the left ~370 pixels.
+    let (a, _) = region(400, 470, 200, 330);
+    let (b, _) = region(490, 560, 200, 330);
+    eprintln!("mean chroma: A {a:.1}, B {b:.1}");
+    assert!(a < 3.0, "A (graded, saturation 0) is grey: {a:.1}");
+    assert!(b > 15.0, "B (ungraded) is in colour: {b:.1}");
+    let (_, dark) = region(w - 150, w - 40, h - 110, h - 30);
+    assert!(dark > 0.6, "the scopes window covers the corner: {dark:.2} dark");
+}
