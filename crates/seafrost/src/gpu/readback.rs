@@ -9,8 +9,19 @@ fn texel_size(format: wgpu::TextureFormat) -> Result<u32, GpuError> {
         .ok_or_else(|| GpuError::Readback(format!("cannot read back {format:?}")))
 }
 
-/// Read mip 0, layer `layer` of a 2D colour texture into tightly packed rows.
+/// Read mip 0, layer `layer` of a 2D colour texture (made with `COPY_SRC`) into tightly
+/// packed rows.
 pub fn read_texture(gpu: &Gpu, texture: &wgpu::Texture, layer: u32) -> Result<Vec<u8>, GpuError> {
+    if !texture.usage().contains(wgpu::TextureUsages::COPY_SRC) {
+        return Err(GpuError::Readback(format!(
+            "the texture ({:?}) was made without COPY_SRC usage",
+            texture.format()
+        )));
+    }
+    gpu.scoped(|| read_layer(gpu, texture, layer))
+}
+
+fn read_layer(gpu: &Gpu, texture: &wgpu::Texture, layer: u32) -> Result<Vec<u8>, GpuError> {
     let (w, h) = (texture.width(), texture.height());
     let bpp = texel_size(texture.format())?;
     let unpadded = w * bpp;
@@ -137,25 +148,16 @@ pub fn half_to_f32(h: u16) -> f32 {
     f32::from_bits(bits)
 }
 
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn half_conversion() {
-        use super::half_to_f32;
-        assert_eq!(half_to_f32(0x3c00), 1.0);
-        assert_eq!(half_to_f32(0xc000), -2.0);
-        assert_eq!(half_to_f32(0x7bff), 65504.0);
-        assert!((half_to_f32(0x0001) - 5.960_464_5e-8).abs() < 1e-12);
-        assert_eq!(half_to_f32(0x3555), 0.333_251_95);
-    }
-}
-
 /// Read the first `count` floats of a buffer that has `COPY_SRC` usage.
 pub fn read_buffer_f32(
     gpu: &Gpu,
     buffer: &wgpu::Buffer,
     count: usize,
 ) -> Result<Vec<f32>, GpuError> {
+    gpu.scoped(|| read_buffer(gpu, buffer, count))
+}
+
+fn read_buffer(gpu: &Gpu, buffer: &wgpu::Buffer, count: usize) -> Result<Vec<f32>, GpuError> {
     let size = (count * 4).div_ceil(4) as u64 * 4;
     let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("readback.buffer"),
@@ -186,4 +188,17 @@ pub fn read_buffer_f32(
     };
     staging.unmap();
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn half_conversion() {
+        use super::half_to_f32;
+        assert_eq!(half_to_f32(0x3c00), 1.0);
+        assert_eq!(half_to_f32(0xc000), -2.0);
+        assert_eq!(half_to_f32(0x7bff), 65504.0);
+        assert!((half_to_f32(0x0001) - 5.960_464_5e-8).abs() < 1e-12);
+        assert_eq!(half_to_f32(0x3555), 0.333_251_95);
+    }
 }

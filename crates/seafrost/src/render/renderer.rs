@@ -1,6 +1,6 @@
 //! The renderer: it owns the scene on the GPU, the targets and the effects, and renders a
-//! frame in two steps — [`prepare`](super::prepare) computes the frame context once, then the
-//! [schedule](super::schedule) records every pass in order into one command buffer.
+//! frame in two steps — [`prepare`] computes the frame context once, then the
+//! [schedule] records every pass in order into one command buffer.
 
 use super::effects::Effects;
 use super::prepare;
@@ -66,8 +66,22 @@ fn check_size(gpu: &Gpu, size: (u32, u32)) -> Result<(), RenderError> {
 }
 
 impl Renderer {
-    /// Upload `scene` and build every pipeline for `size` (width, height).
+    /// Upload `scene` and build every pipeline for `size` (width, height). Any wgpu error on
+    /// the way (a bug) is [`GpuError::Validation`], on seafrost's device or a caller's
+    /// ([`Gpu::from_parts`]).
     pub fn new(
+        gpu: &Gpu,
+        scene: &Scene,
+        size: (u32, u32),
+        settings: RenderSettings,
+    ) -> Result<Renderer, RenderError> {
+        let renderer = gpu.scoped(|| Self::build(gpu, scene, size, settings))?;
+        // Shader or pipeline errors are bugs; report them here rather than on the first frame.
+        gpu.check_errors()?;
+        Ok(renderer)
+    }
+
+    fn build(
         gpu: &Gpu,
         scene: &Scene,
         size: (u32, u32),
@@ -149,8 +163,6 @@ impl Renderer {
                 message: e.to_string(),
             })
         })?;
-        // Shader or pipeline errors are bugs; report them here rather than on the first frame.
-        gpu.check_errors()?;
         Ok(Renderer {
             settings,
             targets: Targets::new(gpu, size),
@@ -210,13 +222,15 @@ impl Renderer {
             return Ok(());
         }
         check_size(gpu, size)?;
-        self.targets = Targets::new(gpu, size);
-        let e = &mut self.effects;
-        e.finish.resize(gpu, size);
-        e.motion_blur.resize(gpu, size);
-        e.sun_shafts
-            .resize(gpu, size, self.settings.sun_shafts.downsample);
-        e.reference = None;
+        gpu.scoped(|| {
+            self.targets = Targets::new(gpu, size);
+            let e = &mut self.effects;
+            e.finish.resize(gpu, size);
+            e.motion_blur.resize(gpu, size);
+            e.sun_shafts
+                .resize(gpu, size, self.settings.sun_shafts.downsample);
+            e.reference = None;
+        });
         Ok(())
     }
 
@@ -288,7 +302,7 @@ impl Renderer {
         scene: &Scene,
         input: &FrameInput,
     ) -> Result<(), RenderError> {
-        self.render_frame(gpu, scene, input, false)
+        gpu.scoped(|| self.render_frame(gpu, scene, input, false))
     }
 
     fn render_frame(
@@ -354,6 +368,15 @@ impl Renderer {
     /// and object blur off, sum their HDR images, and bloom, expose and tonemap the mean as
     /// one frame. The result is in [`Renderer::output`] and [`Renderer::hdr`].
     pub fn render_motion_reference(
+        &mut self,
+        gpu: &Gpu,
+        scene: &Scene,
+        subframes: &[FrameInput],
+    ) -> Result<(), RenderError> {
+        gpu.scoped(|| self.motion_reference_frames(gpu, scene, subframes))
+    }
+
+    fn motion_reference_frames(
         &mut self,
         gpu: &Gpu,
         scene: &Scene,
