@@ -354,21 +354,24 @@ fn grade_on_gpu(
         usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
         view_formats: &[],
     });
-    let mut pass = GradePass::new(gpu, out_format);
+    // The target formats chosen above are all ones the pass takes: an error here is a bug.
+    let mut pass = GradePass::new(gpu, out_format).map_err(CliError::runtime)?;
     let mut enc = gpu
         .device
         .create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("grade"),
         });
-    let recorded = pass.record(
-        gpu,
-        &mut enc,
-        &input.create_view(&Default::default()),
-        &output.create_view(&Default::default()),
-        (w, h),
-        look,
-        frame,
-    );
+    let recorded = pass
+        .record(
+            gpu,
+            &mut enc,
+            &input.create_view(&Default::default()),
+            &output.create_view(&Default::default()),
+            (w, h),
+            look,
+            frame,
+        )
+        .map_err(CliError::runtime)?;
     gpu.queue.submit([enc.finish()]);
     gpu.check_errors().map_err(common::gpu_error)?;
     if !recorded {

@@ -27,9 +27,9 @@ impl Finish {
         Finish {
             bloom: Bloom::new(gpu, size),
             exposure: AutoExposure::new(gpu),
-            tonemap: TonemapPass::new(gpu, OUTPUT_FORMAT),
-            tonemap_ldr: TonemapPass::new(gpu, LDR_FORMAT),
-            grade: GradePass::new(gpu, OUTPUT_FORMAT),
+            tonemap: TonemapPass::build(gpu, OUTPUT_FORMAT),
+            tonemap_ldr: TonemapPass::build(gpu, LDR_FORMAT),
+            grade: GradePass::build(gpu, OUTPUT_FORMAT),
             bloom_result: None,
         }
     }
@@ -51,7 +51,7 @@ impl Finish {
         }
         let bloom = &self.bloom;
         let v = rec.scope(names::BLOOM, |enc, stats, tg| {
-            let v = bloom.record(ctx.gpu, enc, tg.hdr_current(), s.radius);
+            let v = bloom.encode(ctx.gpu, enc, tg.hdr_current(), s.radius);
             stats.ran(names::BLOOM);
             stats.pass(names::BLOOM).draw_calls += bloom.passes();
             v
@@ -71,7 +71,7 @@ impl Finish {
             return false;
         }
         rec.scope(names::EXPOSURE, |enc, stats, tg| {
-            self.exposure.record(
+            self.exposure.encode(
                 ctx.gpu,
                 enc,
                 tg.hdr_current(),
@@ -113,7 +113,7 @@ impl Finish {
         });
         rec.scope(names::TONEMAP, |enc, stats, tg| {
             let target = tg.current(slot).expect("a colour slot").1;
-            pass.record(
+            pass.encode(
                 ctx.gpu,
                 enc,
                 tg.hdr_current(),
@@ -142,7 +142,7 @@ impl Finish {
         rec.scope(names::GRADE, |enc, stats, tg| {
             let input = tg.current(Slot::Ldr).expect("ldr").1;
             let output = tg.current(Slot::Output).expect("output").1;
-            let ran = grade.record(
+            let ran = grade.encode(
                 ctx.gpu,
                 enc,
                 input,
@@ -150,6 +150,7 @@ impl Finish {
                 ctx.size,
                 look,
                 ctx.frames_rendered as u32,
+                None,
             );
             if ran {
                 stats.draw(names::GRADE, 1);

@@ -89,9 +89,9 @@ impl Supersampled {
             n,
             size,
             settings,
-            down: DownsamplePass::new(gpu, OUTPUT_FORMAT),
-            down_ldr: DownsamplePass::new(gpu, LDR_FORMAT),
-            grade: GradePass::new(gpu, OUTPUT_FORMAT),
+            down: DownsamplePass::build(gpu, OUTPUT_FORMAT),
+            down_ldr: DownsamplePass::build(gpu, LDR_FORMAT),
+            grade: GradePass::build(gpu, OUTPUT_FORMAT),
             ldr: util::render_target(gpu, "supersample.ldr", size, LDR_FORMAT, src),
             output: util::render_target(gpu, "supersample.output", size, OUTPUT_FORMAT, src),
             frames: 0,
@@ -129,35 +129,37 @@ impl Supersampled {
     /// The box filter of the renderer's output, then the look of the hour at `time`.
     fn resolve(&mut self, gpu: &Gpu, scene: &Scene, time: f32) -> Result<(), RenderError> {
         let look = self.settings.grade.effective(scene.sun.hour_at(time));
-        let mut enc = gpu
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("supersample"),
-            });
-        let input = self
-            .renderer
-            .targets()
-            .current(Slot::Ldr)
-            .expect("the LDR pair")
-            .1
-            .clone();
-        let out = self
-            .output
-            .create_view(&wgpu::TextureViewDescriptor::default());
-        match &look {
-            Some(look) => {
-                let ldr = self
-                    .ldr
-                    .create_view(&wgpu::TextureViewDescriptor::default());
-                self.down_ldr
-                    .record(gpu, &mut enc, &input, &ldr, self.n, true);
-                let frame = self.frames as u32;
-                self.grade
-                    .record(gpu, &mut enc, &ldr, &out, self.size, look, frame);
+        gpu.scoped(|| {
+            let mut enc = gpu
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                    label: Some("supersample"),
+                });
+            let input = self
+                .renderer
+                .targets()
+                .current(Slot::Ldr)
+                .expect("the LDR pair")
+                .1
+                .clone();
+            let out = self
+                .output
+                .create_view(&wgpu::TextureViewDescriptor::default());
+            match &look {
+                Some(look) => {
+                    let ldr = self
+                        .ldr
+                        .create_view(&wgpu::TextureViewDescriptor::default());
+                    self.down_ldr
+                        .encode(gpu, &mut enc, &input, &ldr, self.n, true);
+                    let frame = self.frames as u32;
+                    self.grade
+                        .encode(gpu, &mut enc, &ldr, &out, self.size, look, frame, None);
+                }
+                None => self.down.encode(gpu, &mut enc, &input, &out, self.n, true),
             }
-            None => self.down.record(gpu, &mut enc, &input, &out, self.n, true),
-        }
-        gpu.queue.submit([enc.finish()]);
+            gpu.queue.submit([enc.finish()]);
+        });
         self.frames += 1;
         gpu.check_errors()?;
         Ok(())

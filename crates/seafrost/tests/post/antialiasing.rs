@@ -104,7 +104,7 @@ fn fxaa_gpu_matches_the_cpu_twin() {
     let (w, h) = (64, 48);
     let bytes = hard_edges(w, h);
     let input = upload(&gpu, (w, h), &bytes);
-    let pass = FxaaPass::new(&gpu, RGBA8);
+    let pass = FxaaPass::new(&gpu, RGBA8).expect("an accepted format");
     let img = cpu::Image::from_rgba8(w, h, &bytes);
     let tuned = AntialiasingSettings {
         mode: Antialiasing::Fxaa,
@@ -125,6 +125,7 @@ fn fxaa_gpu_matches_the_cpu_twin() {
     ] {
         let got = run_into(&gpu, (w, h), |enc, out| {
             pass.record_into(&gpu, enc, &view(&input), out, (w, h), &s)
+                .expect("accepted textures")
         });
         let want = cpu::fxaa(&img, &s).to_rgba8();
         let changed = want.iter().zip(&bytes).filter(|(a, b)| a != b).count();
@@ -178,9 +179,10 @@ fn downsample_gpu_matches_the_cpu_reference() {
             }
         }
         let input = upload(&gpu, (bw, bh), &bytes);
-        let pass = DownsamplePass::new(&gpu, RGBA8);
+        let pass = DownsamplePass::new(&gpu, RGBA8).expect("an accepted format");
         let got = run_into(&gpu, (w, h), |enc, out| {
             pass.record(&gpu, enc, &view(&input), out, n, true)
+                .expect("accepted textures")
         });
         let big = cpu::Image::from_rgba8(bw, bh, &bytes);
         let want = cpu::Image::new(w, h, downsample_cpu(&big.pixels, (w, h), n, true)).to_rgba8();

@@ -166,15 +166,17 @@ fn grade_gpu(
         wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
     );
     let mut enc = gpu.device.create_command_encoder(&Default::default());
-    let recorded = pass.record(
-        gpu,
-        &mut enc,
-        &input.create_view(&Default::default()),
-        &output.create_view(&Default::default()),
-        (w, h),
-        look,
-        frame,
-    );
+    let recorded = pass
+        .record(
+            gpu,
+            &mut enc,
+            &input.create_view(&Default::default()),
+            &output.create_view(&Default::default()),
+            (w, h),
+            look,
+            frame,
+        )
+        .expect("accepted textures");
     gpu.queue.submit([enc.finish()]);
     assert_no_gpu_errors(gpu);
     if !recorded {
@@ -434,7 +436,7 @@ fn compare_all(
     let out_format = out_format.unwrap_or_else(|| float_target(&gpu));
     let px = test_pixels(W, H, levels);
     let img = cpu::Image::new(W, H, px.clone());
-    let mut pass = GradePass::new(&gpu, out_format);
+    let mut pass = GradePass::new(&gpu, out_format).expect("an accepted format");
     let quantize = out_format == wgpu::TextureFormat::Rgba8Unorm;
     let mut failures = Vec::new();
     for (name, look) in operation_looks() {
@@ -502,7 +504,8 @@ fn srgb_target_stores_display_values() {
     let gpu = gpu();
     let px = test_pixels(W, H, 255.0);
     let img = cpu::Image::new(W, H, px.clone());
-    let mut pass = GradePass::new(&gpu, wgpu::TextureFormat::Rgba8UnormSrgb);
+    let mut pass =
+        GradePass::new(&gpu, wgpu::TextureFormat::Rgba8UnormSrgb).expect("an accepted format");
     let look = look_with(|l| l.adjust.contrast = 1.3);
     let got = grade_gpu(
         &gpu,
@@ -526,7 +529,8 @@ fn srgb_target_stores_display_values() {
 #[test]
 fn identity_look_records_nothing() {
     let gpu = gpu();
-    let mut pass = GradePass::new(&gpu, wgpu::TextureFormat::Rgba8Unorm);
+    let mut pass =
+        GradePass::new(&gpu, wgpu::TextureFormat::Rgba8Unorm).expect("an accepted format");
     let px = test_pixels(W, H, 255.0);
     let mut look = Look::default();
     assert!(
@@ -584,7 +588,8 @@ fn rgba8_output_rounds_to_nearest() {
     // A nearly-identity look (brightness 1 + 1e-6), so the pass runs and changes nothing that
     // matters.
     let look = look_with(|l| l.adjust.brightness = 1.000_001);
-    let mut pass = GradePass::new(&gpu, wgpu::TextureFormat::Rgba8Unorm);
+    let mut pass =
+        GradePass::new(&gpu, wgpu::TextureFormat::Rgba8Unorm).expect("an accepted format");
     let input = upload(&gpu, wgpu::TextureFormat::Rgba32Float, w, h, &px);
     let output = texture(
         &gpu,
@@ -594,15 +599,18 @@ fn rgba8_output_rounds_to_nearest() {
         wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
     );
     let mut enc = gpu.device.create_command_encoder(&Default::default());
-    assert!(pass.record(
-        &gpu,
-        &mut enc,
-        &input.create_view(&Default::default()),
-        &output.create_view(&Default::default()),
-        (w, h),
-        &look,
-        0
-    ));
+    assert!(
+        pass.record(
+            &gpu,
+            &mut enc,
+            &input.create_view(&Default::default()),
+            &output.create_view(&Default::default()),
+            (w, h),
+            &look,
+            0
+        )
+        .expect("accepted textures")
+    );
     gpu.queue.submit([enc.finish()]);
     let got = readback::read_rgba8(&gpu, &output).unwrap();
     assert_no_gpu_errors(&gpu);
@@ -642,7 +650,7 @@ fn grain_statistics() {
     let gpu = gpu();
     let (w, h) = (256u32, 256u32);
     let grey = |v: f32| vec![[v, v, v, 1.0]; (w * h) as usize];
-    let mut pass = GradePass::new(&gpu, float_target(&gpu));
+    let mut pass = GradePass::new(&gpu, float_target(&gpu)).expect("an accepted format");
     let f32in = wgpu::TextureFormat::Rgba32Float;
     let mut last_sd = 0.0;
     for amount in [0.02f32, 0.05, 0.1, 0.2] {
@@ -745,7 +753,7 @@ fn pass_reuse_and_subregion() {
     } else {
         0.0
     };
-    let mut pass = GradePass::new(&gpu, target);
+    let mut pass = GradePass::new(&gpu, target).expect("an accepted format");
     let looks = operation_looks();
     let px = test_pixels(W, H, 255.0);
     let img = cpu::Image::new(W, H, px.clone());
@@ -779,15 +787,18 @@ fn pass_reuse_and_subregion() {
         wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
     );
     let mut enc = gpu.device.create_command_encoder(&Default::default());
-    assert!(pass.record(
-        &gpu,
-        &mut enc,
-        &input.create_view(&Default::default()),
-        &output.create_view(&Default::default()),
-        (40, 30),
-        &look,
-        0
-    ));
+    assert!(
+        pass.record(
+            &gpu,
+            &mut enc,
+            &input.create_view(&Default::default()),
+            &output.create_view(&Default::default()),
+            (40, 30),
+            &look,
+            0
+        )
+        .expect("accepted textures")
+    );
     gpu.queue.submit([enc.finish()]);
     let got = readback::read_rgba_f32(&gpu, &output).unwrap();
     assert_no_gpu_errors(&gpu);
@@ -813,7 +824,8 @@ fn timestamps_if_supported() {
         return;
     }
     let (w, h) = (320, 180);
-    let mut pass = GradePass::new(&gpu, wgpu::TextureFormat::Rgba8Unorm);
+    let mut pass =
+        GradePass::new(&gpu, wgpu::TextureFormat::Rgba8Unorm).expect("an accepted format");
     let input = upload(
         &gpu,
         wgpu::TextureFormat::Rgba16Float,
@@ -835,20 +847,23 @@ fn timestamps_if_supported() {
     });
     let mut enc = gpu.device.create_command_encoder(&Default::default());
     let look = look_with(|l| l.adjust.saturation = 1.2);
-    assert!(pass.record_timed(
-        &gpu,
-        &mut enc,
-        &input.create_view(&Default::default()),
-        &output.create_view(&Default::default()),
-        (w, h),
-        &look,
-        0,
-        Some(wgpu::RenderPassTimestampWrites {
-            query_set: &qs,
-            beginning_of_pass_write_index: Some(0),
-            end_of_pass_write_index: Some(1)
-        }),
-    ));
+    assert!(
+        pass.record_timed(
+            &gpu,
+            &mut enc,
+            &input.create_view(&Default::default()),
+            &output.create_view(&Default::default()),
+            (w, h),
+            &look,
+            0,
+            Some(wgpu::RenderPassTimestampWrites {
+                query_set: &qs,
+                beginning_of_pass_write_index: Some(0),
+                end_of_pass_write_index: Some(1)
+            }),
+        )
+        .expect("accepted textures")
+    );
     gpu.queue.submit([enc.finish()]);
     assert_no_gpu_errors(&gpu);
 }
@@ -869,7 +884,8 @@ fn malformed_lut_in_code_is_left_out() {
     look.lut = Some(LookLut::from_cube(Cube::from_3d(None, bad)));
     assert!(look.validate().is_err());
     let px = test_pixels(W, H, 255.0);
-    let mut pass = GradePass::new(&gpu, wgpu::TextureFormat::Rgba8Unorm);
+    let mut pass =
+        GradePass::new(&gpu, wgpu::TextureFormat::Rgba8Unorm).expect("an accepted format");
     let got = grade_gpu(
         &gpu,
         &mut pass,

@@ -86,7 +86,8 @@ fn grade_pass_gpu_time_1080p() {
         ("crysis.toml (sharpen, 2-7, grain)", &crysis),
         ("crysis.toml + 33^3 LUT", &with_lut),
     ];
-    let mut pass = GradePass::new(&gpu, wgpu::TextureFormat::Rgba8Unorm);
+    let mut pass =
+        GradePass::new(&gpu, wgpu::TextureFormat::Rgba8Unorm).expect("an accepted format");
     let mut samples = vec![Vec::new(); looks.len()];
     // Interleaved, so that load from other processes falls on every look alike.
     for i in 0..N + 2 {
@@ -116,7 +117,10 @@ fn grade_pass_gpu_time_1080p() {
                 beginning_of_pass_write_index: Some(0),
                 end_of_pass_write_index: Some(1),
             });
-            assert!(pass.record_timed(&gpu, &mut enc, &iv, &ov, (w, h), look, i as u32, tw));
+            assert!(
+                pass.record_timed(&gpu, &mut enc, &iv, &ov, (w, h), look, i as u32, tw)
+                    .expect("accepted textures")
+            );
             if let Some(q) = &qs {
                 enc.resolve_query_set(q, 0..2, &resolve, 0);
                 enc.copy_buffer_to_buffer(&resolve, 0, &read, 0, 16);

@@ -229,11 +229,14 @@ fn every_pipeline_is_created_without_validation_errors() {
     let _exposure = AutoExposure::new(&gpu);
     for format in [
         wgpu::TextureFormat::Rgba8Unorm,
+        wgpu::TextureFormat::Bgra8Unorm,
         wgpu::TextureFormat::Rgba8UnormSrgb,
         wgpu::TextureFormat::Bgra8UnormSrgb,
     ] {
-        let _tonemap = TonemapPass::new(&gpu, format);
-        let _grade = GradePass::new(&gpu, format);
+        let _grade = GradePass::new(&gpu, format).expect("the grade takes sRGB targets too");
+        // The tonemapper writes sRGB-encoded values itself: an sRGB target is refused.
+        let tonemap = TonemapPass::new(&gpu, format);
+        assert_eq!(tonemap.is_ok(), !format.is_srgb(), "{format:?}");
     }
     common::assert_no_gpu_errors(&gpu);
 }

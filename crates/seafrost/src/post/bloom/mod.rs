@@ -2,8 +2,13 @@
 //! 3×3 tent, as in Jimenez 2014 ("Next Generation Post Processing in Call of Duty: Advanced
 //! Warfare"). The result is mixed into the scene by the tonemapper:
 //! `c' = lerp(c, bloom, intensity)`, which conserves energy (no threshold, so nothing pops).
+//!
+//! **Formats** ([`Bloom::record`]): the HDR input any colour format sampled as filterable
+//! float (`Rgba16Float`, `Rg11b10Ufloat`, …), of the size the chain was made for; its own mip
+//! chain is `Rgba16Float`. Others are a [`TextureError`].
 
 use crate::gpu::Gpu;
+use crate::gpu::formats::{Accepts, Check, TextureError};
 use crate::gpu::util;
 
 crate::settings_struct! {
@@ -35,6 +40,8 @@ pub const WGSL: &str = include_str!("bloom.wgsl");
 const MAX_LEVELS: u32 = 6;
 
 pub struct Bloom {
+    /// The full-resolution size the chain was made for.
+    size: (u32, u32),
     texture: wgpu::Texture,
     views: Vec<wgpu::TextureView>,
     sizes: Vec<(u32, u32)>,
@@ -114,6 +121,7 @@ impl Bloom {
             .map(|_| util::uniform_buffer(gpu, "bloom.params", 16))
             .collect();
         Bloom {
+            size: (w, h),
             texture,
             views,
             sizes,
@@ -135,9 +143,28 @@ impl Bloom {
         &self.views[i]
     }
 
-    /// Record the chain from `hdr`; returns the index of the result view (mip 0), whose value
-    /// is the average of all levels.
+    /// Record the chain from `hdr` (of the size given to [`Bloom::new`]); returns the index of
+    /// the result view (mip 0), whose value is the sum of all levels (divide by
+    /// [`Bloom::levels`] for their average), or [`TextureError`] (recording nothing).
     pub fn record(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        hdr: &wgpu::TextureView,
+        radius: f32,
+    ) -> Result<usize, TextureError> {
+        let check = Check::new(gpu, crate::frame::names::BLOOM);
+        let input = Accepts::Float {
+            filtered: true,
+            srgb: true,
+        };
+        check.input("HDR input", hdr, input)?;
+        check.size("HDR input", hdr, self.size)?;
+        Ok(gpu.scoped(|| self.encode(gpu, encoder, hdr, radius)))
+    }
+
+    /// [`Bloom::record`] without the checks, for the renderer's own targets.
+    pub(crate) fn encode(
         &self,
         gpu: &Gpu,
         encoder: &mut wgpu::CommandEncoder,

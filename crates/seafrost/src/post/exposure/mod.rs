@@ -3,12 +3,16 @@
 //! 2014 (EV100 and the saturation-based exposure 1 / (1.2 · 2^EV100)).
 //!
 //! The exposure never leaves the GPU: the tonemapper reads the multiplier from [`buffer`].
-//! [`ExposureSettings`](ExposureSettings) gives the EV range, the compensation
+//! [`ExposureSettings`] gives the EV range, the compensation
 //! and the adaptation speeds (faster toward bright scenes, as eyes do).
+//!
+//! **Formats** ([`AutoExposure::record`]): the HDR input any colour format read as float, of
+//! the size given; others are a [`TextureError`].
 //!
 //! [`buffer`]: AutoExposure::buffer
 
 use crate::gpu::Gpu;
+use crate::gpu::formats::{Accepts, Check, TextureError};
 use crate::gpu::util;
 
 crate::settings_struct! {
@@ -141,8 +145,34 @@ impl AutoExposure {
         &self.state
     }
 
+    /// Record the histogram of `hdr` (`(w, h)` pixels: its size; any colour format read as
+    /// float) and the adaptation of the exposure in [`AutoExposure::buffer`], or
+    /// [`TextureError`] (recording nothing).
     #[allow(clippy::too_many_arguments)]
     pub fn record(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        hdr: &wgpu::TextureView,
+        size: (u32, u32),
+        s: &ExposureSettings,
+        dt: f32,
+        first: bool,
+    ) -> Result<(), TextureError> {
+        let check = Check::new(gpu, crate::frame::names::EXPOSURE);
+        let input = Accepts::Float {
+            filtered: false,
+            srgb: true,
+        };
+        check.input("HDR input", hdr, input)?;
+        check.size("HDR input", hdr, size)?;
+        gpu.scoped(|| self.encode(gpu, encoder, hdr, size, s, dt, first));
+        Ok(())
+    }
+
+    /// [`AutoExposure::record`] without the checks, for the renderer's own targets.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn encode(
         &self,
         gpu: &Gpu,
         encoder: &mut wgpu::CommandEncoder,

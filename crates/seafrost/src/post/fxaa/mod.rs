@@ -22,12 +22,17 @@
 //! **Settings:** `[render] antialiasing = "fxaa"` (or the table `[render.antialiasing]` with
 //! `mode` and the FXAA parameters). "taa" and "smaa" are planned names: the scene file's reader
 //! refuses them, saying they are not built yet.
+//!
+//! **Formats** ([`FxaaPass`]): the input any colour format read as float that is not sRGB
+//! (display-encoded values, `textureLoad`), the output any renderable float colour format that
+//! is not sRGB (it writes the encoded values it read); both of the size given. Others are a
+//! [`TextureError`].
 
 pub mod cpu;
 
 use crate::frame::{FrameContext, Recorder, Slot, names};
 use crate::gpu::Gpu;
-use crate::gpu::formats::OUTPUT_FORMAT;
+use crate::gpu::formats::{Accepts, Check, OUTPUT_FORMAT, TextureError};
 use crate::gpu::util;
 
 pub const WGSL: &str = include_str!("fxaa.wgsl");
@@ -128,15 +133,30 @@ impl FxaaUniform {
 
 /// The FXAA pass: one full-screen triangle from one image into another of `format`.
 pub struct FxaaPass {
+    format: wgpu::TextureFormat,
     pipeline: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
     uniform: wgpu::Buffer,
 }
 
 impl FxaaPass {
-    /// A pass that writes `format` (the renderer's: [`OUTPUT_FORMAT`]). The input is read with
-    /// `textureLoad` (any float format, display-encoded values).
-    pub fn new(gpu: &Gpu, format: wgpu::TextureFormat) -> FxaaPass {
+    /// Display-encoded values read with `textureLoad`: not an sRGB format.
+    const INPUT: Accepts = Accepts::Float {
+        filtered: false,
+        srgb: false,
+    };
+    /// The values it read, filtered: not an sRGB format either.
+    const OUTPUT: Accepts = Accepts::Target { srgb: false };
+
+    /// A pass that writes `format` (the renderer's: [`OUTPUT_FORMAT`]), a renderable float
+    /// colour format that is not sRGB, else [`TextureError::Format`]. The input is read with
+    /// `textureLoad` (any float format that is not sRGB, display-encoded values).
+    pub fn new(gpu: &Gpu, format: wgpu::TextureFormat) -> Result<FxaaPass, TextureError> {
+        Check::new(gpu, names::FXAA).format("output", format, Self::OUTPUT)?;
+        Ok(gpu.scoped(|| Self::build(gpu, format)))
+    }
+
+    fn build(gpu: &Gpu, format: wgpu::TextureFormat) -> FxaaPass {
         let fs = wgpu::ShaderStages::FRAGMENT;
         let layout = gpu
             .device
@@ -159,6 +179,7 @@ impl FxaaPass {
             util::fullscreen_pipeline(gpu, "post.fxaa", &pl, &module, "fs_main", format, None);
         let uniform = util::uniform_buffer(gpu, "post.fxaa", std::mem::size_of::<FxaaUniform>());
         FxaaPass {
+            format,
             pipeline,
             layout,
             uniform,
@@ -167,12 +188,31 @@ impl FxaaPass {
 
     /// A pass for the renderer's output.
     pub fn for_output(gpu: &Gpu) -> FxaaPass {
-        Self::new(gpu, OUTPUT_FORMAT)
+        Self::build(gpu, OUTPUT_FORMAT)
     }
 
-    /// Record FXAA of `input` (`size` pixels) into `output` (the same size). Writes the
-    /// uniform with `queue.write_buffer`: record at most once per submission.
+    /// Record FXAA of `input` (`size` pixels) into `output` (the same size, the pass's
+    /// format), else [`TextureError`]. Writes the uniform with `queue.write_buffer`: record at
+    /// most once per submission.
     pub fn record_into(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        input: &wgpu::TextureView,
+        output: &wgpu::TextureView,
+        size: (u32, u32),
+        s: &AntialiasingSettings,
+    ) -> Result<(), TextureError> {
+        let check = Check::new(gpu, names::FXAA);
+        check.input("input", input, Self::INPUT)?;
+        check.size("input", input, size)?;
+        check.target("output", output, self.format)?;
+        check.size("output", output, size)?;
+        gpu.scoped(|| self.encode(gpu, encoder, input, output, size, s));
+        Ok(())
+    }
+
+    fn encode(
         &self,
         gpu: &Gpu,
         encoder: &mut wgpu::CommandEncoder,
@@ -218,7 +258,7 @@ impl FxaaPass {
                 copy.texture().as_image_copy(),
                 size,
             );
-            self.record_into(ctx.gpu, enc, copy, output, ctx.size, s);
+            self.encode(ctx.gpu, enc, copy, output, ctx.size, s);
             stats.draw(names::FXAA, 1);
         });
         true

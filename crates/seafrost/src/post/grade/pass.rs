@@ -3,6 +3,7 @@
 
 use super::{Cube, Look};
 use crate::gpu::Gpu;
+use crate::gpu::formats::{Accepts, Check, TextureError};
 use std::sync::Arc;
 
 /// The uniform block of `grade.wgsl`. Keep in sync with grade.wgsl (`struct Grade`).
@@ -212,9 +213,25 @@ impl GradePass {
     /// The GPU timing scope name, as `seafrost bench` prints it.
     pub const TIMING_SCOPE: &'static str = crate::frame::names::GRADE;
 
-    /// Create the pass for targets of `output_format` (any renderable colour format; for an
-    /// sRGB format the shader hands linear values to the hardware's encoding).
-    pub fn new(gpu: &Gpu, output_format: wgpu::TextureFormat) -> Self {
+    /// What the pass reads: display-referred values with `textureLoad`, so any colour format
+    /// read as float that is not sRGB (`Rgba16Float`, `Rgba8Unorm`, `Rgba32Float`, …).
+    pub(crate) const INPUT: Accepts = Accepts::Float {
+        filtered: false,
+        srgb: false,
+    };
+    /// What it writes: any renderable float colour format, sRGB ones too.
+    pub(crate) const OUTPUT: Accepts = Accepts::Target { srgb: true };
+
+    /// Create the pass for targets of `output_format` (any renderable float colour format; for
+    /// an sRGB format the shader hands linear values to the hardware's encoding), else
+    /// [`TextureError::Format`].
+    pub fn new(gpu: &Gpu, output_format: wgpu::TextureFormat) -> Result<Self, TextureError> {
+        Check::new(gpu, Self::TIMING_SCOPE).format("output", output_format, Self::OUTPUT)?;
+        Ok(gpu.scoped(|| Self::build(gpu, output_format)))
+    }
+
+    /// [`GradePass::new`] for a format known to be accepted (the renderer's own).
+    pub(crate) fn build(gpu: &Gpu, output_format: wgpu::TextureFormat) -> Self {
         let device = &gpu.device;
         let module = gpu.shader("post.grade", super::WGSL);
         let look_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -348,9 +365,10 @@ impl GradePass {
     }
 
     /// Records the grading of `input` (display-referred values, Rgba16Float or Rgba8Unorm —
-    /// any non-sRGB float-sampled format — read with `textureLoad`) into `output`, over the
-    /// region (0, 0)–`size`; pixels of `output` outside it are left as they were. Returns
-    /// false, recording nothing, when the look is the identity, so the caller keeps `input`.
+    /// any non-sRGB format read as float — read with `textureLoad`) into `output` (of the
+    /// pass's format), over the region (0, 0)–`size`; pixels of `output` outside it are left
+    /// as they were. Returns false, recording nothing, when the look is the identity, so the
+    /// caller keeps `input`; [`TextureError`] (recording nothing) for a texture it cannot use.
     ///
     /// The uniforms are written with `queue.write_buffer`, so record at most once per pass
     /// object per queue submission. The look should be valid ([`Look::validate`]).
@@ -364,13 +382,43 @@ impl GradePass {
         size: (u32, u32),
         look: &Look,
         frame_index: u32,
-    ) -> bool {
+    ) -> Result<bool, TextureError> {
         self.record_timed(gpu, encoder, input, output, size, look, frame_index, None)
     }
 
     /// [`GradePass::record`] with timestamp writes at the start and end of the render pass.
     #[allow(clippy::too_many_arguments)]
     pub fn record_timed(
+        &mut self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        input: &wgpu::TextureView,
+        output: &wgpu::TextureView,
+        size: (u32, u32),
+        look: &Look,
+        frame_index: u32,
+        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) -> Result<bool, TextureError> {
+        let check = Check::new(gpu, Self::TIMING_SCOPE);
+        check.input("input", input, Self::INPUT)?;
+        check.target("output", output, self.output_format)?;
+        Ok(gpu.scoped(|| {
+            self.encode(
+                gpu,
+                encoder,
+                input,
+                output,
+                size,
+                look,
+                frame_index,
+                timestamp_writes,
+            )
+        }))
+    }
+
+    /// [`GradePass::record_timed`] without the checks, for the renderer's own targets.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn encode(
         &mut self,
         gpu: &Gpu,
         encoder: &mut wgpu::CommandEncoder,

@@ -24,7 +24,7 @@ impl Effect<SunShaftsSettings> for SunShafts {
         sp: ShaftsPlan,
     ) {
         rec.scope(names::SUN_SHAFTS, |enc, stats, tg| {
-            let n = SunShafts::record(self, ctx.gpu, enc, s, &sp, tg.hdr_current(), &tg.depth_view);
+            let n = self.encode(ctx.gpu, enc, s, &sp, tg.hdr_current(), &tg.depth_view);
             stats.ran(names::SUN_SHAFTS);
             stats.pass(names::SUN_SHAFTS).draw_calls += n;
         });

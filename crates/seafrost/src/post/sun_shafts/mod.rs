@@ -31,11 +31,18 @@
 //!
 //! [`cpu`] holds the CPU reference of the radial accumulation; `docs/POST.md` discusses what
 //! changed from the seed.
+//!
+//! **Formats** ([`SunShafts::record`]): the HDR colour `Rgba16Float` only (it is read, then
+//! blended into), with `TEXTURE_BINDING | RENDER_ATTACHMENT`; the depth `Depth32Float` only,
+//! with `TEXTURE_BINDING`, holding seafrost's reversed depth with an infinite far plane
+//! ([`crate::camera::projection`]: 0 is the sky, `near / distance` elsewhere); both of the size
+//! given to [`SunShafts::new`]. Others are a [`TextureError`].
 
 pub mod cpu;
 mod effect;
 
 use crate::gpu::Gpu;
+use crate::gpu::formats::{Accepts, Check, DEPTH_FORMAT, HDR_FORMAT, TextureError};
 use crate::gpu::util::{self, layout};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
@@ -294,7 +301,7 @@ impl SunShafts {
             &pl(&src_layout),
             &module,
             "fs_compose",
-            crate::gpu::formats::HDR_FORMAT,
+            HDR_FORMAT,
             Some(blend),
         );
         let sampler = d.create_sampler(&wgpu::SamplerDescriptor {
@@ -438,8 +445,29 @@ impl SunShafts {
     }
 
     /// The whole effect: the mask (reads `hdr` and `depth`), the radial passes, and the
-    /// compose (blends into `hdr`). Returns the number of passes recorded.
+    /// compose (blends into `hdr`). Returns the number of passes recorded, or
+    /// [`TextureError`] (recording nothing) for textures it cannot use (see the module's
+    /// formats).
     pub fn record(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        s: &SunShaftsSettings,
+        plan: &ShaftsPlan,
+        hdr: &wgpu::TextureView,
+        depth: &wgpu::TextureView,
+    ) -> Result<u32, TextureError> {
+        let check = Check::new(gpu, crate::frame::names::SUN_SHAFTS);
+        check.input("HDR colour", hdr, Accepts::Exactly(HDR_FORMAT))?;
+        check.target("HDR colour", hdr, HDR_FORMAT)?;
+        check.size("HDR colour", hdr, self.size)?;
+        check.input("depth", depth, Accepts::Exactly(DEPTH_FORMAT))?;
+        check.size("depth", depth, self.size)?;
+        Ok(gpu.scoped(|| self.encode(gpu, encoder, s, plan, hdr, depth)))
+    }
+
+    /// [`SunShafts::record`] without the checks, for the renderer's own targets.
+    pub(crate) fn encode(
         &self,
         gpu: &Gpu,
         encoder: &mut wgpu::CommandEncoder,

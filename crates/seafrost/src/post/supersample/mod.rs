@@ -14,9 +14,13 @@
 //! (`.exr`) is averaged as it is (linear already) by [`downsample_cpu`].
 //!
 //! [`DownsamplePass`] is the GPU filter; [`downsample_cpu`] its CPU reference, compared in a
-//! test.
+//! test. **Formats:** the input any colour format read as float that is not sRGB, N times
+//! the output's size; the output any renderable float colour format that is not sRGB (the
+//! pass writes encoded values itself when asked to average in linear light). Others are a
+//! [`TextureError`].
 
 use crate::gpu::Gpu;
+use crate::gpu::formats::{Accepts, Check, TextureError};
 use crate::gpu::util;
 
 pub const WGSL: &str = include_str!("downsample.wgsl");
@@ -32,14 +36,29 @@ pub struct DownsampleUniform {
 
 /// The box filter on the GPU: from an image of N·w × N·h pixels into one of w × h.
 pub struct DownsamplePass {
+    format: wgpu::TextureFormat,
     pipeline: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
     uniform: wgpu::Buffer,
 }
 
 impl DownsamplePass {
-    /// A pass that writes `format`.
-    pub fn new(gpu: &Gpu, format: wgpu::TextureFormat) -> DownsamplePass {
+    const NAME: &'static str = "supersample.downsample";
+    const INPUT: Accepts = Accepts::Float {
+        filtered: false,
+        srgb: false,
+    };
+    const OUTPUT: Accepts = Accepts::Target { srgb: false };
+
+    /// A pass that writes `format` (a renderable float colour format, not sRGB), else
+    /// [`TextureError::Format`].
+    pub fn new(gpu: &Gpu, format: wgpu::TextureFormat) -> Result<DownsamplePass, TextureError> {
+        Check::new(gpu, Self::NAME).format("output", format, Self::OUTPUT)?;
+        Ok(gpu.scoped(|| Self::build(gpu, format)))
+    }
+
+    /// [`DownsamplePass::new`] for a format known to be accepted (the renderer's own).
+    pub(crate) fn build(gpu: &Gpu, format: wgpu::TextureFormat) -> DownsamplePass {
         let fs = wgpu::ShaderStages::FRAGMENT;
         let layout = gpu
             .device
@@ -73,6 +92,7 @@ impl DownsamplePass {
             std::mem::size_of::<DownsampleUniform>(),
         );
         DownsamplePass {
+            format,
             pipeline,
             layout,
             uniform,
@@ -81,8 +101,33 @@ impl DownsamplePass {
 
     /// Record the box filter of `input` by `n` into `output` (whose size is the input's / n).
     /// `srgb`: the values are sRGB-encoded (averaged in linear light). Writes the uniform with
-    /// `queue.write_buffer`: record at most once per submission.
+    /// `queue.write_buffer`: record at most once per submission. [`TextureError`] (recording
+    /// nothing) for a texture it cannot use or an input that is not `n` times the output.
     pub fn record(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        input: &wgpu::TextureView,
+        output: &wgpu::TextureView,
+        n: u32,
+        srgb: bool,
+    ) -> Result<(), TextureError> {
+        let check = Check::new(gpu, Self::NAME);
+        check.input("input", input, Self::INPUT)?;
+        check.target("output", output, self.format)?;
+        let o = output.texture();
+        let n1 = n.max(1);
+        check.size(
+            "input",
+            input,
+            (o.width().saturating_mul(n1), o.height().saturating_mul(n1)),
+        )?;
+        gpu.scoped(|| self.encode(gpu, encoder, input, output, n, srgb));
+        Ok(())
+    }
+
+    /// [`DownsamplePass::record`] without the checks, for the renderer's own targets.
+    pub(crate) fn encode(
         &self,
         gpu: &Gpu,
         encoder: &mut wgpu::CommandEncoder,

@@ -8,8 +8,22 @@
 //! * **Reinhard**: the extended operator on luminance (Reinhard et al. 2002), white point 4.
 //!
 //! [`tonemap_display`] is the CPU twin of `tonemap.wgsl`; a test compares the two.
+//!
+//! **Formats** ([`TonemapPass`]): the HDR input (and bloom) any colour format sampled as
+//! filterable float (`Rgba16Float`, `Rg11b10Ufloat`, …); the output any renderable float colour
+//! format that is not sRGB (`Rgba8Unorm`, `Bgra8Unorm`, `Rgba16Float`, …): the pass writes
+//! sRGB-encoded values itself. Others are a [`TextureError`].
 
 use crate::gpu::Gpu;
+use crate::gpu::formats::{Accepts, Check, TextureError};
+
+/// What [`TonemapPass`] reads: HDR colour through a filtering sampler.
+const INPUT: Accepts = Accepts::Float {
+    filtered: true,
+    srgb: true,
+};
+/// What it writes: display-encoded values, so not an sRGB format.
+const OUTPUT: Accepts = Accepts::Target { srgb: false };
 
 /// Which filmic curve maps HDR scene colour to display.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
@@ -114,6 +128,7 @@ pub enum Exposure {
 
 /// The tonemapping pass: one full-screen triangle.
 pub struct TonemapPass {
+    format: wgpu::TextureFormat,
     pipeline: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
     uniform: wgpu::Buffer,
@@ -124,7 +139,18 @@ pub struct TonemapPass {
 }
 
 impl TonemapPass {
-    pub fn new(gpu: &Gpu, output_format: wgpu::TextureFormat) -> Self {
+    /// The GPU timing scope name, and the pass's name in its errors.
+    pub const NAME: &'static str = crate::frame::names::TONEMAP;
+
+    /// A pass that writes `output_format`: a renderable float colour format, not sRGB (see
+    /// the module's formats), else [`TextureError::Format`].
+    pub fn new(gpu: &Gpu, output_format: wgpu::TextureFormat) -> Result<Self, TextureError> {
+        Check::new(gpu, Self::NAME).format("output", output_format, OUTPUT)?;
+        Ok(gpu.scoped(|| Self::build(gpu, output_format)))
+    }
+
+    /// [`TonemapPass::new`] for a format known to be accepted (the renderer's own).
+    pub(crate) fn build(gpu: &Gpu, output_format: wgpu::TextureFormat) -> Self {
         let d = &gpu.device;
         let module = gpu.shader("post.tonemap", WGSL);
         let tex = |b| wgpu::BindGroupLayoutEntry {
@@ -209,6 +235,7 @@ impl TonemapPass {
             wgpu::TextureFormat::Rgba16Float,
         );
         TonemapPass {
+            format: output_format,
             pipeline,
             layout,
             uniform,
@@ -219,8 +246,45 @@ impl TonemapPass {
     }
 
     /// Tonemap `hdr` into `output`; `bloom` = (view, mix weight, scale of the view's values).
+    /// `output` must be of the pass's format, the inputs of a format the module's table
+    /// accepts, else [`TextureError`] (and nothing is recorded). Writes the uniform with
+    /// `queue.write_buffer`: record at most once per submission.
     #[allow(clippy::too_many_arguments)]
     pub fn record(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        hdr: &wgpu::TextureView,
+        bloom: Option<(&wgpu::TextureView, f32, f32)>,
+        exposure: Exposure,
+        exposure_buffer: Option<&wgpu::Buffer>,
+        op: Tonemapper,
+        output: &wgpu::TextureView,
+    ) -> Result<(), TextureError> {
+        let check = Check::new(gpu, Self::NAME);
+        check.input("HDR input", hdr, INPUT)?;
+        if let Some((b, _, _)) = bloom {
+            check.input("bloom input", b, INPUT)?;
+        }
+        check.target("output", output, self.format)?;
+        gpu.scoped(|| {
+            self.encode(
+                gpu,
+                encoder,
+                hdr,
+                bloom,
+                exposure,
+                exposure_buffer,
+                op,
+                output,
+            )
+        });
+        Ok(())
+    }
+
+    /// [`TonemapPass::record`] without the checks, for the renderer's own targets.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn encode(
         &self,
         gpu: &Gpu,
         encoder: &mut wgpu::CommandEncoder,
