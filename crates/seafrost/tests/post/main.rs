@@ -12,6 +12,7 @@ mod grade_look;
 mod grade_perf;
 mod grade_renderer;
 mod grade_stream;
+mod own_device;
 mod pass_formats;
 mod post_blur_first_person;
 mod post_blur_identity;
