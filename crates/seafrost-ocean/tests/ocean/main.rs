@@ -5,6 +5,7 @@
 mod common;
 mod determinism;
 mod errors;
+mod examples;
 mod physics;
 mod sines;
 mod tessendorf;
