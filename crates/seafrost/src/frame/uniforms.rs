@@ -1,4 +1,4 @@
-//! Per-frame GPU uniforms. User settings live in [`super::settings`]; these are the
+//! Per-frame GPU uniforms. User settings live in [`crate::settings`]; these are the
 //! `#[repr(C)]` mirrors that the shaders read.
 
 use bytemuck::{Pod, Zeroable};

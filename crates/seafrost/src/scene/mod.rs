@@ -1,6 +1,6 @@
 //! The scene: what is drawn, lit and animated.
 //!
-//! A [`Scene`] is plain CPU data. It is built in code ([`island::island`]), read from a TOML
+//! A [`Scene`] is plain CPU data. It is built in code ([`island`](crate::scene_file::island::island)), read from a TOML
 //! scene file ([`file`]) or imported from glTF 2.0 ([`gltf_import`]), and handed to the
 //! renderer, which uploads it once and then asks it each frame where things are
 //! ([`Scene::object_transform`], [`Scene::camera_at`], [`Scene::skin_matrices`]).

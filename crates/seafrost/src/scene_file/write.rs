@@ -2,7 +2,7 @@
 
 use super::SceneFile;
 
-/// Write a scene description as TOML that [`parse_scene_file`] reads back to an equal
+/// Write a scene description as TOML that [`parse_scene_file`](super::parse_scene_file) reads back to an equal
 /// description. Layout: top-level keys, then the single tables, then the arrays of tables,
 /// each entry's keys on one line each (`name` first), nested values inline.
 pub fn to_toml(f: &SceneFile, header: &str) -> String {

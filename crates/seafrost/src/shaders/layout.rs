@@ -43,7 +43,7 @@ pub fn wgsl_struct_layout(module: &naga::Module, name: &str) -> Option<StructLay
 
 /// Compare WGSL struct `wgsl` in `module` with a Rust mirror's layout: its size and each
 /// WGSL member's offset, matched by name (`(size_of, [(wgsl member, offset_of)])`, see
-/// [`rust_layout`]). Every WGSL member must be named on the Rust side and every name there
+/// `rust_layout!`). Every WGSL member must be named on the Rust side and every name there
 /// must be a WGSL member, so that a field added on one side only fails too.
 pub fn check_layout(
     module: &naga::Module,

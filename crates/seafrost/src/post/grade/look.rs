@@ -161,7 +161,7 @@ crate::settings_struct! {
     ///
     /// Only `mix` is a setting of the schema; `file` (a path, which the schema has no kind
     /// for, and required) and `cube` (no key: the parsed table) are the look's to handle, so
-    /// the `[lut]` table is read and written through [`RawLut`], not [`schema::table`].
+    /// the `[lut]` table is read and written through `RawLut`, not [`schema::table`].
     #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
     #[serde(from = "RawLut", into = "RawLut")]
     pub struct LookLut in "lut" {

@@ -6,7 +6,7 @@
 //! The camera's shutter is open for `shutter · dt` seconds, **centred on the frame time** (an
 //! offline renderer's convention). Both blurs gather symmetrically, from −½ to +½ of the
 //! per-pixel blur vector, and `seafrost render --motion-reference K` averages K sharp
-//! sub-frames spread over the same interval ([`reference`]): that average is the ground truth
+//! sub-frames spread over the same interval ([`reference`](mod@reference)): that average is the ground truth
 //! a blur should approach.
 //!
 //! # Camera blur ([`camera`], pass `post.camera_blur`)
