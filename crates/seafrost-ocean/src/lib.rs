@@ -22,6 +22,55 @@
 //! # Ok::<(), seafrost_ocean::OceanError>(())
 //! ```
 //!
+//! ## Entry points
+//!
+//! | to | use |
+//! |---|---|
+//! | simulate the FFT ocean | [`OceanParams`] (spectrum, wind, size, seed, …), [`Ocean::new`], [`Ocean::step`] → [`OceanFrame`] (FP32 arrays to upload) |
+//! | query the surface for physics | [`WaterSurface`] on an [`OceanFrame`] or a [`SinesSurface`]: `height_at`, `normal_at`, `velocity_at`, `sample`, [`WaterSurface::best_fit_plane`] of a [`Footprint`], [`WaterSurface::buoyancy`] of a [`Body`] |
+//! | the low-spec sum of sines, CPU and GPU | [`SinesOcean`], [`SINES_WGSL`] / [`sines_wgsl_with_binding`], [`SinesUniform`] |
+//! | choose a spectrum | [`Spectrum`], [`Spreading`], [`Cutoff`] |
+//!
+//! `examples/buoy_and_boat.rs` is a whole program: a buoy heaving under its buoyancy and a
+//! boat posed on the plane fitted under its hull, printed as a table.
+//!
+//! **Buoyancy** of a half-submerged sphere on a flat sea (no wind):
+//!
+//! ```
+//! use seafrost_ocean::{Body, BuoyancyParams, Ocean, OceanParams, Shape, WaterSurface};
+//!
+//! let mut ocean = Ocean::new(OceanParams { wind_speed: 0.0, ..OceanParams::default() })?;
+//! let frame = ocean.step(0.0);
+//! let buoy = Body { shape: Shape::Sphere { radius: 1.0 }, center: [0.0, 0.0, 0.0], mass: 500.0 };
+//! let b = frame.buoyancy(&buoy, &BuoyancyParams::default())?;
+//! let half = 2.0 / 3.0 * std::f32::consts::PI;
+//! assert!((b.submerged_volume - half).abs() < 0.01 * half);
+//! assert!(b.force[1] > 0.0, "1025 kg/m³ × 2.09 m³ outweighs 500 kg");
+//! # Ok::<(), seafrost_ocean::OceanError>(())
+//! ```
+//!
+//! **Velocities** (for drag) need `velocity: true`:
+//!
+//! ```
+//! use seafrost_ocean::{Ocean, OceanParams, WaterSurface};
+//!
+//! let mut ocean = Ocean::new(OceanParams { velocity: true, seed: 3, ..OceanParams::default() })?;
+//! let v = ocean.step(4.0).velocity_at(5.0, -2.0).expect("velocities were computed");
+//! assert!(v.iter().all(|c| c.is_finite()));
+//! # Ok::<(), seafrost_ocean::OceanError>(())
+//! ```
+//!
+//! **The sum of sines**, the same waves on the CPU as in its WGSL:
+//!
+//! ```
+//! use seafrost_ocean::{OceanParams, SinesOcean, WaterSurface};
+//!
+//! let sines = SinesOcean::new(&OceanParams::default(), 16)?;
+//! let h = sines.surface(2.5).height_at(1.0, 2.0);
+//! assert!(h.is_finite() && sines.waves().len() == 16);
+//! # Ok::<(), seafrost_ocean::OceanError>(())
+//! ```
+//!
 //! ## The model (Tessendorf, "Simulating Ocean Water")
 //!
 //! * Height h(x,t) = Σ_k H(k,t) e^{ik·x} over k = 2π(m,n)/L, with
