@@ -127,8 +127,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some(a) => a.parse()?,
         None => 6.0,
     };
-    let hz = 30.0;
-    let rows = simulate(seconds, hz)?;
-    print!("{}", table(&rows, (hz / 4.0) as usize));
+    // 40 steps a second, a row every quarter of a second.
+    let rows = simulate(seconds, 40.0)?;
+    print!("{}", table(&rows, 10));
     Ok(())
 }
