@@ -53,7 +53,12 @@ pub struct Bloom {
 }
 
 impl Bloom {
-    pub fn new(gpu: &Gpu, (w, h): (u32, u32)) -> Bloom {
+    /// The mip chain for a full-resolution image of `size`.
+    pub fn new(gpu: &Gpu, size: (u32, u32)) -> Bloom {
+        gpu.scoped(|| Self::build(gpu, size))
+    }
+
+    fn build(gpu: &Gpu, (w, h): (u32, u32)) -> Bloom {
         let d = &gpu.device;
         let (bw, bh) = ((w / 2).max(1), (h / 2).max(1));
         let levels = (32 - bw.min(bh).leading_zeros()).clamp(1, MAX_LEVELS);

@@ -82,6 +82,10 @@ pub struct AutoExposure {
 
 impl AutoExposure {
     pub fn new(gpu: &Gpu) -> AutoExposure {
+        gpu.scoped(|| Self::build(gpu))
+    }
+
+    fn build(gpu: &Gpu) -> AutoExposure {
         let d = &gpu.device;
         let cs = wgpu::ShaderStages::COMPUTE;
         let layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {

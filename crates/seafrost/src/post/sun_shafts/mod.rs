@@ -236,7 +236,13 @@ pub fn low_size(size: (u32, u32), downsample: u32) -> (u32, u32) {
 }
 
 impl SunShafts {
+    /// The effect for a full-resolution image of `size`, its targets `downsample` times
+    /// smaller.
     pub fn new(gpu: &Gpu, size: (u32, u32), downsample: u32) -> SunShafts {
+        gpu.scoped(|| Self::build(gpu, size, downsample))
+    }
+
+    fn build(gpu: &Gpu, size: (u32, u32), downsample: u32) -> SunShafts {
         let d = &gpu.device;
         let module = gpu.shader("post.sun_shafts", WGSL);
         let fs = wgpu::ShaderStages::FRAGMENT;
@@ -342,7 +348,18 @@ impl SunShafts {
         }
         self.size = size;
         self.low = low;
-        self.targets = (0..2)
+        gpu.scoped(|| {
+            self.targets = Self::make_targets(gpu, low);
+            self.views = self
+                .targets
+                .iter()
+                .map(|t| t.create_view(&Default::default()))
+                .collect();
+        });
+    }
+
+    fn make_targets(gpu: &Gpu, low: (u32, u32)) -> Vec<wgpu::Texture> {
+        (0..2)
             .map(|_| {
                 util::render_target(
                     gpu,
@@ -352,12 +369,7 @@ impl SunShafts {
                     wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::COPY_DST,
                 )
             })
-            .collect();
-        self.views = self
-            .targets
-            .iter()
-            .map(|t| t.create_view(&Default::default()))
-            .collect();
+            .collect()
     }
 
     /// The reduced resolution of the shaft targets.
