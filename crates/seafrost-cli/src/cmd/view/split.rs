@@ -38,6 +38,8 @@ pub struct Split {
     /// The path typed into the panel for look B.
     pub look_b_path: String,
     grade: Option<GradePass>,
+    /// Why look B is not shown (a pass that refused the textures), for the panel.
+    pub error: Option<String>,
     target: Option<wgpu::Texture>,
 }
 
@@ -49,6 +51,7 @@ impl Default for Split {
             look_b: None,
             look_b_path: String::new(),
             grade: None,
+            error: None,
             target: None,
         }
     }
@@ -140,16 +143,23 @@ impl Split {
             }));
         }
         let target = self.target.as_ref().expect("made above");
-        let pass = self
-            .grade
-            .get_or_insert_with(|| GradePass::new(gpu, wgpu::TextureFormat::Rgba8Unorm));
+        if self.grade.is_none() {
+            match GradePass::new(gpu, wgpu::TextureFormat::Rgba8Unorm) {
+                Ok(p) => self.grade = Some(p),
+                Err(e) => {
+                    self.error = Some(format!("look B cannot be applied: {e}"));
+                    return Sides::Split { left, right: base };
+                }
+            }
+        }
+        let pass = self.grade.as_mut().expect("made above");
         let mut enc = gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("view.split"),
             });
         let out = target.create_view(&Default::default());
-        pass.record(
+        let recorded = pass.record(
             gpu,
             &mut enc,
             &base_view,
@@ -159,9 +169,18 @@ impl Split {
             frame_index as u32,
         );
         gpu.queue.submit([enc.finish()]);
-        Sides::Split {
-            left,
-            right: target,
+        match recorded {
+            Ok(_) => {
+                self.error = None;
+                Sides::Split {
+                    left,
+                    right: target,
+                }
+            }
+            Err(e) => {
+                self.error = Some(format!("look B cannot be applied: {e}"));
+                Sides::Split { left, right: base }
+            }
         }
     }
 
@@ -183,6 +202,9 @@ pub fn split_ui(ui: &mut egui::Ui, s: &mut Split, message: &mut Option<String>) 
         ui.radio_value(&mut s.compare, Compare::Ungraded, "before/after");
         ui.radio_value(&mut s.compare, Compare::LookB, "look A/B");
     });
+    if let Some(e) = &s.error {
+        ui.colored_label(egui::Color32::from_rgb(255, 120, 80), e);
+    }
     if s.on() {
         ui.add(
             egui::Slider::new(&mut s.divider, 0.0..=1.0)
