@@ -352,12 +352,17 @@ fn looks_side_by_side_and_scopes() {
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("--compare") && err.contains("no-such-look.toml"), "{err}");
+    assert!(
+        err.contains("--compare") && err.contains("no-such-look.toml"),
+        "{err}"
+    );
     let Some(mut cmd) = xvfb() else { return };
     let window = d.join("window.png");
     cmd.arg("view")
         .arg(&scene)
-        .args(["--width", "960", "--height", "540", "--time", "1", "--pause"])
+        .args([
+            "--width", "960", "--height", "540", "--time", "1", "--pause",
+        ])
         .args(["--compare", "ungraded", "--scopes", "--frames", "6"])
         .arg("--window-screenshot")
         .arg(&window);
@@ -387,5 +392,8 @@ fn looks_side_by_side_and_scopes() {
     assert!(a < 3.0, "A (graded, saturation 0) is grey: {a:.1}");
     assert!(b > 15.0, "B (ungraded) is in colour: {b:.1}");
     let (_, dark) = region(w - 150, w - 40, h - 110, h - 30);
-    assert!(dark > 0.6, "the scopes window covers the corner: {dark:.2} dark");
+    assert!(
+        dark > 0.6,
+        "the scopes window covers the corner: {dark:.2} dark"
+    );
 }

@@ -299,6 +299,7 @@ fn multipass_scene(model: ShadingModel, lights: &[PointLight]) -> Scene {
         fov_y_deg: 60.0,
         near: 0.1,
         far: 100.0,
+        fps: 30.0,
         path: CameraPath::fixed(Vec3::new(0.3, 7.0, -0.2), Vec3::new(0.3, 0.0, -0.2)),
     };
     s

@@ -122,6 +122,7 @@ fn pool(post_top: Option<f32>) -> Scene {
         fov_y_deg: 55.0,
         near: 0.1,
         far: 500.0,
+        fps: 30.0,
         path: CameraPath::fixed(Vec3::new(0.0, 2.5, 3.0), Vec3::new(0.0, -1.0, -6.0)),
     };
     s

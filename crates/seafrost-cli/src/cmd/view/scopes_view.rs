@@ -85,7 +85,8 @@ impl ScopesView {
                 }
             }
         }
-        let frame = egui::Frame::window(&ctx.global_style()).fill(egui::Color32::from_black_alpha(200));
+        let frame =
+            egui::Frame::window(&ctx.global_style()).fill(egui::Color32::from_black_alpha(200));
         egui::Window::new("Scopes")
             .anchor(egui::Align2::RIGHT_BOTTOM, [-8.0, -8.0])
             .frame(frame)
