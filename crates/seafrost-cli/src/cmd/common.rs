@@ -101,11 +101,11 @@ pub fn load_grade(
     })
 }
 
-/// `--aa MODE`: anti-aliasing, `off` or `fxaa` (a planned mode, `taa` or `smaa`, is refused as
-/// not built yet). clap reports a bad value as a usage error (exit 2).
+/// `--aa MODE`: anti-aliasing, `off`, `fxaa` or `taa` (the planned `smaa` is refused as not
+/// built yet). clap reports a bad value as a usage error (exit 2).
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct AaArgs {
-    /// Anti-aliasing: off or fxaa (replaces the scene's `[render] antialiasing`).
+    /// Anti-aliasing: off, fxaa or taa (replaces the scene's `[render] antialiasing`).
     #[arg(long, value_name = "MODE", value_parser = parse_aa)]
     pub aa: Option<seafrost::post::fxaa::Antialiasing>,
 }

@@ -44,14 +44,13 @@ fn bad_aa_and_supersample_are_bad_input() {
         v
     };
     assert_exit(
-        &r(&["--aa", "taa"]),
+        &r(&["--aa", "smaa"]),
         2,
-        &["--aa", "\"taa\" is not built yet"],
+        &["--aa", "\"smaa\" is not built yet"],
     );
-    assert_exit(&r(&["--aa", "smaa"]), 2, &["\"smaa\" is not built yet"]);
     assert_exit(&r(&["--aa", "msaa"]), 2, &["--aa", "unknown mode \"msaa\""]);
     assert_exit(
-        &["bench", "@courtyard", "--aa", "taa"],
+        &["bench", "@courtyard", "--aa", "smaa"],
         2,
         &["not built yet"],
     );
@@ -76,16 +75,23 @@ fn bad_aa_and_supersample_are_bad_input() {
         2,
         &["--aa with --supersample 2"],
     );
+    assert_exit(
+        &r(&["--supersample", "2", "--aa", "taa"]),
+        2,
+        &["--aa with --supersample 2"],
+    );
 }
 
-/// `--supersample 2` and `--aa fxaa` render images of the requested size; the bench lists
-/// `post.fxaa` with `--aa fxaa` (and not without).
+/// `--supersample 2`, `--aa fxaa` and `--aa taa` render images of the requested size; the
+/// bench lists `post.fxaa` with `--aa fxaa` and `post.taa` with `--aa taa` (and neither
+/// without).
 #[test]
 fn supersample_and_fxaa_render() {
     let dir = out_dir("aa_ok");
     for (name, extra) in [
         ("ss.png", ["--supersample", "2"]),
         ("fxaa.png", ["--aa", "fxaa"]),
+        ("taa.png", ["--aa", "taa"]),
     ] {
         let p = dir.join(name);
         let o = seafrost()
@@ -125,7 +131,7 @@ fn supersample_and_fxaa_render() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let bench = |aa: &str| {
+    let bench = |aa: &str, pass: &str| {
         let o = seafrost()
             .args([
                 "bench",
@@ -146,11 +152,16 @@ fn supersample_and_fxaa_render() {
             .as_array()
             .unwrap()
             .iter()
-            .any(|p| p["name"] == "post.fxaa" && p["frames_run"] == 2)
+            .any(|p| p["name"] == pass && p["frames_run"] == 2)
     };
     assert!(
-        bench("fxaa"),
+        bench("fxaa", "post.fxaa"),
         "post.fxaa is not in the bench with --aa fxaa"
     );
-    assert!(!bench("off"), "post.fxaa ran with --aa off");
+    assert!(
+        bench("taa", "post.taa"),
+        "post.taa is not in the bench with --aa taa"
+    );
+    assert!(!bench("off", "post.fxaa"), "post.fxaa ran with --aa off");
+    assert!(!bench("off", "post.taa"), "post.taa ran with --aa off");
 }

@@ -28,6 +28,8 @@ pub const TONEMAP: &str = "post.tonemap";
 pub const GRADE: &str = "post.grade";
 /// Spatial anti-aliasing (`crate::post::fxaa`), on the display output.
 pub const FXAA: &str = "post.fxaa";
+/// Temporal anti-aliasing (`crate::post::taa`), on the HDR colour before motion blur.
+pub const TAA: &str = "post.taa";
 
 /// CPU stages of a frame (`FrameStats::cpu_ms`).
 pub const CPU_PREPARE: &str = "cpu.prepare";

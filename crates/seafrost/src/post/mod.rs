@@ -8,4 +8,5 @@ pub mod grade;
 pub mod motion_blur;
 pub mod sun_shafts;
 pub mod supersample;
+pub mod taa;
 pub mod tonemap;

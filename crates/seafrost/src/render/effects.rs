@@ -25,6 +25,8 @@ pub struct Effects {
     pub finish: Finish,
     /// `post.fxaa`, on the display output.
     pub fxaa: FxaaPass,
+    /// `post.taa`, on the HDR colour, with its history.
+    pub taa: crate::post::taa::Taa,
     /// Sums of `--motion-reference` sub-frames (created on first use).
     pub reference: Option<Accumulator>,
     /// This frame's look (the scene's looks at the sun's hour, or the settings' override);

@@ -17,13 +17,15 @@ use crate::scene::Scene;
 use crate::water::passes::WaterEffect;
 use glam::{Mat4, Vec3};
 
-/// The main camera now and one frame before.
-pub fn view(scene: &Scene, input: &FrameInput, (w, h): (u32, u32)) -> View {
+/// The main camera now and one frame before. `jitter` is a clip-space translation in front of
+/// the projection (TAA's sub-pixel offset, `post::taa::jitter_clip`; the identity otherwise),
+/// the same for both frames so that the velocity holds none of it.
+pub fn view(scene: &Scene, input: &FrameInput, (w, h): (u32, u32), jitter: Mat4) -> View {
     let cam = &scene.camera;
     let aspect = w as f32 / h as f32;
     let view = input.camera.view();
     let prev_view = input.prev_camera.view();
-    let proj = camera::projection(cam.fov_y_deg, aspect, cam.near);
+    let proj = jitter * camera::projection(cam.fov_y_deg, aspect, cam.near);
     let view_proj = proj * view;
     View {
         view,
@@ -409,7 +411,13 @@ pub fn frame<'a>(
     let (gpu, scene, s) = (f.gpu, f.scene, f.settings);
     let size = targets.size;
     let (t, dt) = (f.input.time, f.input.dt);
-    let view = view(scene, f.input, size);
+    let taa = s.antialiasing.mode == crate::post::fxaa::Antialiasing::Taa;
+    let jitter = if taa && !f.reference_subframe {
+        crate::post::taa::jitter_clip(f.frames_rendered, s.taa.samples, size)
+    } else {
+        Mat4::IDENTITY
+    };
+    let view = view(scene, f.input, size, jitter);
     let sun = sun(scene, &s.sky, t);
     let frames = f.frames_rendered;
     if let Some(w) = &mut effects.water {
@@ -485,7 +493,7 @@ pub fn display<'a>(
         input: *f.input,
         size,
         frames_rendered: f.frames_rendered,
-        view: view(f.scene, f.input, size),
+        view: view(f.scene, f.input, size, Mat4::IDENTITY),
         sun: sun(f.scene, &s.sky, t),
         draws: Vec::new(),
         cascades: Vec::new(),

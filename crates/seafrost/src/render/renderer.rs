@@ -130,6 +130,7 @@ impl Renderer {
             ),
             finish: crate::post::finish::Finish::new(gpu, size),
             fxaa: crate::post::fxaa::FxaaPass::for_output(gpu),
+            taa: crate::post::taa::Taa::new(gpu, size),
             reference: None,
             look: None,
             keep_ldr: false,
@@ -214,6 +215,7 @@ impl Renderer {
         let e = &mut self.effects;
         e.finish.resize(gpu, size);
         e.motion_blur.resize(gpu, size);
+        e.taa.resize(gpu, size);
         e.sun_shafts
             .resize(gpu, size, self.settings.sun_shafts.downsample);
         e.reference = None;

@@ -52,6 +52,8 @@ pub const FRAME: &[Node] = &[
         |e, _, c, r| e.water.as_ref().is_some_and(|w| w.record_surface(c, r))),
     node(names::WATER_VISIBILITY, &[Depth, WaterCopies], &[WaterCopies],
         |e, _, c, r| e.water.as_mut().is_some_and(|w| w.record_visibility(c, r))),
+    node(names::TAA, &[Hdr, Depth, Id, Velocity], &[Hdr],
+        |e, s, c, r| e.taa.record(c, r, (&s.antialiasing, &s.taa, &s.exposure), e.finish.exposure.buffer())),
     node(names::MOTION_BLUR, &[Hdr, Depth, Id, Skinned], &[Hdr, ObjectVelocity],
         |e, s, c, r| effect::run(&mut e.motion_blur, c, r, &(&s.camera_blur, &s.object_blur))),
     node(names::SUN_SHAFTS, &[Hdr, Depth], &[Hdr], |e, s, c, r| effect::run(&mut e.sun_shafts, c, r, &s.sun_shafts)),

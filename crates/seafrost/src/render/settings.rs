@@ -97,6 +97,9 @@ render_settings! {
         /// Anti-aliasing (`crate::post::fxaa`): `[render] antialiasing = "fxaa"`, or the table
         /// `[render.antialiasing]` with FXAA's parameters.
         antialiasing: crate::post::fxaa::AntialiasingSettings,
+        /// Temporal anti-aliasing's parameters (`crate::post::taa`), used when
+        /// `antialiasing = "taa"`.
+        taa: crate::post::taa::TaaSettings,
     }
 }
 

@@ -20,3 +20,4 @@ mod post_blur_quality;
 mod post_blur_settings;
 mod post_shafts_accumulation;
 mod post_shafts_behind;
+mod taa;

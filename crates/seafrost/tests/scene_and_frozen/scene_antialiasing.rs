@@ -46,6 +46,9 @@ fn the_mode_is_one_value_or_a_table() {
     );
     let l = parse("antialiasing = \"fxaa\"\n").unwrap();
     assert_eq!(l.settings.antialiasing.mode, Antialiasing::Fxaa);
+    let l = parse("antialiasing = \"taa\"\n\n[render.taa]\nblend = 0.2\nsamples = 16\n").unwrap();
+    assert_eq!(l.settings.antialiasing.mode, Antialiasing::Taa);
+    assert_eq!((l.settings.taa.blend, l.settings.taa.samples), (0.2, 16));
     let l = parse("\n[render.antialiasing]\nmode = \"fxaa\"\nsubpix = 0.5\n").unwrap();
     let a = &l.settings.antialiasing;
     assert_eq!(
@@ -56,10 +59,10 @@ fn the_mode_is_one_value_or_a_table() {
 
 #[test]
 fn bad_modes_and_values_are_located() {
-    let (line, m) = error("antialiasing = \"taa\"\n");
+    let (line, m) = error("antialiasing = \"smaa\"\n");
     assert_eq!(line, 1, "{m}");
     assert!(
-        m.contains("\"taa\" is not built yet") && m.contains("\"fxaa\""),
+        m.contains("\"smaa\" is not built yet") && m.contains("\"fxaa\""),
         "{m}"
     );
     let (line, m) = error("\n[render.antialiasing]\nmode = \"smaa\"\n");

@@ -20,8 +20,9 @@
 //! [`cpu::fxaa`] is the CPU twin of `fxaa.wgsl`; a test compares the two.
 //!
 //! **Settings:** `[render] antialiasing = "fxaa"` (or the table `[render.antialiasing]` with
-//! `mode` and the FXAA parameters). "taa" and "smaa" are planned names: the scene file's reader
-//! refuses them, saying they are not built yet.
+//! `mode` and the FXAA parameters). "taa" is `crate::post::taa` (its parameters in
+//! `[render.taa]`); "smaa" is a planned name: the scene file's reader refuses it, saying it is
+//! not built yet.
 
 pub mod cpu;
 
@@ -35,8 +36,8 @@ pub const WGSL: &str = include_str!("fxaa.wgsl");
 /// The search steps of FXAA 3.11 preset 29, pixels (keep in sync with `STEPS` in fxaa.wgsl).
 pub const STEPS: [f32; 12] = [1.0, 1.5, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 4.0, 8.0];
 
-/// Which anti-aliasing the frame gets. Temporal AA and SMAA are planned (their names are
-/// refused as not built yet by the scene file and `--aa`).
+/// Which anti-aliasing the frame gets. SMAA is planned (its name is refused as not built yet
+/// by the scene file and `--aa`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Antialiasing {
     /// None: the image as rendered, one sample per pixel.
@@ -44,16 +45,19 @@ pub enum Antialiasing {
     Off,
     /// FXAA 3.11 quality on the display image (`post.fxaa`).
     Fxaa,
+    /// Temporal anti-aliasing on the HDR colour (`post.taa`, `crate::post::taa`): jittered
+    /// projection, reprojected history, YCoCg variance clipping.
+    Taa,
 }
 
 /// Names that are planned but not built yet.
-pub const PLANNED: [&str; 2] = ["taa", "smaa"];
+pub const PLANNED: [&str; 1] = ["smaa"];
 
-crate::settings_choice!(Antialiasing { Off = "off", Fxaa = "fxaa" } planned ["taa", "smaa"]);
+crate::settings_choice!(Antialiasing { Off = "off", Fxaa = "fxaa", Taa = "taa" } planned ["smaa"]);
 
 impl Antialiasing {
     /// Every built mode's name (the scene file's and `--aa`'s spelling).
-    pub const NAMES: [&'static str; 2] = ["off", "fxaa"];
+    pub const NAMES: [&'static str; 3] = ["off", "fxaa", "taa"];
 
     /// A mode from its name; a planned or unknown name is an error that says which names are
     /// built.
@@ -61,10 +65,13 @@ impl Antialiasing {
         match name {
             "off" => Ok(Antialiasing::Off),
             "fxaa" => Ok(Antialiasing::Fxaa),
+            "taa" => Ok(Antialiasing::Taa),
             n if PLANNED.contains(&n) => Err(format!(
-                "\"{n}\" is not built yet; one of \"off\", \"fxaa\""
+                "\"{n}\" is not built yet; one of \"off\", \"fxaa\", \"taa\""
             )),
-            n => Err(format!("unknown mode \"{n}\"; one of \"off\", \"fxaa\"")),
+            n => Err(format!(
+                "unknown mode \"{n}\"; one of \"off\", \"fxaa\", \"taa\""
+            )),
         }
     }
 
@@ -72,6 +79,7 @@ impl Antialiasing {
         match self {
             Antialiasing::Off => "off",
             Antialiasing::Fxaa => "fxaa",
+            Antialiasing::Taa => "taa",
         }
     }
 }
@@ -81,7 +89,8 @@ crate::settings_struct! {
     /// FXAA parameters). The parameters are FXAA 3.11's, with its defaults and its ranges.
     #[derive(Clone, Debug, PartialEq)]
     pub struct AntialiasingSettings in "antialiasing" shorthand "mode" {
-        /// "off" or "fxaa" ("taa" and "smaa" are planned, not built).
+        /// "off", "fxaa" or "taa" ("smaa" is planned, not built; TAA's own parameters are
+        /// `[render.taa]`).
         pub mode: Antialiasing = Antialiasing::Off => "mode";
         /// FXAA's sub-pixel aliasing removal, [0, 1]: 0 off, 0.75 the default, 1 softest.
         pub subpix: f32 = 0.75 => "sub-pixel removal", range(0.0, 1.0);
@@ -246,7 +255,8 @@ mod tests {
         for n in Antialiasing::NAMES {
             assert_eq!(Antialiasing::parse(n).unwrap().name(), n);
         }
-        let e = Antialiasing::parse("taa").unwrap_err();
+        assert_eq!(Antialiasing::parse("taa"), Ok(Antialiasing::Taa));
+        let e = Antialiasing::parse("smaa").unwrap_err();
         assert!(e.contains("not built yet"), "{e}");
         let e = Antialiasing::parse("msaa").unwrap_err();
         assert!(e.contains("unknown mode"), "{e}");
@@ -267,8 +277,11 @@ mod tests {
         let r: R = toml::from_str("[antialiasing]\nmode = \"off\"\nsubpix = 0.5\n").unwrap();
         r.antialiasing.apply(&mut s);
         assert_eq!((s.mode, s.subpix), (Antialiasing::Off, 0.5));
+        let r: R = toml::from_str("antialiasing = \"taa\"\n").unwrap();
+        r.antialiasing.apply(&mut s);
+        assert_eq!(s.mode, Antialiasing::Taa);
         for bad in [
-            "antialiasing = \"taa\"\n",
+            "antialiasing = \"smaa\"\n",
             "[antialiasing]\nmode = \"smaa\"\n",
         ] {
             let e = toml::from_str::<R>(bad).err().unwrap();
