@@ -233,7 +233,8 @@ impl Taa {
                     util::layout::uniform(0, fs, false),
                     util::layout::texture(1, fs, d2, false),
                     util::layout::texture(2, fs, d2, false),
-                    util::layout::depth_texture(3, fs, d2),
+                    // Depth32Float as unfilterable float (GL has no textureLoad on depth)
+                    util::layout::texture(3, fs, d2, false),
                     util::layout::texture(4, fs, d2, false),
                     util::layout::utexture(5, fs),
                     util::layout::texture(6, fs, d2, false),

@@ -23,7 +23,7 @@ struct Taa {
 @group(0) @binding(0) var<uniform> u: Taa;
 @group(0) @binding(1) var current: texture_2d<f32>;
 @group(0) @binding(2) var history: texture_2d<f32>;
-@group(0) @binding(3) var depth: texture_depth_2d;
+@group(0) @binding(3) var depth: texture_2d<f32>; // Depth32Float read as unfilterable float (GL has no textureLoad on depth)
 @group(0) @binding(4) var velocity: texture_2d<f32>;
 @group(0) @binding(5) var ids: texture_2d<u32>;
 @group(0) @binding(6) var prev_velocity: texture_2d<f32>;
@@ -153,7 +153,7 @@ fn fs_resolve(in: FullscreenOut) -> ResolveOut {
     for (var j = 0; j < 9; j++) {
         let q = clamp(p + vec2i(j % 3 - 1, j / 3 - 1), vec2i(0), hi);
         n[j] = rgb_to_ycocg(to_weighted(textureLoad(current, q, 0).rgb, e));
-        let d = textureLoad(depth, q, 0);
+        let d = textureLoad(depth, q, 0).x;
         // reversed z: the largest depth is the nearest surface (velocity dilation)
         if (d > nearest) {
             nearest = d;
