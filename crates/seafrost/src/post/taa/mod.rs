@@ -15,7 +15,7 @@
 //!    reversed-z depth). On objects (id ≠ 0) it is the prepass velocity (camera, objects,
 //!    skinned meshes); elsewhere (sky, water over no object) the camera's reprojection of the
 //!    depth;
-//! 3. the history, bilinear at `uv − velocity`, clipped (Playdead's clip toward the centre, not
+//! 3. the history, Catmull-Rom (4×4 texels) at `uv − velocity`, clipped (Playdead's clip toward the centre, not
 //!    a clamp) to the variance box mean ± `clip_gamma`·σ intersected with the min/max box;
 //! 4. history rejection: off screen, on a reset (first frame, a resize, a camera cut, TAA just
 //!    switched on), and on disocclusion — the velocity stored with the history where it is

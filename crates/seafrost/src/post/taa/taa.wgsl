@@ -4,7 +4,7 @@
 // glint of luminance 50 weighs like a white pixel. Keep in sync with `post/taa/cpu.rs` (the
 // CPU twin) and `TaaUniform` (post/taa/mod.rs).
 
-#import seafrost::common::{FullscreenOut, fullscreen_vertex, luma, bilinear_load}
+#import seafrost::common::{FullscreenOut, fullscreen_vertex, luma}
 
 // Keep in sync with `TaaUniform` (post/taa/mod.rs).
 struct Taa {
@@ -135,6 +135,35 @@ fn motion(q: vec2i, d: f32) -> vec2f {
     return (ndc.xy - pc.xy / pc.w) * vec2f(0.5, -0.5);
 }
 
+// The history at `uv`, Catmull-Rom over the 4×4 texels around it (a bilinear tap would blur
+// the history a little more at every frame of motion); clamped to the edge, negative lobes
+// cut at 0. At a texel centre it is that texel exactly.
+fn history_catmull_rom(uv: vec2f, size: vec2i) -> vec3f {
+    let x = uv * vec2f(size) - 0.5;
+    let x1 = floor(x);
+    let f = x - x1;
+    let f2 = f * f;
+    let f3 = f2 * f;
+    let w0 = -0.5 * f3 + f2 - 0.5 * f;
+    let w1 = 1.5 * f3 - 2.5 * f2 + 1.0;
+    let w2 = -1.5 * f3 + 2.0 * f2 + 0.5 * f;
+    let w3 = 0.5 * f3 - 0.5 * f2;
+    let wx = vec4f(w0.x, w1.x, w2.x, w3.x);
+    let wy = vec4f(w0.y, w1.y, w2.y, w3.y);
+    let i1 = vec2i(x1);
+    let hi = size - 1;
+    var sum = vec3f(0.0);
+    for (var j = 0; j < 4; j++) {
+        var row = vec3f(0.0);
+        for (var i = 0; i < 4; i++) {
+            let q = clamp(i1 + vec2i(i - 1, j - 1), vec2i(0), hi);
+            row += textureLoad(history, q, 0).rgb * wx[i];
+        }
+        sum += row * wy[j];
+    }
+    return max(sum, vec3f(0.0));
+}
+
 struct ResolveOut {
     @location(0) history: vec4f,
     @location(1) velocity: vec2f,
@@ -170,7 +199,7 @@ fn fs_resolve(in: FullscreenOut) -> ResolveOut {
     if (u.params2.x > 0.5 || !inside) {
         alpha = 1.0;
     } else {
-        h = rgb_to_ycocg(to_weighted(bilinear_load(history, huv, size).rgb, e));
+        h = rgb_to_ycocg(to_weighted(history_catmull_rom(huv, size), e));
         // Disocclusion: the surface here now moved unlike the one that was there before.
         let pv = textureLoad(prev_velocity, clamp(vec2i(huv * sizef), vec2i(0), hi), 0).xy;
         let dv = length((v - pv) * sizef);
