@@ -185,7 +185,7 @@ mod tests {
         }
         let mut v = Keys(Vec::new());
         RenderSettings::default().panels(&mut v);
-        assert_eq!(v.0.len(), 9, "{:?}", v.0);
+        assert_eq!(v.0.len(), 10, "{:?}", v.0);
     }
 
     /// Every settings struct: keys once, a label and a range each, defaults in range.
@@ -203,6 +203,7 @@ mod tests {
         schema_is_sound::<crate::post::motion_blur::ObjectBlurSettings>();
         schema_is_sound::<crate::post::sun_shafts::SunShaftsSettings>();
         schema_is_sound::<crate::post::fxaa::AntialiasingSettings>();
+        schema_is_sound::<crate::post::taa::TaaSettings>();
         RenderSettings::default().validate().unwrap();
     }
 
