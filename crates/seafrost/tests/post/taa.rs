@@ -362,10 +362,8 @@ fn taa_leaves_no_trail_behind_a_moving_object() {
             }
         }
         eprintln!("moving quad at {speed} m/s: {trail} trail pixels");
-        assert!(
-            trail <= TRAIL_LIMIT,
-            "{trail} pixels of trail at {speed} m/s"
-        );
+        // The limit is TRAIL_LIMIT pixels (0: `==`, as clippy wants for the minimum).
+        assert_eq!(trail, TRAIL_LIMIT, "pixels of trail at {speed} m/s");
     }
 }
 
