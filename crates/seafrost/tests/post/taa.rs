@@ -311,8 +311,8 @@ fn taa_converges_toward_the_supersampled_image() {
     assert!(e_taa.mean <= TAA_COURTYARD_LIMIT, "taa {e_taa:?}");
 }
 
-/// The FLIP mean TAA must stay under on the courtyard test shot: measured 0.02937 on lavapipe
-/// (off: 0.03287), the limit 0.030 (2 % above).
+/// The FLIP mean TAA must stay under on the courtyard test shot: measured 0.02904 on lavapipe
+/// and on llvmpipe (off: 0.03287, 0.03288), the limit 0.030 (3 % above).
 const TAA_COURTYARD_LIMIT: f32 = 0.030;
 
 /// A white square sliding over a black sky at 4 m/s (0.48 px a frame at 160×90, 30 fps... and

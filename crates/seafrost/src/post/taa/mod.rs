@@ -65,7 +65,7 @@ crate::settings_struct! {
         /// 1: no history).
         pub blend: f32 = 0.1 => "current frame weight", range(0.02, 1.0);
         /// Unsharp mask of the resolved image, [0, 1] (0: none).
-        pub sharpen: f32 = 0.25 => "sharpening", range(0.0, 1.0);
+        pub sharpen: f32 = 0.5 => "sharpening", range(0.0, 1.0);
         /// Points of the Halton (2, 3) jitter cycle, [2, 16] (8 or 16 are usual).
         pub samples: u32 = 8 => "jitter samples", range(2, 16);
         /// Width of the variance box the history is clipped to, in σ, [0.5, 4].
