@@ -9,4 +9,5 @@ pub mod motion_blur;
 pub mod scopes;
 pub mod sun_shafts;
 pub mod supersample;
+pub mod taa;
 pub mod tonemap;

@@ -23,3 +23,4 @@ mod post_blur_settings;
 mod post_shafts_accumulation;
 mod post_shafts_behind;
 mod scopes;
+mod taa;
