@@ -118,6 +118,31 @@ pub struct MirrorView {
     pub position: Vec3,
 }
 
+/// Where the camera is relative to the water (computed on the CPU from the very surface that
+/// is drawn: the FFT frame's inverted displacement, or the sum of sines).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WaterCamera {
+    /// The scene has water (and the underwater effects are on).
+    pub present: bool,
+    /// The surface's height above the camera's (x, z), world metres.
+    pub surface: f32,
+    /// The camera's eye is below the surface.
+    pub below: bool,
+    /// Some of the near plane is in the water: the waterline may cross the screen, and the
+    /// underwater passes run (`below` or `at_surface`).
+    pub at_surface: bool,
+    /// Seconds since the eye last left the water (None: not since the renderer started, or
+    /// it is below now). Drives the drops on the lens.
+    pub since_surfaced: Option<f32>,
+}
+
+impl WaterCamera {
+    /// Some of the view starts in the water: the underwater passes have work.
+    pub fn in_water(&self) -> bool {
+        self.present && (self.below || self.at_surface)
+    }
+}
+
 /// Everything the passes of one frame read. Built once per frame by the renderer.
 pub struct FrameContext<'a> {
     pub gpu: &'a Gpu,
@@ -141,6 +166,8 @@ pub struct FrameContext<'a> {
     pub light_batches: usize,
     /// The mirrored camera, when the reflection is re-rendered this frame.
     pub mirror: Option<MirrorView>,
+    /// The camera and the water.
+    pub water_camera: WaterCamera,
     /// A `--motion-reference` sub-frame: the HDR image is summed and post is skipped.
     pub reference_subframe: bool,
     /// The scene on the GPU: drawables, meshes, materials, shared bind groups.

@@ -17,7 +17,9 @@ pub mod stats;
 pub mod targets;
 pub mod uniforms;
 
-pub use context::{DrawState, FrameContext, FrameInput, LightNow, MirrorView, SunLight, View};
+pub use context::{
+    DrawState, FrameContext, FrameInput, LightNow, MirrorView, SunLight, View, WaterCamera,
+};
 pub use custom::{CustomPass, PassIo};
 pub use draw::{Drawable, FrameLayouts, FrameResources, SceneGpu};
 pub use effect::Effect;

@@ -13,6 +13,12 @@ pub const WATER_REFRACTION_COPY: &str = "water.refraction_copy";
 pub const WATER_CAUSTICS: &str = "water.caustics";
 pub const WATER_SURFACE: &str = "water.surface";
 pub const WATER_VISIBILITY: &str = "water.visibility";
+/// Underwater light scattering and the per-pixel waterline (`crate::water::underwater`).
+pub const UNDERWATER: &str = "water.underwater";
+/// Underwater god rays (`crate::water::underwater::god_rays`).
+pub const GOD_RAYS: &str = "water.god_rays";
+/// Drops on the lens after leaving the water, distortion inside (`crate::water::lens_water`).
+pub const LENS_WATER: &str = "post.lens_water";
 pub const OBJECT_BLUR_VELOCITY: &str = "post.object_blur.velocity";
 /// The motion-blur node of the schedule (camera blur, then object blur).
 pub const MOTION_BLUR: &str = "post.motion_blur";

@@ -27,6 +27,13 @@ pub struct FrameUniform {
     pub ambient_up: [f32; 4],
     pub ambient_horizon: [f32; 4],
     pub ambient_down: [f32; 4],
+    /// The water as a medium (`water::underwater::Medium`): rgb extinction c (1/m), w = 1
+    /// when the scene has water.
+    pub water_extinction: [f32; 4],
+    /// rgb in-scatter colour σ, w = the surface's height at the camera (m, world).
+    pub water_inscatter: [f32; 4],
+    /// rgb light falloff with depth Kd (1/m), w = unused.
+    pub water_kd: [f32; 4],
 }
 
 /// Keep in sync with `struct Object` in scene.wgsl and shadow.wgsl. One per object, at a
@@ -108,6 +115,9 @@ mod tests {
             ambient_up,
             ambient_horizon,
             ambient_down,
+            water_extinction,
+            water_inscatter,
+            water_kd,
         });
         check(&scene, "Frame", frame);
         let object = || {

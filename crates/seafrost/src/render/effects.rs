@@ -35,6 +35,8 @@ pub struct Effects {
     /// Tonemap into the 16-bit LDR target even without a look (the supersampled reference
     /// filters it before grading, `render::supersample`); the output is then not written.
     pub keep_ldr: bool,
+    /// The last time the camera's eye was below the water (the lens' drops count from it).
+    pub last_below: Option<f32>,
 }
 
 impl Effects {

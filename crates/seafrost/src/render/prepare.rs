@@ -300,7 +300,14 @@ pub fn frame_uniform(
     (v, sun): (&View, &SunLight),
     cascades: &[Cascade],
     (w, h): (u32, u32),
+    water_camera: &crate::frame::WaterCamera,
 ) -> FrameUniform {
+    let medium = s.underwater.medium(&s.water);
+    let has_water = if scene.sea.enabled && s.water.enabled {
+        1.0
+    } else {
+        0.0
+    };
     let sh = &s.shadows;
     let sky = &s.sky;
     let mut cascade_vp = [[[0.0f32; 4]; 4]; 4];
@@ -339,6 +346,9 @@ pub fn frame_uniform(
         ambient_up: amb[0].extend(0.0).to_array(),
         ambient_horizon: amb[1].extend(0.0).to_array(),
         ambient_down: amb[2].extend(0.0).to_array(),
+        water_extinction: medium.extinction.extend(has_water).to_array(),
+        water_inscatter: medium.inscatter.extend(water_camera.surface).to_array(),
+        water_kd: medium.kd.extend(0.0).to_array(),
     }
 }
 
@@ -439,7 +449,25 @@ pub fn frame<'a>(
     let (lights, shadow_slots, light_batches) =
         lights(gpu, scene, g, &view, t, &worlds, &s.shadows);
     count_lights(stats, lights.len(), light_batches);
-    let fu = frame_uniform(scene, s, f.input, (&view, &sun), &cascades, size);
+    let water_camera = match (&effects.water, s.underwater.enabled) {
+        (Some(w), true) => crate::water::underwater::water_camera(
+            &w.water.surface_now(),
+            scene.sea.level,
+            &view,
+            t,
+            &mut effects.last_below,
+        ),
+        _ => crate::frame::WaterCamera::default(),
+    };
+    let fu = frame_uniform(
+        scene,
+        s,
+        f.input,
+        (&view, &sun),
+        &cascades,
+        size,
+        &water_camera,
+    );
     gpu.queue
         .write_buffer(&g.frame_buf, 0, bytemuck::bytes_of(&fu));
     let level = scene.sea.level;
@@ -471,6 +499,7 @@ pub fn frame<'a>(
         shadow_slots,
         light_batches,
         mirror,
+        water_camera,
         reference_subframe: f.reference_subframe,
         gpu_scene: g,
     }
@@ -501,6 +530,7 @@ pub fn display<'a>(
         shadow_slots: Vec::new(),
         light_batches: 1,
         mirror: None,
+        water_camera: crate::frame::WaterCamera::default(),
         reference_subframe: false,
         gpu_scene: g,
     }

@@ -148,6 +148,7 @@ impl Renderer {
             reference: None,
             look: None,
             keep_ldr: false,
+            last_below: None,
             sky,
         };
         let profiler = wgpu_profiler::GpuProfiler::new(

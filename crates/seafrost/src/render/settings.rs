@@ -100,6 +100,9 @@ render_settings! {
         /// Temporal anti-aliasing's parameters (`crate::post::taa`), used when
         /// `antialiasing = "taa"`.
         taa: crate::post::taa::TaaSettings,
+        /// Underwater: the medium, the waterline, god rays and the lens
+        /// (`crate::water::underwater`).
+        underwater: crate::water::underwater::UnderwaterSettings,
     }
 }
 

@@ -25,6 +25,12 @@ struct Frame {
     ambient_up: vec4f,
     ambient_horizon: vec4f,
     ambient_down: vec4f,
+    // The water as a medium (water/underwater/medium.rs): rgb extinction (1/m), w = 1 with water
+    water_extinction: vec4f,
+    // rgb in-scatter colour, w = the surface's height at the camera (m, world)
+    water_inscatter: vec4f,
+    // rgb falloff of the light with depth (1/m), w unused
+    water_kd: vec4f,
 };
 
 // Depth is reversed with an infinite far plane: d = near / view_distance.

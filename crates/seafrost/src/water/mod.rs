@@ -17,6 +17,7 @@ pub mod passes;
 pub mod reflection;
 pub mod reflection_pass;
 pub mod textures;
+pub mod underwater;
 
 use crate::gpu::Gpu;
 use crate::gpu::util::{self, layout};
