@@ -32,7 +32,8 @@ pub struct FrameUniform {
     pub water_extinction: [f32; 4],
     /// rgb in-scatter colour σ, w = the surface's height at the camera (m, world).
     pub water_inscatter: [f32; 4],
-    /// rgb light falloff with depth Kd (1/m), w = unused.
+    /// rgb light falloff with depth Kd (1/m), w = where the camera is: 0 clear above the
+    /// water, 1 below, 2 at the surface (the waterline crosses the screen).
     pub water_kd: [f32; 4],
 }
 

@@ -27,6 +27,10 @@ pub struct Effects {
     pub fxaa: FxaaPass,
     /// `post.taa`, on the HDR colour, with its history.
     pub taa: crate::post::taa::Taa,
+    /// `water.underwater`: the waterline and the medium from below.
+    pub underwater: crate::water::underwater::pass::UnderwaterPass,
+    /// `water.god_rays`.
+    pub god_rays: crate::water::underwater::god_rays::GodRays,
     /// Sums of `--motion-reference` sub-frames (created on first use).
     pub reference: Option<Accumulator>,
     /// This frame's look (the scene's looks at the sun's hour, or the settings' override);
@@ -58,6 +62,32 @@ impl Effects {
     /// Whether tonemapping writes the LDR target (a grade follows, or `keep_ldr`).
     pub fn tonemap_to_ldr(&self) -> bool {
         self.look.is_some() || self.keep_ldr
+    }
+
+    /// `water.underwater` (when the scene has water and the camera is under or at it).
+    pub fn record_underwater(
+        &mut self,
+        ctx: &FrameContext,
+        rec: &mut Recorder,
+        s: &crate::water::underwater::UnderwaterSettings,
+    ) -> bool {
+        let level = ctx.scene.sea.level;
+        let inputs = self
+            .water
+            .as_ref()
+            .map(|w| w.water.underwater_inputs(level));
+        self.underwater.record(ctx, rec, s, inputs)
+    }
+
+    /// `water.god_rays` (when the scene has water and the camera is under or at it).
+    pub fn record_god_rays(
+        &mut self,
+        ctx: &FrameContext,
+        rec: &mut Recorder,
+        s: &crate::water::underwater::UnderwaterSettings,
+    ) -> bool {
+        let pattern = self.water.as_ref().map(|w| w.water.caustic_pattern());
+        self.god_rays.record(ctx, rec, s, pattern)
     }
 
     /// `post.grade` with this frame's look.

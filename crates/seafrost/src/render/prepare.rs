@@ -347,8 +347,30 @@ pub fn frame_uniform(
         ambient_horizon: amb[1].extend(0.0).to_array(),
         ambient_down: amb[2].extend(0.0).to_array(),
         water_extinction: medium.extinction.extend(has_water).to_array(),
-        water_inscatter: medium.inscatter.extend(water_camera.surface).to_array(),
-        water_kd: medium.kd.extend(0.0).to_array(),
+        water_inscatter: medium
+            .inscatter
+            .extend(if water_camera.present {
+                water_camera.surface
+            } else {
+                scene.sea.level
+            })
+            .to_array(),
+        // w: where the camera is (0 clear above, 1 below, 2 at the surface: per pixel).
+        water_kd: medium
+            .kd
+            .extend(
+                match (
+                    water_camera.present,
+                    water_camera.at_surface,
+                    water_camera.below,
+                ) {
+                    (false, _, _) => 0.0,
+                    (true, true, _) => 2.0,
+                    (true, false, true) => 1.0,
+                    (true, false, false) => 0.0,
+                },
+            )
+            .to_array(),
     }
 }
 

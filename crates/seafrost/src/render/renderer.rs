@@ -145,6 +145,8 @@ impl Renderer {
             finish: crate::post::finish::Finish::new(gpu, size),
             fxaa: crate::post::fxaa::FxaaPass::for_output(gpu),
             taa: crate::post::taa::Taa::new(gpu, size),
+            underwater: crate::water::underwater::pass::UnderwaterPass::new(gpu, &l.frame),
+            god_rays: crate::water::underwater::god_rays::GodRays::new(gpu, &l.frame),
             reference: None,
             look: None,
             keep_ldr: false,

@@ -52,6 +52,8 @@ pub const FRAME: &[Node] = &[
         |e, _, c, r| e.water.as_ref().is_some_and(|w| w.record_surface(c, r))),
     node(names::WATER_VISIBILITY, &[Depth, WaterCopies], &[WaterCopies],
         |e, _, c, r| e.water.as_mut().is_some_and(|w| w.record_visibility(c, r))),
+    node(names::UNDERWATER, &[Hdr, Depth], &[Hdr], |e, s, c, r| e.record_underwater(c, r, &s.underwater)),
+    node(names::GOD_RAYS, &[Depth], &[Hdr], |e, s, c, r| e.record_god_rays(c, r, &s.underwater)),
     node(names::TAA, &[Hdr, Depth, Id, Velocity], &[Hdr],
         |e, s, c, r| e.taa.record(c, r, (&s.antialiasing, &s.taa, &s.exposure), e.finish.exposure.buffer())),
     node(names::MOTION_BLUR, &[Hdr, Depth, Id, Skinned], &[Hdr, ObjectVelocity],

@@ -29,7 +29,8 @@ struct Frame {
     water_extinction: vec4f,
     // rgb in-scatter colour, w = the surface's height at the camera (m, world)
     water_inscatter: vec4f,
-    // rgb falloff of the light with depth (1/m), w unused
+    // rgb falloff of the light with depth (1/m), w = where the camera is: 0 clear above the
+    // water, 1 below, 2 at the surface (decide per pixel)
     water_kd: vec4f,
 };
 

@@ -15,6 +15,12 @@
 //! * `seafrost::scene_common` (`shaders/scene_common.wgsl`): group 0 of the lit passes and the
 //!   shadow, sky, ambient and fog helpers that read it;
 //! * `seafrost::frozen` (`frozen/frozen.wgsl`): the frost layer;
+//! * `seafrost::medium` (`water/underwater/medium.wgsl`): the water as a medium (extinction,
+//!   in-scatter, the light's falloff with depth) from the frame uniform;
+//! * `seafrost::caustic_pattern` (`water/underwater/caustic_pattern.wgsl`): the caustics'
+//!   moving pattern, for `water.caustics` and `water.god_rays`;
+//! * `seafrost::waterline` (`water/underwater/waterline.wgsl`): the animated surface's height
+//!   above a point, from the displacement texture, as physics has it;
 //! * `seafrost_ocean::sines`: seafrost-ocean's sum of sines, its uniform at the water pass's
 //!   group 1, binding 9.
 //!
@@ -53,6 +59,18 @@ pub const MODULES: &[(&str, &str)] = &[
         include_str!("scene_common.wgsl"),
     ),
     ("frozen/frozen.wgsl", include_str!("../frozen/frozen.wgsl")),
+    (
+        "water/underwater/medium.wgsl",
+        include_str!("../water/underwater/medium.wgsl"),
+    ),
+    (
+        "water/underwater/caustic_pattern.wgsl",
+        include_str!("../water/underwater/caustic_pattern.wgsl"),
+    ),
+    (
+        "water/underwater/waterline.wgsl",
+        include_str!("../water/underwater/waterline.wgsl"),
+    ),
 ];
 
 /// Import path of seafrost-ocean's sum of sines (`seafrost_ocean::SINES_WGSL`).

@@ -88,8 +88,23 @@ fn ambient(n: vec3f) -> vec3f {
     return select(mix(hz, dn, -y), mix(hz, up, y), y >= 0.0);
 }
 
+// Air fog over the part of the way from the camera to `world` that lies above the water
+// (a flat sea at the camera's surface height stands in for the waves): under the water the
+// medium takes over (`seafrost::medium`, `water.underwater`).
 fn fog_amount(world: vec3f) -> f32 {
-    let d = length(world - frame.camera_pos.xyz);
+    let cam = frame.camera_pos.xyz;
+    var d = length(world - cam);
+    if (frame.water_extinction.w > 0.5) {
+        let a = cam.y - frame.water_inscatter.w;
+        let b = world.y - frame.fog.y;
+        if (a <= 0.0 && b <= 0.0) {
+            d = 0.0;
+        } else if (a > 0.0 && b < 0.0) {
+            d = d * a / (a - b);
+        } else if (a <= 0.0 && b > 0.0) {
+            d = d * b / (b - a);
+        }
+    }
     return 1.0 - exp(-frame.fog.x * d);
 }
 

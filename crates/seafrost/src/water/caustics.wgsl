@@ -1,10 +1,11 @@
-// Procedural caustics on underwater geometry, and wet darkening just above the waterline
-// (seed: "Procedural Caustics"). A full-screen pass over the opaque scene that multiplies the
+// Procedural caustics on underwater geometry, the light's falloff with depth, and wet
+// darkening just above the waterline (seed: "Procedural Caustics"). A full-screen pass over the opaque scene that multiplies the
 // HDR colour by (1 + c): blend src·dst + dst. Group 0 is the lit passes' (frame, sun shadows).
 
 #import seafrost::common::{FullscreenOut, fullscreen_vertex}
 #import seafrost::frame::world_from_uv_depth
 #import seafrost::scene_common::{frame, sun_shadow_factor}
+#import seafrost::caustic_pattern::caustic_pattern
 
 struct Caustics {
     // x = intensity, y = pattern scale (1/m), z = depth fade (1/m), w = time (s)
@@ -27,15 +28,8 @@ fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
     return fullscreen_vertex(i);
 }
 
-// Three layers of the tileable pattern, moving in different directions at different scales;
-// their sum, plus a triple product that brightens where all three ridges cross.
 fn caustic_layers(q: vec2f) -> f32 {
-    let t = ca.a.w;
-    let s = ca.a.y;
-    let l1 = textureSampleLevel(pattern_tex, wrap_sampler, q * s + vec2f(0.021, 0.013) * t, 0.0).r;
-    let l2 = textureSampleLevel(pattern_tex, wrap_sampler, q * s * 1.37 + vec2f(-0.017, 0.011) * t + 0.31, 0.0).r;
-    let l3 = textureSampleLevel(pattern_tex, wrap_sampler, q * s * 0.71 + vec2f(0.006, -0.019) * t + 0.67, 0.0).r;
-    return (l1 + l2 + l3) * 0.8 + l1 * l2 * l3 * 4.0;
+    return caustic_pattern(pattern_tex, wrap_sampler, q, ca.a.y, ca.a.w);
 }
 
 @fragment
@@ -59,7 +53,11 @@ fn fs_caustics(in: FullscreenOut) -> @location(0) vec4f {
     let shadow = sun_shadow_factor(world, n);
     let lit = select(0.0, 1.0, frame.sun_dir.w > 0.0 && sun.y > 0.05);
     let atten = exp(-max(below, 0.0) * ca.a.z) * max(dot(n, sun), 0.0) * shadow * far_fade * lit;
-    var out = c * atten * ca.a.x;
+    // The light reaching an underwater point has come down through the water: the medium's
+    // falloff exp(−Kd·depth) (water/underwater/medium.rs), on everything the point received.
+    // The blend multiplies by (1 + out), so out = exp(−Kd·d)·(1 + caustics) − 1.
+    let down = exp(-frame.water_kd.rgb * max(below, 0.0));
+    var out = down * (vec3f(1.0) + c * atten * ca.a.x) - vec3f(1.0);
     // Wet band above the waterline: darken slightly, fading out with height.
     let up = -below;
     let wet = select(0.0, -ca.b.z * (1.0 - up / max(ca.b.y, 1e-4)) * far_fade, up >= 0.0 && up < ca.b.y);

@@ -371,7 +371,7 @@ impl Water {
             label: Some("water"),
             entries: &[
                 layout::uniform(0, vf, false),
-                layout::texture(1, wgpu::ShaderStages::VERTEX, d2, false),
+                layout::texture(1, wgpu::ShaderStages::VERTEX_FRAGMENT, d2, false),
                 layout::texture(2, fs, d2, true),
                 layout::texture(3, fs, d2, true),
                 layout::texture(4, fs, d2, true),
@@ -947,6 +947,27 @@ impl Water {
         pass.set_index_buffer(self.grid_indices.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..self.grid_index_count, 0, 0..1);
         self.grid_index_count as u64 / 3
+    }
+
+    /// What `water.underwater` reads: the FFT displacement (None with the sines), the tiling.
+    pub fn underwater_inputs(&self, sea_level: f32) -> underwater::pass::WaterInputs<'_> {
+        let s = &self.settings;
+        let tile = (s.ocean.patch as f32, s.ocean.size as f32);
+        let displacement = self.sines.is_none().then_some(&self.displacement);
+        underwater::pass::WaterInputs {
+            displacement,
+            tile,
+            sea_level,
+        }
+    }
+
+    /// The caustics' pattern, for `water.god_rays`.
+    pub fn caustic_pattern(&self) -> underwater::god_rays::Pattern<'_> {
+        let scale = self.settings.caustics_scale;
+        underwater::god_rays::Pattern {
+            view: &self.caustics_view,
+            scale,
+        }
     }
 
     /// Rough largest crest height of the sea state (for crest scattering and foam).

@@ -11,6 +11,8 @@
 #import seafrost::lighting::{d_ggx, v_smith}
 #import seafrost::scene_common::{frame, fog_amount, fog_color, sky_radiance, sun_shadow_factor}
 #import seafrost_ocean::sines::ocean_sines
+#import seafrost::medium::{camera_side, medium_apply, medium_inscatter}
+#import seafrost::waterline::{displacement_bilinear, wave_height}
 
 struct Water {
     // xy = snapped grid centre (world xz), z = snapped yaw (rad), w = sea level
@@ -52,29 +54,8 @@ struct Water {
 // its uniform at group 1, binding 9), and SINES selects it at pipeline creation.
 override SINES: bool = false;
 
-fn wrap_i(x: i32, n: i32) -> i32 {
-    return ((x % n) + n) % n;
-}
-
-// Manual bilinear with periodic wrap: exactly the filter of seafrost-ocean's queries
-// (u = x·N/L, i0 = ⌊u⌋, fx = u − i0, mix of four texels).
 fn sample_displacement(p: vec2f) -> vec4f {
-    let n = i32(water.tile.y);
-    let u = p.x / water.tile.x * water.tile.y;
-    let v = p.y / water.tile.x * water.tile.y;
-    let i0f = floor(u);
-    let j0f = floor(v);
-    let fx = u - i0f;
-    let fz = v - j0f;
-    let i0 = wrap_i(i32(i0f), n);
-    let j0 = wrap_i(i32(j0f), n);
-    let i1 = wrap_i(i0 + 1, n);
-    let j1 = wrap_i(j0 + 1, n);
-    let t00 = textureLoad(displacement, vec2i(i0, j0), 0);
-    let t10 = textureLoad(displacement, vec2i(i1, j0), 0);
-    let t01 = textureLoad(displacement, vec2i(i0, j1), 0);
-    let t11 = textureLoad(displacement, vec2i(i1, j1), 0);
-    return mix(mix(t00, t10, fx), mix(t01, t11, fx), fz);
+    return displacement_bilinear(displacement, p, water.tile.x, water.tile.y);
 }
 
 struct WaterVsOut {
@@ -163,6 +144,86 @@ fn refraction_at(uv: vec2f) -> vec3f {
     return textureLoad(refraction_tex, p, 0).rgb;
 }
 
+// Which side of the animated surface this pixel's point on the near plane is on: the
+// per-pixel waterline (the camera's side from the CPU when the near plane is clear of the
+// water). The sum of sines has no texture to invert here: a flat surface at the height under
+// the camera stands in.
+fn pixel_below(uv: vec2f) -> bool {
+    let side = camera_side();
+    if (side != 2) { return side == 1; }
+    let pn = world_from_uv_depth(frame, uv, 1.0);
+    var h = frame.water_inscatter.w;
+    if (!SINES) { h = water.grid.w + wave_height(displacement, pn.xz, water.tile.x, water.tile.y); }
+    return pn.y < h;
+}
+
+fn project_uv(p: vec3f) -> vec3f {
+    let c = frame.view_proj * vec4f(p, 1.0);
+    let ndc = c.xyz / c.w;
+    return vec3f(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5, select(-1.0, ndc.z, c.w > 0.0));
+}
+
+fn on_screen(uv: vec3f) -> bool {
+    return uv.z > 0.0 && all(uv.xy >= vec2f(0.0)) && all(uv.xy <= vec2f(1.0));
+}
+
+// The surface seen from below (water to air, n = 1.33). Inside Snell's window: the refracted
+// view of what is above the water from the frame (sky and objects), found by projecting a
+// point along the refracted ray at the distance of what stands behind the surface and masked
+// like the refraction from above (it must lie above the water), else the sky along the ray.
+// Outside it: total internal reflection of the underwater scene, again from the frame along
+// the reflected ray through the medium, fading to the medium's own colour along that ray
+// where the frame has nothing. Between: Schlick's Fresnel on the transmitted angle (for
+// n1 > n2 the reflectance is a function of the angle in the thinner medium).
+fn from_below(world: vec3f, n: vec3f, v: vec3f, uv: vec2f, water_depth: f32, e0: vec3f) -> vec3f {
+    let cos_i = clamp(dot(n, v), 0.0, 1.0);
+    let depth0 = max(water.grid.w - world.y, 0.0);
+    // Total internal reflection: the underwater scene along r (which goes down).
+    let r = reflect(-v, n);
+    let dy = max(-r.y, 0.0);
+    var tir = medium_inscatter(e0, depth0, dy, 1e4);
+    let guess = world + r * 6.0;
+    let ruv = project_uv(guess);
+    if (on_screen(ruv)) {
+        let d = scene_depth_at(ruv.xy);
+        if (d > 0.0) {
+            let p = world_from_uv_depth(frame, ruv.xy, d);
+            if (p.y < water.grid.w) {
+                let s = length(p - world);
+                let edge = min(min(ruv.x, 1.0 - ruv.x), min(ruv.y, 1.0 - ruv.y));
+                let seen = medium_apply(refraction_at(ruv.xy), e0, depth0, dy, s);
+                tir = mix(tir, seen, clamp(edge * 10.0, 0.0, 1.0));
+            }
+        }
+    }
+    let sin_t2 = (1.0 - cos_i * cos_i) * 1.33 * 1.33;
+    if (sin_t2 >= 1.0) { return tir; }
+    let cos_t = sqrt(1.0 - sin_t2);
+    let t = refract(-v, n, 1.33);
+    // What stands behind the surface straight on: its distance sets the projected point.
+    let d_behind = scene_depth_at(uv);
+    var dist = 60.0;
+    if (d_behind > 0.0 && d_behind < water_depth) {
+        dist = clamp(length(world_from_uv_depth(frame, uv, d_behind) - world), 0.5, 60.0);
+    }
+    var above = sky_radiance(normalize(vec3f(t.x, max(t.y, 0.01), t.z))) * frame.sun_color.w;
+    let tuv = project_uv(world + t * dist);
+    if (on_screen(tuv)) {
+        let d = scene_depth_at(tuv.xy);
+        var ok = d <= 0.0;
+        if (!ok && d < water_depth) {
+            ok = world_from_uv_depth(frame, tuv.xy, d).y >= water.grid.w - 0.02;
+        }
+        if (ok) { above = refraction_at(tuv.xy); }
+    }
+    // The sun seen through the window: a tight lobe around its direction.
+    if (frame.sun_dir.w > 0.0) {
+        above = above + frame.sun_color.rgb * pow(max(dot(t, frame.sun_dir.xyz), 0.0), 800.0) * 2.0;
+    }
+    let fr = schlick(0.02, cos_t);
+    return mix(above, tir, fr);
+}
+
 @fragment
 fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
     let cam = frame.camera_pos.xyz;
@@ -178,7 +239,7 @@ fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> @location(0) 
     var slope = vec2f(-s.x, -s.z) / j * mix(0.35, 1.0, in.fade) + detail_slope(in.grid, dist);
     var n = normalize(vec3f(-slope.x, 1.0, -slope.y));
     let height = s.w;
-    let below = cam.y < water.grid.w + height;
+    let below = pixel_below(screen_uv);
     if (below) { n = -n; }
 
     // ---- the scene behind the surface (refraction) and the water's thickness there
@@ -223,10 +284,11 @@ fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> @location(0) 
     let sun_light = frame.sun_color.rgb * select(0.0, 1.0, sun_on) * shadow;
     let amb = frame.ambient_up.rgb * frame.sun_color.w;
 
-    // Absorption (Beer-Lambert) and in-scattering toward the viewer.
-    let trans = exp(-water.absorption.rgb * thick_g);
-    let deep = water.scatter.rgb * (amb + sun_light * max(sun.y, 0.0) * 0.25);
-    var under = refr * trans + deep * (vec3f(1.0) - trans);
+    // Absorption and in-scattering toward the viewer along the ray in the water: the medium
+    // (water/underwater/medium.rs), the same as `water.underwater` applies from below.
+    let e0 = amb + sun_light * max(sun.y, 0.0) * 0.25;
+    let deep = water.scatter.rgb * e0;
+    var under = medium_apply(refr, e0, 0.0, max(v.y, 0.0), thick_g);
     // Scattering through thin crests facing the sun.
     let crest = clamp(height / max(water.misc.z, 0.01), 0.0, 1.0);
     let facing = pow(clamp(dot(-v, sun) * 0.5 + 0.5, 0.0, 1.0), 3.0);
@@ -253,17 +315,7 @@ fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> @location(0) 
     }
     var c: vec3f;
     if (below) {
-        // Seen from below: total internal reflection beyond the critical angle (n = 1.33).
-        let sin_t = sqrt(max(0.0, 1.0 - cos_v * cos_v)) * 1.33;
-        if (sin_t >= 1.0) {
-            c = deep;
-        } else {
-            let t = refract(-v, n, 1.33);
-            let sky = sky_radiance(normalize(vec3f(t.x, max(t.y, 0.01), t.z))) * frame.sun_color.w;
-            let ft = schlick(0.02, cos_v);
-            c = mix(sky, deep, ft);
-        }
-    } else {
+        c = from_below(in.world, n, v, screen_uv, water_depth, e0);    } else {
         c = mix(under, refl, fres) + spec;
     }
 
@@ -286,7 +338,8 @@ fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> @location(0) 
         let f2 = textureSample(foam_tex, repeat_sampler, in.grid * 0.23 - vec2f(0.009, 0.015) * t - bump).r;
         let pattern = clamp(f1 * f2 * 2.2, 0.0, 1.0);
         let foam = clamp(amount * water.foam.w * (0.35 + pattern) * pattern * 1.6, 0.0, 1.0);
-        let foam_light = sun_light * max(n.y, 0.0) / PI + amb;
+        // (From below the foam is lit through itself: the same light.)
+        let foam_light = sun_light * abs(n.y) / PI + amb;
         c = mix(c, vec3f(0.9) * foam_light, foam);
     }
 

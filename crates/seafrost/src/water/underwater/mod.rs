@@ -18,7 +18,9 @@
 //! All three are skipped (and run on 0 frames) unless the camera is under or at the water
 //! ([`crate::frame::WaterCamera`]).
 
+pub mod god_rays;
 pub mod medium;
+pub mod pass;
 
 pub use medium::Medium;
 
@@ -75,11 +77,12 @@ crate::settings_struct! {
         /// God rays under the water (`water.god_rays`).
         pub god_rays: bool = true => "god rays";
         /// Planes in front of the camera that the rays are projected into, 1..=64.
-        pub god_ray_planes: u32 = 16 => "planes", range(1, 64);
-        /// Multiplier of the added rays, [0, 20].
-        pub god_ray_intensity: f32 = 1.0 => "intensity", range(0.0, 20.0);
+        pub god_ray_planes: u32 = 32 => "planes", range(1, 64);
+        /// Multiplier of the added rays (1: the medium's own single scattering of the
+        /// caustics' ridges), [0, 50].
+        pub god_ray_intensity: f32 = 4.0 => "intensity", range(0.0, 50.0);
         /// Distance from the camera to the farthest plane (m), [1, 500].
-        pub god_ray_distance: f32 = 30.0 => "reach (m)", range(1.0, 500.0);
+        pub god_ray_distance: f32 = 15.0 => "reach (m)", range(1.0, 500.0);
         /// Resolution divisor of the rays' target, 1..=8 (the seed: 4).
         pub god_ray_downsample: u32 = 4 => "resolution divisor", range(1, 8);
         /// Drops and streaks on the lens after the camera leaves the water (`post.lens_water`).
@@ -147,7 +150,7 @@ impl UnderwaterSettings {
             }
             // Coastal type 3: dissolved matter and chlorophyll absorb blue, particles scatter.
             WaterType::Coastal => {
-                Medium::from_ab(Vec3::new(0.45, 0.12, 0.35), Vec3::new(0.25, 0.3, 0.3))
+                Medium::from_ab(Vec3::new(0.45, 0.12, 0.35), Vec3::new(0.15, 0.2, 0.18))
             }
             WaterType::Custom => {
                 Medium::from_ab(Vec3::from(self.absorption), Vec3::from(self.scattering))

@@ -1,0 +1,174 @@
+//! `water.underwater`: the per-pixel waterline, the medium between the camera and what each
+//! in-water pixel sees, and the meniscus (`underwater.wgsl`). Skipped unless the camera is
+//! under or at the water.
+
+use super::UnderwaterSettings;
+use crate::frame::{FrameContext, Recorder, Slot, names};
+use crate::gpu::Gpu;
+use crate::gpu::formats::HDR_FORMAT;
+use crate::gpu::util::{self, layout};
+
+pub const WGSL: &str = include_str!("underwater.wgsl");
+
+/// Keep in sync with `struct Underwater` in underwater.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct UnderwaterUniform {
+    pub a: [f32; 4],
+    pub b: [f32; 4],
+}
+
+/// What the pass needs of the water: its displacement texture and its tiling.
+pub struct WaterInputs<'a> {
+    /// The FFT displacement `[λDx, h, λDz, J]`; None for the sum of sines (flat waterline).
+    pub displacement: Option<&'a wgpu::Texture>,
+    /// Patch size L (m) and grid size N.
+    pub tile: (f32, f32),
+    pub sea_level: f32,
+}
+
+pub struct UnderwaterPass {
+    pipeline: wgpu::RenderPipeline,
+    layout: wgpu::BindGroupLayout,
+    uniform: wgpu::Buffer,
+    /// Stands in for the displacement with the sum of sines.
+    flat: wgpu::TextureView,
+}
+
+impl UnderwaterPass {
+    pub fn new(gpu: &Gpu, frame_layout: &wgpu::BindGroupLayout) -> UnderwaterPass {
+        let f = wgpu::ShaderStages::FRAGMENT;
+        let d2 = wgpu::TextureViewDimension::D2;
+        let layout = gpu
+            .device
+            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some(names::UNDERWATER),
+                entries: &[
+                    layout::uniform(0, f, false),
+                    layout::texture(1, f, d2, false),
+                    layout::texture(2, f, d2, false),
+                    layout::texture(3, f, d2, false),
+                ],
+            });
+        let pl = gpu
+            .device
+            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(names::UNDERWATER),
+                bind_group_layouts: &[Some(frame_layout), Some(&layout)],
+                immediate_size: 0,
+            });
+        let module = gpu.shader(names::UNDERWATER, WGSL);
+        let pipeline = util::fullscreen_pipeline(
+            gpu,
+            names::UNDERWATER,
+            &pl,
+            &module,
+            "fs_underwater",
+            HDR_FORMAT,
+            None,
+        );
+        let uniform = util::uniform_buffer(
+            gpu,
+            names::UNDERWATER,
+            std::mem::size_of::<UnderwaterUniform>(),
+        );
+        let flat = util::solid_texture(
+            gpu,
+            "water.underwater.flat",
+            [0; 4],
+            wgpu::TextureFormat::Rgba8Unorm,
+        );
+        UnderwaterPass {
+            pipeline,
+            layout,
+            uniform,
+            flat,
+        }
+    }
+
+    /// The uniform for a frame of `height` lines.
+    pub fn uniform(s: &UnderwaterSettings, w: &WaterInputs, height: u32) -> UnderwaterUniform {
+        UnderwaterUniform {
+            a: [
+                w.tile.0,
+                w.tile.1,
+                if w.displacement.is_some() { 1.0 } else { 0.0 },
+                s.meniscus_width * height as f32 / 720.0,
+            ],
+            b: [s.meniscus_darkness, w.sea_level, 0.0, 0.0],
+        }
+    }
+
+    /// `water.underwater`; false (nothing recorded) when off or the camera is clear of the
+    /// water.
+    pub fn record(
+        &self,
+        ctx: &FrameContext,
+        rec: &mut Recorder,
+        s: &UnderwaterSettings,
+        water: Option<WaterInputs>,
+    ) -> bool {
+        let Some(w) = water else { return false };
+        if !s.enabled || !ctx.water_camera.in_water() {
+            return false;
+        }
+        let gpu = ctx.gpu;
+        let u = Self::uniform(s, &w, ctx.size.1);
+        gpu.queue
+            .write_buffer(&self.uniform, 0, bytemuck::bytes_of(&u));
+        let disp_view = w
+            .displacement
+            .map(|t| t.create_view(&wgpu::TextureViewDescriptor::default()));
+        let disp = disp_view.as_ref().unwrap_or(&self.flat);
+        rec.targets.ensure_pair(gpu, Slot::Hdr);
+        rec.scope(names::UNDERWATER, |enc, stats, tg| {
+            let (src, dst) = tg.pair_views(Slot::Hdr).expect("the HDR pair");
+            let bind = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(names::UNDERWATER),
+                layout: &self.layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: self.uniform.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::TextureView(src),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: wgpu::BindingResource::TextureView(&tg.depth_view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 3,
+                        resource: wgpu::BindingResource::TextureView(disp),
+                    },
+                ],
+            });
+            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some(names::UNDERWATER),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: dst,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, ctx.gpu_scene.frame_bind(), &[]);
+            pass.set_bind_group(1, &bind, &[]);
+            pass.draw(0..3, 0..1);
+            stats.ran(names::UNDERWATER);
+            stats.draw(names::UNDERWATER, 1);
+        });
+        rec.targets.swap(Slot::Hdr);
+        true
+    }
+}
