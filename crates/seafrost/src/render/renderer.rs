@@ -249,6 +249,12 @@ impl Renderer {
     }
 
     /// The HDR scene colour of the last frame (linear, before exposure).
+    /// The water surface of the last frame, as physics samples it and as it was drawn (None
+    /// without water).
+    pub fn water_surface(&self) -> Option<crate::water::WaterNow<'_>> {
+        self.effects.water.as_ref().map(|w| w.water.surface_now())
+    }
+
     pub fn hdr(&self) -> &wgpu::Texture {
         self.targets.current(Slot::Hdr).expect("a pair").0
     }

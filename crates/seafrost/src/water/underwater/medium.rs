@@ -11,8 +11,8 @@
 //! ```
 //!
 //! per RGB channel, with `c` the extinction coefficient (absorption + scattering, 1/m), `σ` the
-//! in-scatter colour (the single-scattering albedo `b/c` for the Jerlov presets, the water's
-//! "deep colour" for `scene`), `E0` the light that enters at the surface (sky ambient plus a
+//! in-scatter colour (the single-scattering albedo `b/c` over 4π, the isotropic phase
+//! function, for the Jerlov presets; the water's "deep colour" for `scene`), `E0` the light that enters at the surface (sky ambient plus a
 //! quarter of the sun's illuminance × its elevation, as the surface shader's deep colour) and
 //! `Kd` the diffuse attenuation of that light with depth (`Kd ≈ (a + b_b)/μ̄d`, Kirk 1984, with
 //! `b_b = 0.02·b` and `μ̄d = 0.8`; for `scene` the extinction). A horizontal ray (`dy = 0`)
@@ -42,12 +42,13 @@ pub const MU_D: f32 = 0.8;
 pub const BACKSCATTER: f32 = 0.02;
 
 impl Medium {
-    /// From absorption `a` and scattering `b` (1/m).
+    /// From absorption `a` and scattering `b` (1/m), with an isotropic phase function:
+    /// `σ = (b/c)/(4π)` (the radiance scattered per unit irradiance).
     pub fn from_ab(a: Vec3, b: Vec3) -> Medium {
         let c = a + b;
         Medium {
             extinction: c,
-            inscatter: b / c.max(Vec3::splat(1e-6)),
+            inscatter: b / c.max(Vec3::splat(1e-6)) / (4.0 * std::f32::consts::PI),
             kd: (a + b * BACKSCATTER) / MU_D,
         }
     }

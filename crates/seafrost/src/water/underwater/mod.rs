@@ -79,8 +79,8 @@ crate::settings_struct! {
         /// Planes in front of the camera that the rays are projected into, 1..=64.
         pub god_ray_planes: u32 = 32 => "planes", range(1, 64);
         /// Multiplier of the added rays (1: the medium's own single scattering of the
-        /// caustics' ridges), [0, 50].
-        pub god_ray_intensity: f32 = 4.0 => "intensity", range(0.0, 50.0);
+        /// caustics' ridges, faint; the default exaggerates them, as games do), [0, 100].
+        pub god_ray_intensity: f32 = 8.0 => "intensity", range(0.0, 100.0);
         /// Distance from the camera to the farthest plane (m), [1, 500].
         pub god_ray_distance: f32 = 15.0 => "reach (m)", range(1.0, 500.0);
         /// Resolution divisor of the rays' target, 1..=8 (the seed: 4).
