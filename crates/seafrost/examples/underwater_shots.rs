@@ -56,11 +56,23 @@ fn main() {
     let gpu = Gpu::headless().expect("adapter");
     let mut r = Renderer::new(&gpu, &scene, (w, h), settings).expect("renderer");
     let dt = 1.0 / 30.0;
+    // AT_SURFACE=DY: the eye DY metres above the surface under it (known after a frame).
+    let at_surface: Option<f32> = std::env::var("AT_SURFACE").ok().map(|v| v.parse().expect("DY"));
+    let mut lift = 0.0f32;
     for k in 0..=warmup {
         let time = t - (warmup - k) as f32 * dt;
         let mut input = FrameInput::from_scene(&scene, time, 0, 30.0, false);
         input.frame_index = k;
+        for pose in [&mut input.camera, &mut input.prev_camera] {
+            pose.position.y += lift;
+            pose.target.y += lift;
+        }
         r.render(&gpu, &scene, &input).expect("render");
+        if let (Some(dy), Some(w)) = (at_surface, r.water_surface()) {
+            use seafrost_ocean::WaterSurface;
+            let h = scene.sea.level + w.height_at(cam.x, cam.z);
+            lift = h + dy - cam.y;
+        }
     }
     gpu.check_errors().expect("no wgpu errors");
     let rgba = readback::read_rgba8(&gpu, r.output()).expect("readback");
