@@ -22,6 +22,8 @@ pub struct Effects {
     pub water: Option<WaterEffect>,
     pub motion_blur: MotionBlur,
     pub sun_shafts: SunShafts,
+    /// `post.lens_water`: drops on the lens after surfacing, the wobble inside.
+    pub lens_water: crate::water::lens_water::LensWater,
     pub finish: Finish,
     /// `post.fxaa`, on the display output.
     pub fxaa: FxaaPass,

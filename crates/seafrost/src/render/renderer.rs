@@ -142,6 +142,7 @@ impl Renderer {
                 size,
                 settings.sun_shafts.downsample,
             ),
+            lens_water: crate::water::lens_water::LensWater::new(gpu),
             finish: crate::post::finish::Finish::new(gpu, size),
             fxaa: crate::post::fxaa::FxaaPass::for_output(gpu),
             taa: crate::post::taa::Taa::new(gpu, size),

@@ -59,6 +59,7 @@ pub const FRAME: &[Node] = &[
     node(names::MOTION_BLUR, &[Hdr, Depth, Id, Skinned], &[Hdr, ObjectVelocity],
         |e, s, c, r| effect::run(&mut e.motion_blur, c, r, &(&s.camera_blur, &s.object_blur))),
     node(names::SUN_SHAFTS, &[Hdr, Depth], &[Hdr], |e, s, c, r| effect::run(&mut e.sun_shafts, c, r, &s.sun_shafts)),
+    node(names::LENS_WATER, &[Hdr], &[Hdr], |e, s, c, r| effect::run(&mut e.lens_water, c, r, &s.underwater)),
     node(names::MOTION_REFERENCE, &[Hdr], &[], |e, _, c, r| e.accumulate_reference(c, r)),
     node(names::BLOOM, &[Hdr], &[], |e, s, c, r| !c.reference_subframe && e.finish.record_bloom(c, r, &s.bloom)),
     node(names::EXPOSURE, &[Hdr], &[], |e, s, c, r| !c.reference_subframe && e.finish.record_exposure(c, r, &s.exposure)),

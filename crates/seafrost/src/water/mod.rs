@@ -13,6 +13,7 @@
 pub mod desc;
 pub mod float;
 pub mod grid;
+pub mod lens_water;
 pub mod passes;
 pub mod reflection;
 pub mod reflection_pass;

@@ -5,6 +5,7 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+mod lens_water;
 mod water_reflection;
 mod water_refraction;
 mod water_sines;
