@@ -30,7 +30,7 @@ pub fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
 }
 
 fn path_x(x0: f32, y: f32, r5: f32) -> f32 {
-    x0 + 0.006 * (y * 31.0 + r5 * 6.283_185_3).sin()
+    x0 + 0.006 * (y * 31.0 + r5 * std::f32::consts::TAU).sin()
 }
 
 /// One drop at a time since surfacing.

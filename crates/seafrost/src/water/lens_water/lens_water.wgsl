@@ -4,7 +4,7 @@
 // Keep in sync with `water/lens_water/cpu.rs` (the CPU twin, operation for operation) and
 // `LensUniform` (water/lens_water/mod.rs).
 
-#import seafrost::common::{FullscreenOut, fullscreen_vertex, bilinear_load}
+#import seafrost::common::{FullscreenOut, fullscreen_vertex, bilinear_load, TAU}
 
 // Keep in sync with `LensUniform` (water/lens_water/mod.rs).
 struct Lens {
@@ -45,7 +45,7 @@ fn rnd(i: u32, k: u32) -> f32 {
 
 // x of drop `i` (seed `r5`) on its path at height y: a drop sliding down meanders a little.
 fn path_x(x0: f32, y: f32, r5: f32) -> f32 {
-    return x0 + 0.006 * sin(y * 31.0 + r5 * 6.2831853);
+    return x0 + 0.006 * sin(y * 31.0 + r5 * TAU);
 }
 
 // The highlight of a light above and to the left on a cap whose normal leans by q
