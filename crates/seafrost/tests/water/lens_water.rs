@@ -271,8 +271,10 @@ fn skipped_when_the_camera_never_went_below() {
     }
 }
 
-/// `SEAFROST_LENS_PNG=1 cargo test --test water lens_water::picture -- --ignored`: a
-/// 640×360 frame of the harbour 0.25 s after surfacing, for the docs.
+/// `SEAFROST_LENS_T=1.2 cargo test --workspace --test water lens_water::picture -- --ignored`:
+/// 640×360 frames of the harbour below the water and `SEAFROST_LENS_T` seconds (default 0.4)
+/// after surfacing, in `target/test-output/` (`docs/images/underwater_droplets.png` is the
+/// one at 1.2 s), and a rough cost of the pass.
 #[test]
 #[ignore]
 fn picture() {
@@ -288,9 +290,26 @@ fn picture() {
         .and_then(|v| v.parse().ok())
         .unwrap_or(0.4);
     frame(&gpu, &mut r, &scene, 0.9, -1.2);
-    frame(&gpu, &mut r, &scene, 1.0, -1.2);
+    let below = frame(&gpu, &mut r, &scene, 1.0, -1.2);
+    let p = common::output_dir().join("lens_water_picture_below.png");
+    common::save_rgb8(&p, size.0, size.1, &below);
     let img = frame(&gpu, &mut r, &scene, 1.0 + t0, 2.2);
     let p = common::output_dir().join(format!("lens_water_picture_{t0:.2}s.png"));
     common::save_rgb8(&p, size.0, size.1, &img);
     eprintln!("wrote {}", p.display());
+    // The pass alone at this size, wall time of a submit and readback (a rough cost).
+    let data = known_image(size.0, size.1);
+    let input = hdr_texture(&gpu, size.0, size.1, &data);
+    let pass = LensWater::new(&gpu);
+    let us = UnderwaterSettings::default();
+    for (what, since, amp) in [("wobble only", None, 0.003), ("drops", Some(t0), 0.0)] {
+        let u = LensUniform::new(size, &us, since, amp, 1.0);
+        gpu_pass(&gpu, &pass, &input, &u);
+        let start = std::time::Instant::now();
+        for _ in 0..5 {
+            gpu_pass(&gpu, &pass, &input, &u);
+        }
+        let ms = start.elapsed().as_secs_f64() * 1e3 / 5.0;
+        eprintln!("{what}: {ms:.1} ms per pass + readback at {size:?}");
+    }
 }

@@ -1,8 +1,9 @@
-//! The CPU twin of `lens_water.wgsl`, operation for operation: the drop field (coverage,
-//! refraction offset and rim darkening at a point and a time since surfacing), the wobble,
+//! The drops' states at a time since surfacing ([`drop_state`], computed here once per frame
+//! and packed into the uniform), and the CPU twin of `lens_water.wgsl`, operation for
+//! operation: the drop field (coverage, refraction offset and gain at a point), the wobble,
 //! the draining sheet, and the whole pass on an [`Image`]. Tests compare it with the GPU.
 
-use super::LensUniform;
+use super::{DROPS, LensUniform};
 pub use crate::post::grade::cpu::Image;
 use glam::{Vec2, Vec4};
 
@@ -29,8 +30,9 @@ pub fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
     t * t * (3.0 - 2.0 * t)
 }
 
-fn path_x(x0: f32, y: f32, r5: f32) -> f32 {
-    x0 + 0.006 * (y * 31.0 + r5 * std::f32::consts::TAU).sin()
+/// x of a sliding drop's path at height `y`, as `path_x` in the shader.
+pub fn path_x(x0: f32, y: f32, phase: f32) -> f32 {
+    x0 + 0.006 * (y * 31.0 + phase).sin()
 }
 
 /// One drop at a time since surfacing.
@@ -42,19 +44,31 @@ pub struct DropState {
     pub radius: f32,
     /// 1 when fresh, 0 once dried (at the latest after `droplet_seconds`).
     pub fade: f32,
+    /// Where its path starts (x, aspect units) and the phase of its meander.
+    pub x0: f32,
+    pub phase: f32,
     /// A drop that slides down leaving a trail (the others creep).
     pub streak: bool,
     /// How far it has slid (aspect units).
     pub slid: f32,
 }
 
-/// Drop `i` after `t` seconds out of the water, with the drops' fade time `seconds`.
+impl DropState {
+    /// The length of its trail above the head (0: none).
+    pub fn trail(&self) -> f32 {
+        if self.streak { self.slid.min(0.3) } else { 0.0 }
+    }
+}
+
+/// Drop `i` after `t` seconds out of the water, with the drops' fade time `seconds`: a pure
+/// function of the index (its hash) and the time.
 pub fn drop_state(i: u32, t: f32, seconds: f32, aspect: f32) -> DropState {
     let r: [f32; 8] = std::array::from_fn(|k| rnd(i, k as u32));
     let life = seconds * (0.55 + 0.45 * r[7]);
     let fade = 1.0 - smoothstep(0.6 * life, life, t);
     let streak = r[3] < 0.35;
     let x0 = r[0] * aspect;
+    let phase = r[5] * std::f32::consts::TAU;
     let y0 = r[1] * 1.1 - 0.1;
     let (speed, delay) = if streak {
         (0.2 + 0.35 * r[4], r[6] * 0.3 * seconds)
@@ -65,12 +79,31 @@ pub fn drop_state(i: u32, t: f32, seconds: f32, aspect: f32) -> DropState {
     let yh = y0 + slid;
     let radius = (0.014 + 0.04 * r[2] * r[2]) * (0.55 + 0.45 * fade);
     DropState {
-        center: Vec2::new(path_x(x0, yh, r[5]), yh),
+        center: Vec2::new(path_x(x0, yh, phase), yh),
         radius,
         fade,
+        x0,
+        phase,
         streak,
         slid,
     }
+}
+
+/// The drops still on the lens `t` seconds after surfacing, in index order, packed as the
+/// uniform's `drop_state` (two vec4 each), and their number.
+pub fn pack_drops(t: f32, seconds: f32, aspect: f32) -> ([[f32; 4]; 2 * DROPS as usize], u32) {
+    let mut out = [[0.0; 4]; 2 * DROPS as usize];
+    let mut n = 0;
+    for i in 0..DROPS {
+        let d = drop_state(i, t, seconds, aspect);
+        if d.fade <= 0.0 {
+            continue;
+        }
+        out[2 * n] = [d.center.x, d.center.y, d.radius, d.fade];
+        out[2 * n + 1] = [d.x0, d.phase, d.trail(), 0.0];
+        n += 1;
+    }
+    (out, n as u32)
 }
 
 /// The highlight of a light above and to the left on a cap whose normal leans by `q`
@@ -97,28 +130,21 @@ pub struct DropSample {
     pub gain: f32,
 }
 
-/// The drop field at `p` (aspect units: `(uv.x · aspect, uv.y)`) `t` seconds after the eye
-/// left the water: the highest of the drops and trails there. `px` is one pixel (1 / height).
-pub fn drop_field(
-    p: Vec2,
-    t: f32,
-    seconds: f32,
-    amount: f32,
-    aspect: f32,
-    px: f32,
-    count: u32,
-) -> DropSample {
+/// The drop field at `p` (aspect units: `(uv.x · aspect, uv.y)`) for the drops packed in
+/// the uniform: the highest of the drops and trails there.
+pub fn drop_field(p: Vec2, u: &LensUniform) -> DropSample {
+    let (amount, aspect, px) = (u.drops[2], u.size[2], u.size[3]);
     let mut best_h = 0.0f32;
     let mut best = DropSample::default();
-    for i in 0..count {
-        let r5 = rnd(i, 5);
-        let x0 = rnd(i, 0) * aspect;
-        let d = drop_state(i, t, seconds, aspect);
-        if d.fade <= 0.0 {
+    for i in 0..u.wobble[2] as usize {
+        let a = u.drop_state[2 * i];
+        let b = u.drop_state[2 * i + 1];
+        let (radius, fade) = (a[2], a[3]);
+        let d = p - Vec2::new(a[0], a[1]);
+        if d.x.abs() > radius + 0.012 || d.y > 1.25 * radius || d.y < -b[2].max(1.25 * radius) {
             continue;
         }
-        let (c, radius, fade) = (d.center, d.radius, d.fade);
-        let q = Vec2::new(p.x - c.x, (p.y - c.y) * 0.8) / radius;
+        let q = Vec2::new(p.x - a[0], (p.y - a[1]) * 0.8) / radius;
         let l2 = q.dot(q);
         if l2 < 1.0 {
             let h = (1.0 - l2).sqrt() * fade;
@@ -134,12 +160,11 @@ pub fn drop_field(
                 };
             }
         }
-        let yh = c.y;
-        let len = d.slid.min(0.3);
-        if d.streak && len > 0.0 && p.y < yh && p.y > yh - len {
-            let s = (yh - p.y) / len;
+        let len = b[2];
+        if len > 0.0 && p.y < a[1] && p.y > a[1] - len {
+            let s = (a[1] - p.y) / len;
             let w = radius * 0.4 * (1.0 - 0.7 * s);
-            let qx = (p.x - path_x(x0, p.y, r5)) / w;
+            let qx = (p.x - path_x(b[0], p.y, b[1])) / w;
             if qx.abs() < 1.0 {
                 let f = fade * fade * (1.0 - s);
                 let h = 0.5 * (1.0 - qx * qx).sqrt() * f;
@@ -200,15 +225,7 @@ pub fn shade(img: &Image, u: &LensUniform, x: u32, y: u32) -> Vec4 {
     let mut field = DropSample::default();
     if t >= 0.0 {
         amp += 0.02 * sheet(p, t, u.drops[3]);
-        field = drop_field(
-            p,
-            t,
-            u.drops[1],
-            u.drops[2],
-            aspect,
-            u.size[3],
-            u.wobble[2] as u32,
-        );
+        field = drop_field(p, u);
     }
     let w = wobble(p, u.wobble[1]) * amp;
     let base = bilinear(img, uv + Vec2::new(w.x / aspect, w.y));
@@ -242,16 +259,7 @@ pub fn coverage_map(u: &LensUniform) -> Vec<f32> {
             let p = Vec2::new(uv.x * aspect, uv.y);
             let t = u.drops[0];
             let c = if t >= 0.0 {
-                drop_field(
-                    p,
-                    t,
-                    u.drops[1],
-                    u.drops[2],
-                    aspect,
-                    u.size[3],
-                    u.wobble[2] as u32,
-                )
-                .coverage
+                drop_field(p, u).coverage
             } else {
                 0.0
             };

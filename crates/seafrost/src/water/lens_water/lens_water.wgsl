@@ -1,10 +1,11 @@
 // post.lens_water: water on the camera's lens. After the eye leaves the water, drops and
 // streaks run down the lens and refract the HDR image; while it is below, a small animated
-// wobble. One full-screen pass from the current HDR colour into the other of the pair.
+// wobble. One full-screen pass from the current HDR colour into the other of the pair. The
+// drops' states (positions, radii, fades) come computed in the uniform (`cpu::drop_state`).
 // Keep in sync with `water/lens_water/cpu.rs` (the CPU twin, operation for operation) and
 // `LensUniform` (water/lens_water/mod.rs).
 
-#import seafrost::common::{FullscreenOut, fullscreen_vertex, bilinear_load, TAU}
+#import seafrost::common::{FullscreenOut, fullscreen_vertex, bilinear_load}
 
 // Keep in sync with `LensUniform` (water/lens_water/mod.rs).
 struct Lens {
@@ -15,8 +16,11 @@ struct Lens {
     // duration (s)
     drops: vec4f,
     // x = wobble amplitude (uv; 0 unless the eye is below), y = animation time (s, wrapped),
-    // z = number of drops, w unused
+    // z = number of live drops in `drop_state`, w unused
     wobble: vec4f,
+    // Two per live drop: (centre x, y in aspect units, radius, fade), (path x0, path phase,
+    // trail length or 0, unused).
+    drop_state: array<vec4f, 96>,
 };
 
 @group(0) @binding(0) var<uniform> u: Lens;
@@ -27,25 +31,9 @@ fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
     return fullscreen_vertex(i);
 }
 
-// lowbias32 (Wellons): a stable integer hash, the same bits on the CPU.
-fn hash(v: u32) -> u32 {
-    var x = v;
-    x = x ^ (x >> 16u);
-    x = x * 0x7feb352du;
-    x = x ^ (x >> 15u);
-    x = x * 0x846ca68bu;
-    x = x ^ (x >> 16u);
-    return x;
-}
-
-// Random number k of drop i in [0, 1), 24 bits.
-fn rnd(i: u32, k: u32) -> f32 {
-    return f32(hash(i * 8u + k + 0x5eafu) >> 8u) * (1.0 / 16777216.0);
-}
-
-// x of drop `i` (seed `r5`) on its path at height y: a drop sliding down meanders a little.
-fn path_x(x0: f32, y: f32, r5: f32) -> f32 {
-    return x0 + 0.006 * sin(y * 31.0 + r5 * TAU);
+// x of a sliding drop's path at height y: it meanders a little.
+fn path_x(x0: f32, y: f32, phase: f32) -> f32 {
+    return x0 + 0.006 * sin(y * 31.0 + phase);
 }
 
 // The highlight of a light above and to the left on a cap whose normal leans by q
@@ -61,39 +49,26 @@ fn glint(q: vec2f, z2: f32) -> f32 {
 }
 
 // The drops at one point: (coverage, offset x, offset y, gain), the offset in uv, the gain
-// the darkening towards the rim and the glint.
-fn drop_field(p: vec2f, t: f32, seconds: f32, amount: f32, aspect: f32, px: f32, count: u32) -> vec4f {
+// the darkening towards the rim and the glint. The drops' states this frame are the
+// uniform's (`cpu::drop_state`, computed once per frame on the CPU).
+fn drop_field(p: vec2f, amount: f32, aspect: f32, px: f32, count: u32) -> vec4f {
     var best_h = 0.0;
     var best = vec4f(0.0);
     for (var i = 0u; i < count; i = i + 1u) {
-        let r0 = rnd(i, 0u);
-        let r1 = rnd(i, 1u);
-        let r2 = rnd(i, 2u);
-        let r3 = rnd(i, 3u);
-        let r4 = rnd(i, 4u);
-        let r5 = rnd(i, 5u);
-        let r6 = rnd(i, 6u);
-        let r7 = rnd(i, 7u);
-        let life = seconds * (0.55 + 0.45 * r7);
-        let fade = 1.0 - smoothstep(0.6 * life, life, t);
-        if (fade <= 0.0) {
+        // centre (aspect units), radius, fade
+        let a = u.drop_state[2u * i];
+        // the path's x0 and phase, the trail's length (0: none)
+        let b = u.drop_state[2u * i + 1u];
+        let radius = a.z;
+        let fade = a.w;
+        // outside the box of the head and the trail (whose path strays at most 0.012 from
+        // the head's x): nothing to do
+        let d = p - a.xy;
+        if (abs(d.x) > radius + 0.012 || d.y > 1.25 * radius || d.y < -max(b.z, 1.25 * radius)) {
             continue;
         }
-        let streak = r3 < 0.35;
-        let x0 = r0 * aspect;
-        let y0 = r1 * 1.1 - 0.1;
-        var speed = 0.015 * r4;
-        var delay = 0.0;
-        if (streak) {
-            speed = 0.2 + 0.35 * r4;
-            delay = r6 * 0.3 * seconds;
-        }
-        let slid = speed * max(t - delay, 0.0);
-        let yh = y0 + slid;
-        let radius = (0.014 + 0.04 * r2 * r2) * (0.55 + 0.45 * fade);
         // the head, a little taller than wide
-        let c = vec2f(path_x(x0, yh, r5), yh);
-        let q = vec2f(p.x - c.x, (p.y - c.y) * 0.8) / radius;
+        let q = vec2f(p.x - a.x, (p.y - a.y) * 0.8) / radius;
         let l2 = dot(q, q);
         if (l2 < 1.0) {
             let h = sqrt(1.0 - l2) * fade;
@@ -106,12 +81,12 @@ fn drop_field(p: vec2f, t: f32, seconds: f32, amount: f32, aspect: f32, px: f32,
                 best = vec4f(edge * fade, o.x / aspect, o.y, gain);
             }
         }
-        // the streak's trail, thinning and drying from the top
-        let len = min(slid, 0.3);
-        if (streak && len > 0.0 && p.y < yh && p.y > yh - len) {
-            let s = (yh - p.y) / len;
+        // a streak's trail, thinning and drying from the top
+        let len = b.z;
+        if (len > 0.0 && p.y < a.y && p.y > a.y - len) {
+            let s = (a.y - p.y) / len;
             let w = radius * 0.4 * (1.0 - 0.7 * s);
-            let qx = (p.x - path_x(x0, p.y, r5)) / w;
+            let qx = (p.x - path_x(b.x, p.y, b.y)) / w;
             if (abs(qx) < 1.0) {
                 let f = fade * fade * (1.0 - s);
                 let h = 0.5 * sqrt(1.0 - qx * qx) * f;
@@ -158,7 +133,7 @@ fn fs_lens(in: FullscreenOut) -> @location(0) vec4f {
     var field = vec4f(0.0);
     if (t >= 0.0) {
         amp = amp + 0.02 * sheet(p, t, u.drops.w);
-        field = drop_field(p, t, u.drops.y, u.drops.z, aspect, u.size.w, u32(u.wobble.z));
+        field = drop_field(p, u.drops.z, aspect, u.size.w, u32(u.wobble.z));
     }
     let w = wobble(p, time) * amp;
     let base = bilinear_load(hdr, uv + vec2f(w.x / aspect, w.y), size);

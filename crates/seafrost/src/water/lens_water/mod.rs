@@ -12,17 +12,20 @@
 //! before bloom (so the drops' refracted highlights bloom, and exposure sees them), reading
 //! the current HDR texture and writing the other of the pair:
 //!
-//! * **Drops** (`drop_field` in `lens_water.wgsl`, twin [`cpu::drop_field`]). A fixed set of
-//!   [`DROPS`] drops, each drawn from the integer hash of its index — never of the frame or
-//!   of the time, so the pattern does not flicker and two frames at the same time since
-//!   surfacing are identical. Drop *i*'s state is a pure function of `t`, the seconds since
-//!   the eye left the water ([`crate::frame::WaterCamera::since_surfaced`]): a start point, a
-//!   radius (1.4 to 5.4 % of the image height, most drops small), and a kind — two thirds
-//!   *beads* that creep down a little, one third *streaks* that hang for a moment, then slide
-//!   down fast, meandering slightly and leaving a thin trail that narrows and dries from the top. Each
-//!   drop has its own lifetime in [0.55, 1] × `droplet_seconds`; over its last 40 % it
-//!   shrinks and fades (a smoothstep), so that at `droplet_seconds` every drop is exactly
-//!   gone — and from then on the pass is not even recorded.
+//! * **Drops** ([`cpu::drop_state`], then `drop_field` in `lens_water.wgsl`, twin
+//!   [`cpu::drop_field`]). A fixed set of [`DROPS`] drops, each drawn from the integer hash of
+//!   its index — never of the frame or of the time, so the pattern does not flicker and two
+//!   frames at the same time since surfacing are identical. Drop *i*'s state is a pure
+//!   function of `t`, the seconds since the eye left the water
+//!   ([`crate::frame::WaterCamera::since_surfaced`]): a start point, a radius (1.4 to 5.4 % of
+//!   the image height, most drops small), and a kind — two thirds *beads* that creep down a
+//!   little, one third *streaks* that hang for a moment, then slide down fast, meandering
+//!   slightly and leaving a thin trail that narrows and dries from the top. Each drop has its
+//!   own lifetime in [0.55, 1] × `droplet_seconds`; over its last 40 % it shrinks and fades
+//!   (a smoothstep), so that at `droplet_seconds` every drop is exactly gone — and from then
+//!   on the pass is not even recorded. The states are the same for every pixel: the CPU
+//!   computes them once per frame and packs the live ones into the uniform
+//!   ([`cpu::pack_drops`]); per pixel the shader only does the geometry below.
 //! * **Refraction.** A drop is a spherical cap: at a point `q` of its disc (in radii, the
 //!   disc a little taller than wide) its normal leans by `q`. The pixel shows the image
 //!   looked up at `−q · radius · amount · (0.6 + 1.2 |q|²)` from itself: near the centre a
@@ -52,9 +55,12 @@
 //! texture of water on the lens, cost nothing when absent, are deterministic (tests, the
 //! viewer's paused frame, `seafrost render` of a single frame at a time since surfacing) and
 //! have an exact CPU twin ([`cpu`]) that the tests compare with the GPU. Per pixel the pass
-//! walks the [`DROPS`] drops (a bounds test each); at 1080p that is 100 M cheap iterations, a
-//! fraction of a millisecond on a real GPU, and it runs only for a few seconds after
-//! surfacing.
+//! walks the live drops (at most [`DROPS`], a few operations each when the pixel is outside
+//! a drop): at 1080p about 100 M cheap iterations, a fraction of a millisecond on a real
+//! GPU; it runs only for a few seconds after surfacing. On lavapipe (2 cores shared with
+//! other builds) the pass alone with 48 drops takes about 200 ms at 640×360, the wobble alone
+//! about 40 ms (submit and readback included; the `picture` test prints them). Not measured
+//! on a hardware GPU.
 
 pub mod cpu;
 
@@ -83,8 +89,11 @@ pub struct LensUniform {
     /// Seconds since surfacing (< 0: no drops), droplet_seconds, droplet_amount, the sheet's
     /// duration.
     pub drops: [f32; 4],
-    /// Wobble amplitude (uv), animation time, number of drops, unused.
+    /// Wobble amplitude (uv), animation time, number of live drops in `drop_state`, unused.
     pub wobble: [f32; 4],
+    /// Two per live drop ([`cpu::pack_drops`]): (centre x, y in aspect units, radius, fade),
+    /// (path x0, path phase, trail length or 0, unused).
+    pub drop_state: [[f32; 4]; 2 * DROPS as usize],
 }
 
 impl LensUniform {
@@ -101,6 +110,11 @@ impl LensUniform {
         let t = since_surfaced
             .filter(|t| s.droplets && *t < s.droplet_seconds)
             .map_or(-1.0, |t| t.max(0.0));
+        let (drop_state, n) = if t >= 0.0 {
+            cpu::pack_drops(t, s.droplet_seconds, w / h)
+        } else {
+            ([[0.0; 4]; 2 * DROPS as usize], 0)
+        };
         LensUniform {
             size: [w, h, w / h, 1.0 / h],
             drops: [
@@ -109,7 +123,8 @@ impl LensUniform {
                 s.droplet_amount,
                 SHEET_SECONDS.min(0.25 * s.droplet_seconds),
             ],
-            wobble: [distortion, time.rem_euclid(TIME_WRAP), DROPS as f32, 0.0],
+            wobble: [distortion, time.rem_euclid(TIME_WRAP), n as f32, 0.0],
+            drop_state,
         }
     }
 }
@@ -252,7 +267,8 @@ mod tests {
         let rust = rust_layout!(LensUniform {
             size,
             drops,
-            wobble
+            wobble,
+            drop_state
         });
         if let Err(e) = check_layout(&m, "Lens", rust) {
             panic!("{e}");
