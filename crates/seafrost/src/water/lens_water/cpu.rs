@@ -3,7 +3,7 @@
 //! operation: the drop field (coverage, refraction offset and gain at a point), the wobble,
 //! the draining sheet, and the whole pass on an [`Image`]. Tests compare it with the GPU.
 
-use super::{DROPS, LensUniform};
+use super::{BANDS, DROPS, LensUniform};
 pub use crate::post::grade::cpu::Image;
 use glam::{Vec2, Vec4};
 
@@ -89,21 +89,69 @@ pub fn drop_state(i: u32, t: f32, seconds: f32, aspect: f32) -> DropState {
     }
 }
 
+/// The drops of a frame as the uniform holds them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Packed {
+    /// Two vec4 per live drop: (centre, radius, fade), (path x0, phase, trail, 0).
+    pub state: [[f32; 4]; 2 * DROPS as usize],
+    /// Per vertical band, the bits of the drops that reach it (x: 0..31, y: 32..47).
+    pub bands: [[u32; 4]; BANDS as usize],
+    /// The number of live drops.
+    pub count: u32,
+}
+
+/// The band of the screen that x (aspect units) falls in, as in the shader.
+pub fn band_of(x: f32, aspect: f32) -> u32 {
+    (x / aspect * BANDS as f32)
+        .floor()
+        .clamp(0.0, (BANDS - 1) as f32) as u32
+}
+
+/// The indices (into the packed drops) of the drops that reach `band`, ascending.
+pub fn band_drops(u: &LensUniform, band: u32) -> impl Iterator<Item = u32> + '_ {
+    (0..2u32).flat_map(move |word| {
+        let mut m = u.bands[band as usize][word as usize];
+        std::iter::from_fn(move || {
+            (m != 0).then(|| {
+                let i = word * 32 + m.trailing_zeros();
+                m &= m - 1;
+                i
+            })
+        })
+    })
+}
+
 /// The drops still on the lens `t` seconds after surfacing, in index order, packed as the
-/// uniform's `drop_state` (two vec4 each), and their number.
-pub fn pack_drops(t: f32, seconds: f32, aspect: f32) -> ([[f32; 4]; 2 * DROPS as usize], u32) {
-    let mut out = [[0.0; 4]; 2 * DROPS as usize];
-    let mut n = 0;
+/// uniform's `drop_state` and `bands`. A drop reaches the bands its head and trail (whose
+/// path strays at most 0.012 from the head's x) may touch, with a margin of 1 % of a band.
+pub fn pack_drops(t: f32, seconds: f32, aspect: f32) -> Packed {
+    let mut out = Packed {
+        state: [[0.0; 4]; 2 * DROPS as usize],
+        bands: [[0; 4]; BANDS as usize],
+        count: 0,
+    };
+    let mut n = 0usize;
+    let band = |x: f32| {
+        (x / aspect * BANDS as f32)
+            .floor()
+            .clamp(0.0, (BANDS - 1) as f32) as usize
+    };
     for i in 0..DROPS {
         let d = drop_state(i, t, seconds, aspect);
         if d.fade <= 0.0 {
             continue;
         }
-        out[2 * n] = [d.center.x, d.center.y, d.radius, d.fade];
-        out[2 * n + 1] = [d.x0, d.phase, d.trail(), 0.0];
+        out.state[2 * n] = [d.center.x, d.center.y, d.radius, d.fade];
+        out.state[2 * n + 1] = [d.x0, d.phase, d.trail(), 0.0];
+        let reach = d.radius + 0.012;
+        let margin = 0.01 * aspect / BANDS as f32;
+        for b in band(d.center.x - reach - margin)..=band(d.center.x + reach + margin) {
+            out.bands[b][n / 32] |= 1 << (n % 32);
+        }
         n += 1;
     }
-    (out, n as u32)
+    out.count = n as u32;
+    out
 }
 
 /// The highlight of a light above and to the left on a cap whose normal leans by `q`
@@ -136,7 +184,8 @@ pub fn drop_field(p: Vec2, u: &LensUniform) -> DropSample {
     let (amount, aspect, px) = (u.drops[2], u.size[2], u.size[3]);
     let mut best_h = 0.0f32;
     let mut best = DropSample::default();
-    for i in 0..u.wobble[2] as usize {
+    for i in band_drops(u, band_of(p.x, aspect)) {
+        let i = i as usize;
         let a = u.drop_state[2 * i];
         let b = u.drop_state[2 * i + 1];
         let (radius, fade) = (a[2], a[3]);

@@ -21,7 +21,12 @@ struct Lens {
     // Two per live drop: (centre x, y in aspect units, radius, fade), (path x0, path phase,
     // trail length or 0, unused).
     drop_state: array<vec4f, 96>,
+    // Per vertical band of the screen (`BANDS` of them, left to right), which drops reach
+    // it: bits 0..31 of x and 0..15 of y, by index into `drop_state`.
+    bands: array<vec4u, 16>,
 };
+
+const BANDS: u32 = 16u;
 
 @group(0) @binding(0) var<uniform> u: Lens;
 @group(0) @binding(1) var hdr: texture_2d<f32>;
@@ -51,10 +56,16 @@ fn glint(q: vec2f, z2: f32) -> f32 {
 // The drops at one point: (coverage, offset x, offset y, gain), the offset in uv, the gain
 // the darkening towards the rim and the glint. The drops' states this frame are the
 // uniform's (`cpu::drop_state`, computed once per frame on the CPU).
-fn drop_field(p: vec2f, amount: f32, aspect: f32, px: f32, count: u32) -> vec4f {
+fn drop_field(p: vec2f, amount: f32, aspect: f32, px: f32) -> vec4f {
     var best_h = 0.0;
     var best = vec4f(0.0);
-    for (var i = 0u; i < count; i = i + 1u) {
+    // the drops that reach this vertical band of the screen: bits of their indices
+    let band = u32(clamp(floor(p.x / aspect * f32(BANDS)), 0.0, f32(BANDS - 1u)));
+    for (var word = 0u; word < 2u; word = word + 1u) {
+      var m = u.bands[band][word];
+      while (m != 0u) {
+        let i = word * 32u + firstTrailingBit(m);
+        m = m & (m - 1u);
         // centre (aspect units), radius, fade
         let a = u.drop_state[2u * i];
         // the path's x0 and phase, the trail's length (0: none)
@@ -99,6 +110,7 @@ fn drop_field(p: vec2f, amount: f32, aspect: f32, px: f32, count: u32) -> vec4f 
                 }
             }
         }
+      }
     }
     return best;
 }
@@ -133,7 +145,7 @@ fn fs_lens(in: FullscreenOut) -> @location(0) vec4f {
     var field = vec4f(0.0);
     if (t >= 0.0) {
         amp = amp + 0.02 * sheet(p, t, u.drops.w);
-        field = drop_field(p, u.drops.z, aspect, u.size.w, u32(u.wobble.z));
+        field = drop_field(p, u.drops.z, aspect, u.size.w);
     }
     let w = wobble(p, time) * amp;
     let base = bilinear_load(hdr, uv + vec2f(w.x / aspect, w.y), size);

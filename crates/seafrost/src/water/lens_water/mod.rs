@@ -25,7 +25,9 @@
 //!   (a smoothstep), so that at `droplet_seconds` every drop is exactly gone — and from then
 //!   on the pass is not even recorded. The states are the same for every pixel: the CPU
 //!   computes them once per frame and packs the live ones into the uniform
-//!   ([`cpu::pack_drops`]); per pixel the shader only does the geometry below.
+//!   ([`cpu::pack_drops`]), with, for each of [`BANDS`] vertical bands of the screen, a bit
+//!   mask of the drops that can reach it; per pixel the shader walks only its band's drops
+//!   and does the geometry below.
 //! * **Refraction.** A drop is a spherical cap: at a point `q` of its disc (in radii, the
 //!   disc a little taller than wide) its normal leans by `q`. The pixel shows the image
 //!   looked up at `−q · radius · amount · (0.6 + 1.2 |q|²)` from itself: near the centre a
@@ -55,12 +57,13 @@
 //! texture of water on the lens, cost nothing when absent, are deterministic (tests, the
 //! viewer's paused frame, `seafrost render` of a single frame at a time since surfacing) and
 //! have an exact CPU twin ([`cpu`]) that the tests compare with the GPU. Per pixel the pass
-//! walks the live drops (at most [`DROPS`], a few operations each when the pixel is outside
-//! a drop): at 1080p about 100 M cheap iterations, a fraction of a millisecond on a real
-//! GPU; it runs only for a few seconds after surfacing. On lavapipe (2 cores shared with
-//! other builds) the pass alone with 48 drops takes about 200 ms at 640×360, the wobble alone
-//! about 40 ms (submit and readback included; the `picture` test prints them). Not measured
-//! on a hardware GPU.
+//! walks the live drops of its band (fewer than 8 of the 48, a few operations each when the
+//! pixel is outside a drop): at 1080p about 10 M cheap iterations, far under a millisecond
+//! on a real GPU; it runs only for a few seconds after surfacing. On lavapipe (2 cores
+//! shared with other builds) the pass alone 1.2 s after surfacing takes about 55 ms at
+//! 640×360 (220 ms when every pixel walked all 48 drops), the wobble alone about 30 ms
+//! (submit and readback included; the `picture` test prints them). Not measured on a
+//! hardware GPU.
 
 pub mod cpu;
 
@@ -74,6 +77,9 @@ pub const WGSL: &str = include_str!("lens_water.wgsl");
 
 /// The number of drops on the lens after surfacing.
 pub const DROPS: u32 = 48;
+/// Vertical bands of the screen: per pixel the shader walks only the drops that reach its
+/// band (`BANDS` in the shader).
+pub const BANDS: u32 = 16;
 /// Longest time (s) of the water sheet draining off the lens after surfacing.
 pub const SHEET_SECONDS: f32 = 0.35;
 /// The wobble's animation time wraps after this many seconds (keeps the sines' arguments
@@ -94,6 +100,9 @@ pub struct LensUniform {
     /// Two per live drop ([`cpu::pack_drops`]): (centre x, y in aspect units, radius, fade),
     /// (path x0, path phase, trail length or 0, unused).
     pub drop_state: [[f32; 4]; 2 * DROPS as usize],
+    /// Per vertical band of the screen, left to right, the bits of the drops that reach it
+    /// (x: drops 0..31, y: 32..47 of `drop_state`).
+    pub bands: [[u32; 4]; BANDS as usize],
 }
 
 impl LensUniform {
@@ -110,10 +119,14 @@ impl LensUniform {
         let t = since_surfaced
             .filter(|t| s.droplets && *t < s.droplet_seconds)
             .map_or(-1.0, |t| t.max(0.0));
-        let (drop_state, n) = if t >= 0.0 {
+        let packed = if t >= 0.0 {
             cpu::pack_drops(t, s.droplet_seconds, w / h)
         } else {
-            ([[0.0; 4]; 2 * DROPS as usize], 0)
+            cpu::Packed {
+                state: [[0.0; 4]; 2 * DROPS as usize],
+                bands: [[0; 4]; BANDS as usize],
+                count: 0,
+            }
         };
         LensUniform {
             size: [w, h, w / h, 1.0 / h],
@@ -123,8 +136,14 @@ impl LensUniform {
                 s.droplet_amount,
                 SHEET_SECONDS.min(0.25 * s.droplet_seconds),
             ],
-            wobble: [distortion, time.rem_euclid(TIME_WRAP), n as f32, 0.0],
-            drop_state,
+            wobble: [
+                distortion,
+                time.rem_euclid(TIME_WRAP),
+                packed.count as f32,
+                0.0,
+            ],
+            drop_state: packed.state,
+            bands: packed.bands,
         }
     }
 }
@@ -268,7 +287,8 @@ mod tests {
             size,
             drops,
             wobble,
-            drop_state
+            drop_state,
+            bands
         });
         if let Err(e) = check_layout(&m, "Lens", rust) {
             panic!("{e}");
@@ -336,6 +356,30 @@ mod tests {
         let late = LensUniform::new((w, h), &s, Some(s.droplet_seconds - 1e-3), 0.0, 7.0);
         let left = cpu::coverage_map(&late).iter().sum::<f32>();
         assert!(left < 1e-3, "{left}");
+        // the bands leave out only drops that cannot reach a pixel: the same field as when
+        // every pixel walks every drop; and a band holds a few of them
+        for t in [0.05, 0.8, 1.7] {
+            let u = at(t);
+            let mut all = u;
+            let n = u.wobble[2] as u32;
+            let bits = |w: u32| match n.saturating_sub(32 * w) {
+                0 => 0,
+                k if k >= 32 => u32::MAX,
+                k => (1u32 << k) - 1,
+            };
+            for b in all.bands.iter_mut() {
+                *b = [bits(0), bits(1), 0, 0];
+            }
+            assert!(n > 10, "{n} drops at {t} s");
+            assert_eq!(cpu::coverage_map(&u), cpu::coverage_map(&all), "t = {t}");
+            let per_band = u
+                .bands
+                .iter()
+                .map(|b| (b[0].count_ones() + b[1].count_ones()) as f32)
+                .sum::<f32>()
+                / BANDS as f32;
+            assert!(per_band < 8.0, "{per_band} drops per band at {t} s");
+        }
         // streaks run downward
         let a = cpu::drop_state(3, 0.5, 3.0, 1.5);
         let b = cpu::drop_state(3, 1.0, 3.0, 1.5);
