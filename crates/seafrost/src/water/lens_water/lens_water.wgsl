@@ -62,55 +62,58 @@ fn drop_field(p: vec2f, amount: f32, aspect: f32, px: f32) -> vec4f {
     // the drops that reach this vertical band of the screen: bits of their indices
     let band = u32(clamp(floor(p.x / aspect * f32(BANDS)), 0.0, f32(BANDS - 1u)));
     for (var word = 0u; word < 2u; word = word + 1u) {
-      var m = u.bands[band][word];
-      while (m != 0u) {
-        let i = word * 32u + firstTrailingBit(m);
-        m = m & (m - 1u);
-        // centre (aspect units), radius, fade
-        let a = u.drop_state[2u * i];
-        // the path's x0 and phase, the trail's length (0: none)
-        let b = u.drop_state[2u * i + 1u];
-        let radius = a.z;
-        let fade = a.w;
-        // outside the box of the head and the trail (whose path strays at most 0.012 from
-        // the head's x): nothing to do
-        let d = p - a.xy;
-        if (abs(d.x) > radius + 0.012 || d.y > 1.25 * radius || d.y < -max(b.z, 1.25 * radius)) {
-            continue;
-        }
-        // the head, a little taller than wide
-        let q = vec2f(p.x - a.x, (p.y - a.y) * 0.8) / radius;
-        let l2 = dot(q, q);
-        if (l2 < 1.0) {
-            let h = sqrt(1.0 - l2) * fade;
-            if (h > best_h) {
-                best_h = h;
-                let l = sqrt(l2);
-                let edge = clamp((1.0 - l) * radius / px, 0.0, 1.0);
-                let o = -q * radius * amount * (0.6 + 1.2 * l2);
-                let gain = (1.0 - 0.5 * smoothstep(0.4, 1.0, l)) * (1.0 + 1.5 * glint(q, 1.0 - l2));
-                best = vec4f(edge * fade, o.x / aspect, o.y, gain);
+        var m = u.bands[band][word];
+        while (m != 0u) {
+            let i = word * 32u + firstTrailingBit(m);
+            m = m & (m - 1u);
+            // centre (aspect units), radius, fade
+            let a = u.drop_state[2u * i];
+            // the path's x0 and phase, the trail's length (0: none)
+            let b = u.drop_state[2u * i + 1u];
+            let radius = a.z;
+            let fade = a.w;
+            // outside the box of the head and the trail (whose path strays at most 0.012
+            // from the head's x): nothing to do
+            let d = p - a.xy;
+            let above = max(b.z, 1.25 * radius);
+            if (abs(d.x) > radius + 0.012 || d.y > 1.25 * radius || d.y < -above) {
+                continue;
             }
-        }
-        // a streak's trail, thinning and drying from the top
-        let len = b.z;
-        if (len > 0.0 && p.y < a.y && p.y > a.y - len) {
-            let s = (a.y - p.y) / len;
-            let w = radius * 0.4 * (1.0 - 0.7 * s);
-            let qx = (p.x - path_x(b.x, p.y, b.y)) / w;
-            if (abs(qx) < 1.0) {
-                let f = fade * fade * (1.0 - s);
-                let h = 0.5 * sqrt(1.0 - qx * qx) * f;
+            // the head, a little taller than wide
+            let q = vec2f(p.x - a.x, (p.y - a.y) * 0.8) / radius;
+            let l2 = dot(q, q);
+            if (l2 < 1.0) {
+                let h = sqrt(1.0 - l2) * fade;
                 if (h > best_h) {
                     best_h = h;
-                    let edge = clamp((1.0 - abs(qx)) * w / px, 0.0, 1.0);
-                    let o = -qx * w * amount * (0.6 + 1.2 * qx * qx);
-                    let gain = (1.0 - 0.4 * smoothstep(0.4, 1.0, abs(qx))) * (1.0 + 1.5 * glint(vec2f(qx, 0.0), 1.0 - qx * qx));
-                    best = vec4f(edge * f, o / aspect, 0.0, gain);
+                    let l = sqrt(l2);
+                    let edge = clamp((1.0 - l) * radius / px, 0.0, 1.0);
+                    let o = -q * radius * amount * (0.6 + 1.2 * l2);
+                    let rim = 1.0 - 0.5 * smoothstep(0.4, 1.0, l);
+                    let gain = rim * (1.0 + 1.5 * glint(q, 1.0 - l2));
+                    best = vec4f(edge * fade, o.x / aspect, o.y, gain);
+                }
+            }
+            // a streak's trail, thinning and drying from the top
+            let len = b.z;
+            if (len > 0.0 && p.y < a.y && p.y > a.y - len) {
+                let s = (a.y - p.y) / len;
+                let w = radius * 0.4 * (1.0 - 0.7 * s);
+                let qx = (p.x - path_x(b.x, p.y, b.y)) / w;
+                if (abs(qx) < 1.0) {
+                    let f = fade * fade * (1.0 - s);
+                    let h = 0.5 * sqrt(1.0 - qx * qx) * f;
+                    if (h > best_h) {
+                        best_h = h;
+                        let edge = clamp((1.0 - abs(qx)) * w / px, 0.0, 1.0);
+                        let o = -qx * w * amount * (0.6 + 1.2 * qx * qx);
+                        let rim = 1.0 - 0.4 * smoothstep(0.4, 1.0, abs(qx));
+                        let gain = rim * (1.0 + 1.5 * glint(vec2f(qx, 0.0), 1.0 - qx * qx));
+                        best = vec4f(edge * f, o / aspect, 0.0, gain);
+                    }
                 }
             }
         }
-      }
     }
     return best;
 }
@@ -148,10 +151,11 @@ fn fs_lens(in: FullscreenOut) -> @location(0) vec4f {
         field = drop_field(p, u.drops.z, aspect, u.size.w);
     }
     let w = wobble(p, time) * amp;
-    let base = bilinear_load(hdr, uv + vec2f(w.x / aspect, w.y), size);
-    if (field.x <= 0.0) {
-        return base;
+    var color = bilinear_load(hdr, uv + vec2f(w.x / aspect, w.y), size);
+    // one exit (lavapipe has crashed on early returns in non-uniform control flow)
+    if (field.x > 0.0) {
+        let seen = bilinear_load(hdr, uv + field.yz, size) * field.w;
+        color = mix(color, seen, field.x);
     }
-    let seen = bilinear_load(hdr, uv + field.yz, size) * field.w;
-    return mix(base, seen, field.x);
+    return color;
 }

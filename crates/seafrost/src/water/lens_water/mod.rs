@@ -51,7 +51,8 @@
 //! **When it runs.** [`LensWater::plan`] returns `None` (nothing recorded, the node listed in
 //! `FrameStats::skipped`) unless the scene has water and `[render.underwater] enabled`, and
 //! either the eye is below with `distortion` > 0, or `droplets` are on and the eye left the
-//! water less than `droplet_seconds` ago. A camera that never went below never runs it.
+//! water less than `droplet_seconds` ago and a drop is still there. A camera that never went
+//! below never runs it.
 //!
 //! **Why this way.** Drops as a closed-form function of time, rather than a simulated
 //! texture of water on the lens, cost nothing when absent, are deterministic (tests, the
@@ -60,10 +61,10 @@
 //! walks the live drops of its band (fewer than 8 of the 48, a few operations each when the
 //! pixel is outside a drop): at 1080p about 10 M cheap iterations, far under a millisecond
 //! on a real GPU; it runs only for a few seconds after surfacing. On lavapipe (2 cores
-//! shared with other builds) the pass alone 1.2 s after surfacing takes about 55 ms at
-//! 640×360 (220 ms when every pixel walked all 48 drops), the wobble alone about 30 ms
-//! (submit and readback included; the `picture` test prints them). Not measured on a
-//! hardware GPU.
+//! shared with other builds, so the numbers vary by half) the pass alone 1.2 s after
+//! surfacing took 55–90 ms at 640×360 (about 220 ms when every pixel walked all 48 drops),
+//! the wobble alone 30–45 ms (submit and readback included; the `picture` test prints
+//! them). Not measured on a hardware GPU.
 
 pub mod cpu;
 
@@ -165,7 +166,9 @@ pub fn plan(
         return None;
     }
     let amp = if inside { s.distortion } else { 0.0 };
-    Some(LensUniform::new(size, s, camera.since_surfaced, amp, time))
+    let u = LensUniform::new(size, s, camera.since_surfaced, amp, time);
+    // the last drop may dry a little before `droplet_seconds` (the sheet is long gone then)
+    (inside || u.wobble[2] > 0.0).then_some(u)
 }
 
 /// The pass's pipeline and uniform.
@@ -310,6 +313,11 @@ mod tests {
         let size = (64, 36);
         assert!(plan(&s, &camera(false, None), size, 1.0).is_none());
         assert!(plan(&s, &camera(false, Some(s.droplet_seconds)), size, 1.0).is_none());
+        let last = (0..DROPS)
+            .map(|i| s.droplet_seconds * (0.55 + 0.45 * cpu::rnd(i, 7)))
+            .fold(0.0, f32::max);
+        assert!(plan(&s, &camera(false, Some(last)), size, 1.0).is_none());
+        assert!(plan(&s, &camera(false, Some(last - 0.01)), size, 1.0).is_some());
         let p = plan(&s, &camera(false, Some(0.5)), size, 1.0).unwrap();
         assert_eq!(p.drops[0], 0.5);
         assert_eq!(p.wobble[0], 0.0);
