@@ -39,8 +39,10 @@ pub struct BenchArgs {
     /// Memory soak: every effect on, settings changing along the way; fail (exit 1) if the RSS
     /// or wgpu's allocator report grows more than 5 % after the warm-up, or on a validation
     /// error (docs/RELIABILITY.md).
-    #[arg(long, conflicts_with_all = ["json", "warmup", "static_camera", "time"])]
+    #[arg(long, conflicts_with_all = ["json", "warmup", "static_camera", "time", "camera", "look_at"])]
     pub soak: bool,
+    #[command(flatten)]
+    pub pose: common::PoseArgs,
     #[command(flatten)]
     pub aa: common::AaArgs,
     #[command(flatten)]
@@ -95,6 +97,7 @@ pub fn run(a: &BenchArgs) -> CliResult {
         seafrost::limits::MAX_WARMUP.into(),
     )?;
     common::check_time(a.time, a.fps)?;
+    a.pose.pose()?;
     if a.soak {
         return super::soak::run(&super::soak::SoakArgs {
             scene: a.scene.as_deref(),
@@ -105,9 +108,10 @@ pub fn run(a: &BenchArgs) -> CliResult {
         });
     }
     let Loaded {
-        scene,
+        mut scene,
         mut settings,
     } = common::load_scene(a.scene.as_deref(), &a.assets)?;
+    a.pose.apply(&mut scene)?;
     a.aa.apply(&mut settings);
     let gpu = common::gpu()?;
     let mut renderer =

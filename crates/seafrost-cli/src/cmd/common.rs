@@ -123,6 +123,101 @@ impl AaArgs {
     }
 }
 
+/// `--camera X,Y,Z --look-at X,Y,Z`: a fixed camera pose instead of the scene's flight. Both
+/// or neither (clap refuses one alone, exit 2); each is three finite numbers within
+/// [`limits::MAX_COORDINATE`] of the origin, and the two must differ ([`PoseArgs::apply`]).
+/// Looking straight up or down is allowed: the view then takes +z as its up
+/// ([`seafrost::scene::CameraPose::view`]).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct PoseArgs {
+    /// Hold the camera at X,Y,Z (metres) instead of flying the scene's camera path; needs
+    /// --look-at. E.g. `--camera 120,-2.5,30 --look-at 110,-4,20` (`--camera=-5,2,3` for a
+    /// leading minus sign).
+    #[arg(
+        long,
+        value_name = "X,Y,Z",
+        value_parser = parse_camera,
+        requires = "look_at",
+        allow_hyphen_values = true
+    )]
+    pub camera: Option<glam::Vec3>,
+    /// The point the fixed camera looks at, X,Y,Z (metres); needs --camera.
+    #[arg(
+        long,
+        value_name = "X,Y,Z",
+        value_parser = parse_look_at,
+        requires = "camera",
+        allow_hyphen_values = true
+    )]
+    pub look_at: Option<glam::Vec3>,
+}
+
+fn parse_camera(s: &str) -> Result<glam::Vec3, String> {
+    parse_point(s)
+}
+
+fn parse_look_at(s: &str) -> Result<glam::Vec3, String> {
+    parse_point(s)
+}
+
+/// Three finite numbers `X,Y,Z` (spaces around them allowed) within ±[`limits::MAX_COORDINATE`].
+pub fn parse_point(s: &str) -> Result<glam::Vec3, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        return Err(format!(
+            "expected 3 numbers X,Y,Z separated by commas, got {} value{}",
+            parts.len(),
+            if parts.len() == 1 { "" } else { "s" }
+        ));
+    }
+    let mut v = [0.0f32; 3];
+    for (i, (p, out)) in parts.iter().zip(v.iter_mut()).enumerate() {
+        let axis = ["X", "Y", "Z"][i];
+        let x: f32 = p
+            .parse()
+            .map_err(|_| format!("{axis} = '{p}' is not a number"))?;
+        if !x.is_finite() {
+            return Err(format!("{axis} = {p} is not finite"));
+        }
+        let max = limits::MAX_COORDINATE;
+        if x.abs() > max {
+            return Err(format!("{axis} = {p} is more than {max} m from the origin"));
+        }
+        *out = x;
+    }
+    Ok(glam::Vec3::from(v))
+}
+
+impl PoseArgs {
+    /// The fixed pose asked for, if any: position and target, which must differ.
+    pub fn pose(&self) -> CliResult<Option<(glam::Vec3, glam::Vec3)>> {
+        match (self.camera, self.look_at) {
+            (Some(p), Some(t)) => {
+                if p.distance(t) < 1e-4 {
+                    return Err(CliError::input_msg(format!(
+                        "--camera {p} and --look-at {t}: the camera must not be at the point \
+                         it looks at"
+                    )));
+                }
+                Ok(Some((p, t)))
+            }
+            (None, None) => Ok(None),
+            // clap's `requires` refuses these before we get here.
+            (Some(_), None) => Err(CliError::input_msg("--camera needs --look-at")),
+            (None, Some(_)) => Err(CliError::input_msg("--look-at needs --camera")),
+        }
+    }
+
+    /// Replace the scene's camera path with the fixed pose, when one is asked for (the same
+    /// scene as a file whose `[camera]` has that one key).
+    pub fn apply(&self, scene: &mut seafrost::scene::Scene) -> CliResult<()> {
+        if let Some((p, t)) = self.pose()? {
+            scene.camera.path = seafrost::scene::CameraPath::fixed(p, t);
+        }
+        Ok(())
+    }
+}
+
 /// A headless GPU, or exit 1 with one line saying what to install.
 pub fn gpu() -> CliResult<Gpu> {
     Gpu::headless().map_err(gpu_error)

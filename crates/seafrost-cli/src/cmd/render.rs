@@ -52,6 +52,8 @@ pub struct RenderArgs {
     )]
     pub supersample: u32,
     #[command(flatten)]
+    pub pose: common::PoseArgs,
+    #[command(flatten)]
     pub aa: common::AaArgs,
     #[command(flatten)]
     pub assets: common::AssetArgs,
@@ -159,10 +161,12 @@ pub fn run(a: &RenderArgs) -> CliResult {
         )?;
     }
     check_supersample(a)?;
+    a.pose.pose()?;
     let Loaded {
-        scene,
+        mut scene,
         mut settings,
     } = common::load_scene(a.scene.as_deref(), &a.assets)?;
+    a.pose.apply(&mut scene)?;
     a.aa.apply(&mut settings);
     // The output folder, before any rendering (a sequence into a new folder just works).
     if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {

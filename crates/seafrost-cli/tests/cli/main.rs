@@ -3,6 +3,7 @@
 //! Run one former file with a filter on its module: `cargo test -p seafrost-cli --test cli -- MODULE::`.
 
 mod aa_cli;
+mod camera_cli;
 mod fuzz_cli;
 mod grade_cli;
 mod ocean_cli;
