@@ -15,4 +15,5 @@ mod scene_file;
 mod scene_file_water;
 mod scene_gltf;
 mod scene_island;
+mod scene_island_flight;
 mod scene_limits;

@@ -1,7 +1,7 @@
-//! The embedded default scene: valid, lit, moving, within budget, and a camera flight that
-//! never enters the ground or any object.
+//! The embedded default scene: valid, lit, moving, within budget (its camera flight:
+//! `scene_island_flight.rs`).
 
-use glam::{Mat4, Vec3};
+use glam::Vec3;
 use seafrost::scene::{Animation, Scene, ShadingModel};
 use seafrost::scene_file::island::{island, island_terrain};
 use std::sync::OnceLock;
@@ -165,7 +165,7 @@ fn island_is_within_budget() {
         .map(|o| s.meshes[o.mesh].triangle_count())
         .sum();
     assert!(
-        (50..=150).contains(&s.objects.len()),
+        (50..=175).contains(&s.objects.len()),
         "{} objects",
         s.objects.len()
     );
@@ -279,59 +279,6 @@ fn island_scale_and_shape() {
         sandy * 10 > total * 8,
         "{sandy} of {total} waterline texels are sandy"
     );
-}
-
-/// Is `p` inside object `i`'s bounding box (grown by `margin` metres) at time `t`?
-fn inside_object(s: &Scene, i: usize, t: f32, p: Vec3, margin: f32) -> bool {
-    let o = &s.objects[i];
-    let m: Mat4 = s.object_transform(i, t);
-    let local = m.inverse().transform_point3(p);
-    let b = s.meshes[o.mesh].bounds();
-    let scale = m.to_scale_rotation_translation().0.max_element().max(1e-3);
-    let g = margin / scale;
-    local.cmpge(b.min - Vec3::splat(g)).all() && local.cmple(b.max + Vec3::splat(g)).all()
-}
-
-#[test]
-fn camera_flies_above_the_ground_and_clear_of_objects() {
-    let s = scene();
-    let t = island_terrain();
-    let d = s.camera.path.duration;
-    assert!((30.0..=40.0).contains(&d), "camera loop {d} s");
-    let is_ground = |i: usize| s.objects[i].name.starts_with("terrain");
-    assert!(
-        (0..s.objects.len()).filter(|&i| is_ground(i)).count() >= 4,
-        "the ground should be tiled"
-    );
-    let steps = 1800;
-    let mut lowest = f32::MAX;
-    for k in 0..steps {
-        let time = k as f32 / steps as f32 * d;
-        let pose = s.camera_at(time);
-        let p = pose.position;
-        assert!(p.y > 1.0, "t={time}: camera at y={}", p.y);
-        let clearance = p.y - t.height(p.x, p.z).max(0.0);
-        lowest = lowest.min(clearance);
-        assert!(
-            clearance > 3.0,
-            "t={time}: camera {clearance:.2} m above the ground at {p}"
-        );
-        assert!((pose.target - p).length() > 1.0);
-        for i in 0..s.objects.len() {
-            if !is_ground(i) {
-                assert!(
-                    !inside_object(s, i, time, p, 1.0),
-                    "t={time}: camera at {p} is inside '{}'",
-                    s.objects[i].name
-                );
-            }
-        }
-    }
-    eprintln!("lowest camera clearance {lowest:.2} m");
-    // It loops without a jump.
-    let a = s.camera_at(0.0).position;
-    let b = s.camera_at(d - 1e-3).position;
-    assert!((a - b).length() < 0.5);
 }
 
 /// The frozen corner (issue 7): reused props and a glTF asset frozen by the one switch, and

@@ -6,11 +6,13 @@ use crate::scene::ShadingModel;
 use crate::scene::procedural::TextureKind;
 use crate::scene_file::{GradeDesc, MaterialDesc, Ref, RenderDesc, SeaDesc, SunDesc, TextureDesc};
 
-/// The afternoon sun.
+/// The afternoon sun, at 15:30 when the flight starts and going down: 0.02 h a second, so that
+/// the 120 s flight ends at 17:54, near sunset (at 18 h), and a day takes 20 minutes (ten
+/// flights).
 pub(super) fn sun() -> SunDesc {
     SunDesc {
         time_of_day: 15.5,
-        hours_per_second: 0.0,
+        hours_per_second: 0.02,
         azimuth_deg: 180.0,
         max_elevation_deg: 65.0,
         intensity: 10.0,
@@ -166,6 +168,39 @@ pub(super) fn materials() -> Vec<MaterialDesc> {
                 ShadingModel::BlinnPhong,
                 [0.06, 0.17, 0.4],
                 0.35,
+            )
+        },
+        // Under the water (seabed.rs): weed and kelp (foliage: the light through the blades),
+        // coral on the reefs, the wreck's algae-stained planks, the boat's antifouling red.
+        MaterialDesc {
+            translucency: 0.5,
+            wrap: 0.4,
+            double_sided: true,
+            ..material("seaweed", ShadingModel::Foliage, [0.1, 0.22, 0.05], 0.7)
+        },
+        MaterialDesc {
+            translucency: 0.45,
+            wrap: 0.4,
+            double_sided: true,
+            ..material("kelp", ShadingModel::Foliage, [0.2, 0.15, 0.04], 0.6)
+        },
+        textured(
+            material("coral", ShadingModel::Ggx, [0.95, 0.42, 0.34], 0.85),
+            "rock",
+            Some("rock_normal"),
+        ),
+        textured(
+            material("wreck_wood", ShadingModel::Ggx, [0.36, 0.4, 0.3], 0.9),
+            "wood",
+            Some("wood_normal"),
+        ),
+        MaterialDesc {
+            f0: 0.04,
+            ..material(
+                "antifouling",
+                ShadingModel::BlinnPhong,
+                [0.4, 0.07, 0.05],
+                0.6,
             )
         },
     ]

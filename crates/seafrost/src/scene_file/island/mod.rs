@@ -6,9 +6,14 @@
 //! painted-metal lamp posts (four of their lights cast shadows), barrels and crates, and a
 //! skinned flag waving on a pole at its end (imported from `assets/flag.glb`, which the project
 //! generates, see [`crate::scene::gltf_export`]); a boat house on the beach; palms (foliage) that sway;
-//! bushes; a windmill on the hillside whose sails turn; and a boat with a lantern circling
-//! off the pier. The camera flies a 40 s loop from the sea, along the pier, up past the
-//! windmill, over the summit, out over the cliffs and back.
+//! bushes; a windmill on the hillside whose sails turn; a boat with a lantern circling off the
+//! pier; and under the water by the pier (`seabed.rs`) reefs with coral, swaying seaweed and
+//! kelp, and a small wreck. The camera flies a 120 s loop in two laps (`lights_camera.rs`):
+//! the first, 40 s, from the sea, along the pier, up past the windmill, over the summit, out
+//! over the cliffs and back; the second dives beside the pier's end, passes the wreck, the
+//! reefs and the pier's posts under the water, comes up on the pier's north side, looks into
+//! the low sun through a palm's crown and climbs over the summit to the cliffs again. The sun
+//! goes down during the loop, from 15:30 to 17:54.
 //!
 //! The layout is computed here in code (placement on the terrain, spacing, random but seeded
 //! variation) into a [`SceneFile`] description, which is then built by the same code that
@@ -19,6 +24,7 @@ mod lights_camera;
 mod look;
 mod meshes;
 mod objects;
+mod seabed;
 
 use super::{Assets, Loaded, SceneFile, build_scene, to_toml};
 use crate::scene::noise::Rng;
@@ -69,17 +75,30 @@ pub fn island_desc() -> SceneFile {
     let trunks = meshes::palm_trunks();
     let mill = objects::windmill_site(&ground);
     let mut rng = Rng::new(2008);
-    let (all_objects, lamps) = objects::objects(&ground, &pier, &mill, &trunks, &mut rng);
+    let (mut all_objects, lamps) = objects::objects(&ground, &pier, &mill, &trunks, &mut rng);
+    all_objects.extend(seabed::objects(&ground, &pier));
+    let mut all_meshes = meshes::meshes(&pier, &trunks);
+    all_meshes.extend(seabed::meshes(&ground, &pier));
+    let sun = look::sun();
+    let sky_sun = crate::scene::Sun {
+        time_of_day: sun.time_of_day,
+        hours_per_second: sun.hours_per_second,
+        azimuth_deg: sun.azimuth_deg,
+        max_elevation_deg: sun.max_elevation_deg,
+        intensity: sun.intensity,
+    };
+    let crowns = lights_camera::palm_crowns(&all_objects, &trunks);
+    let camera = lights_camera::camera(&ground, &pier, &mill, &sky_sun, &crowns);
     SceneFile {
         version: Some(1),
         name: "island".into(),
-        sun: Some(look::sun()),
-        camera: Some(lights_camera::camera(&ground, &pier, &mill)),
+        sun: Some(sun),
+        camera: Some(camera),
         sea: Some(look::sea()),
         render: Some(look::render()),
         textures: look::textures(),
         terrain: vec![terrain.clone()],
-        meshes: meshes::meshes(&pier, &trunks),
+        meshes: all_meshes,
         materials: look::materials(),
         objects: all_objects,
         gltf: objects::flags(&pier),
