@@ -188,7 +188,7 @@ mod tests {
         }
         let mut v = Keys(Vec::new());
         RenderSettings::default().panels(&mut v);
-        assert_eq!(v.0.len(), 10, "{:?}", v.0);
+        assert_eq!(v.0.len(), 11, "{:?}", v.0);
     }
 
     /// Every settings struct: keys once, a label and a range each, defaults in range.
@@ -207,6 +207,7 @@ mod tests {
         schema_is_sound::<crate::post::sun_shafts::SunShaftsSettings>();
         schema_is_sound::<crate::post::fxaa::AntialiasingSettings>();
         schema_is_sound::<crate::post::taa::TaaSettings>();
+        schema_is_sound::<crate::water::underwater::UnderwaterSettings>();
         RenderSettings::default().validate().unwrap();
     }
 

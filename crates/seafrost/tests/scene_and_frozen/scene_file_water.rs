@@ -407,3 +407,83 @@ fn gltf_frost_in_reflection_and_reflection_lod_are_checked() {
     .unwrap();
     assert!(s.meshes.iter().any(|m| m.name == "land.reflection"));
 }
+
+const UNDERWATER: &str = r#"
+[render.underwater]
+water_type = "coastal"
+absorption = [0.4, 0.1, 0.05]
+meniscus_width = 4.0
+god_ray_planes = 24
+god_ray_intensity = 6.0
+droplet_seconds = 2.0
+distortion = 0.002
+"#;
+
+/// Replace the first occurrence of `from` (which must exist) in BASE + UNDERWATER.
+fn underwater_with(from: &str, to: &str) -> String {
+    let text = format!("{BASE}{UNDERWATER}");
+    assert!(text.contains(from), "no {from:?}");
+    text.replacen(from, to, 1)
+}
+
+/// `[render.underwater]` (issue 11): the values arrive, and every bad one is named with its
+/// line, its field and its range.
+#[test]
+fn underwater_table_arrives_and_its_errors_are_located() {
+    use seafrost::water::underwater::WaterType;
+    let r = &parse_loaded(&format!("{BASE}{UNDERWATER}"), Path::new("."))
+        .unwrap()
+        .settings;
+    let u = &r.underwater;
+    assert_eq!(u.water_type, WaterType::Coastal);
+    assert_eq!(u.absorption, [0.4, 0.1, 0.05]);
+    assert_eq!(u.meniscus_width, 4.0);
+    assert_eq!(u.god_ray_planes, 24);
+    assert_eq!(u.god_ray_intensity, 6.0);
+    assert_eq!(u.droplet_seconds, 2.0);
+    assert_eq!(u.distortion, 0.002);
+    // Untouched fields keep their defaults.
+    assert!(u.enabled && u.god_rays && u.droplets);
+    assert_eq!(u.god_ray_downsample, 4);
+
+    let d = Path::new(".");
+    expect_error(
+        &underwater_with("god_ray_planes = 24", "god_ray_planes = 0"),
+        d,
+        "god_ray_planes = 0",
+        &["underwater.god_ray_planes", "out of range"],
+    );
+    expect_error(
+        &underwater_with("god_ray_intensity = 6.0", "god_ray_intensity = 1000.0"),
+        d,
+        "god_ray_intensity = 1000.0",
+        &["underwater.god_ray_intensity", "out of range"],
+    );
+    expect_error(
+        &underwater_with(
+            "absorption = [0.4, 0.1, 0.05]",
+            "absorption = [0.4, -0.1, 0.05]",
+        ),
+        d,
+        "absorption = [0.4, -0.1",
+        &["underwater.absorption[1]"],
+    );
+    expect_error(
+        &underwater_with("water_type = \"coastal\"", "water_type = \"murky\""),
+        d,
+        "water_type = \"murky\"",
+        &["murky"],
+    );
+    expect_error(
+        &underwater_with("droplet_seconds = 2.0", "droplet_seconds = 0.0"),
+        d,
+        "droplet_seconds = 0.0",
+        &["underwater.droplet_seconds"],
+    );
+    expect_error(
+        &underwater_with("distortion = 0.002", "distorsion = 0.002"),
+        d,
+        "distorsion = 0.002",
+        &["unknown field", "distorsion"],
+    );
+}
