@@ -7,6 +7,7 @@ mod common;
 
 mod lens_water;
 mod underwater;
+mod underwater_images;
 mod water_reflection;
 mod water_refraction;
 mod water_sines;

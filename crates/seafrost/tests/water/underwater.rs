@@ -27,10 +27,10 @@ use seafrost::scene::{Camera, CameraPath, Material, MeshData, Object, Scene, Sun
 use seafrost::water::underwater::WaterType;
 use seafrost_ocean::WaterSurface;
 
-const W: u32 = 320;
-const H: u32 = 180;
+pub(super) const W: u32 = 320;
+pub(super) const H: u32 = 180;
 
-fn pool(camera: Vec3, target: Vec3, fov: f32) -> Scene {
+pub(super) fn pool(camera: Vec3, target: Vec3, fov: f32) -> Scene {
     let mut s = Scene {
         name: "deep pool".into(),
         ..Default::default()
@@ -65,7 +65,7 @@ fn pool(camera: Vec3, target: Vec3, fov: f32) -> Scene {
     s
 }
 
-fn settings(wind: f32) -> RenderSettings {
+pub(super) fn settings(wind: f32) -> RenderSettings {
     let mut s = RenderSettings::default();
     s.water.ocean.wind_speed = wind as f64;
     s.water.caustics = false;
@@ -82,12 +82,12 @@ fn settings(wind: f32) -> RenderSettings {
     s
 }
 
-struct Frame {
-    hdr: Vec<[f32; 4]>,
+pub(super) struct Frame {
+    pub(super) hdr: Vec<[f32; 4]>,
     skipped: Vec<String>,
 }
 
-fn render(scene: &Scene, s: RenderSettings) -> (Frame, Renderer) {
+pub(super) fn render(scene: &Scene, s: RenderSettings) -> (Frame, Renderer) {
     let gpu = common::gpu();
     let mut r = Renderer::new(&gpu, scene, (W, H), s).expect("renderer");
     let input = FrameInput::from_scene(scene, 0.0, 0, 30.0, true);
@@ -109,7 +109,7 @@ fn px(f: &Frame, x: u32, y: u32) -> Vec3 {
     Vec3::new(c[0], c[1], c[2])
 }
 
-fn luma(c: Vec3) -> f32 {
+pub(super) fn luma(c: Vec3) -> f32 {
     c.dot(Vec3::new(0.2126, 0.7152, 0.0722))
 }
 

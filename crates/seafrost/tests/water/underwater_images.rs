@@ -1,0 +1,145 @@
+//! Underwater, continued: the god rays' shafts behind an occluder, and image references of
+//! the island under the water (FLIP against `tests/reference/`, on both backends).
+//!
+//! * `occluders_cut_the_god_rays`: in the deep pool, 8 m down looking along the sea, the rays
+//!   that `water.god_rays` adds (the HDR frame with them minus the frame without) lose nearly
+//!   all their light under an opaque plate 2 m down, and under a plate with a 3 m slot they
+//!   are a shaft in the slot's shadow: bright in the middle columns, dark at the sides.
+//! * `island_under_the_pier` / `island_looking_up`: the island's default settings (god rays,
+//!   caustics, meniscus, distortion on), under the pier looking along it, and looking up at
+//!   Snell's window with the pier's planks and posts in it.
+
+use super::underwater::{Frame, H, W, luma, pool, render, settings};
+use crate::common;
+
+use glam::Vec3;
+use seafrost::scene::{CameraPath, MeshData, Object, Scene, Transform};
+
+/// The pool with opaque boxes (centre, half size) in the water.
+fn pool_with(boxes: &[(Vec3, Vec3)]) -> Scene {
+    let eye = Vec3::new(0.0, -8.0, 0.0);
+    let mut s = pool(eye, eye + Vec3::new(0.0, -1.5, 10.0), 60.0);
+    let material = s.objects[0].material;
+    for (k, (c, half)) in boxes.iter().enumerate() {
+        let mesh = s.add_mesh(MeshData::cuboid(&format!("plate{k}"), *half));
+        s.add_object(Object {
+            name: format!("plate{k}"),
+            mesh,
+            material,
+            transform: Transform::from_translation(*c),
+            ..Default::default()
+        });
+    }
+    s
+}
+
+/// Luma that `water.god_rays` adds, per pixel, and the frame's own luma without them.
+fn rays(scene: &Scene) -> (Vec<f32>, Vec<f32>) {
+    let mut s = settings(4.0);
+    s.underwater.god_rays = true;
+    let (on, _) = render(scene, s.clone());
+    s.underwater.god_rays = false;
+    let (off, _) = render(scene, s);
+    let l = |f: &Frame, i: usize| luma(Vec3::from_slice(&f.hdr[i][..3]));
+    let n = (W * H) as usize;
+    (
+        (0..n).map(|i| l(&on, i) - l(&off, i)).collect(),
+        (0..n).map(|i| l(&off, i)).collect(),
+    )
+}
+
+/// Mean of the added light over columns `x0..x1`, in the lower half (the water below the eye).
+fn band(r: &[f32], x0: u32, x1: u32) -> f32 {
+    let mut sum = 0.0;
+    let mut n = 0;
+    for y in H / 2..H {
+        for x in x0..x1 {
+            sum += r[(y * W + x) as usize];
+            n += 1;
+        }
+    }
+    sum / n as f32
+}
+
+#[test]
+fn occluders_cut_the_god_rays() {
+    let (open, frame) = rays(&pool_with(&[]));
+    let (plate, _) = rays(&pool_with(&[(
+        Vec3::new(0.0, -2.0, 0.0),
+        Vec3::new(100.0, 0.2, 100.0),
+    )]));
+    // A 3 m slot along the view (x in [-1.5, 1.5]) between two plates.
+    let (slot, _) = rays(&pool_with(&[
+        (Vec3::new(-51.5, -2.0, 0.0), Vec3::new(50.0, 0.2, 100.0)),
+        (Vec3::new(51.5, -2.0, 0.0), Vec3::new(50.0, 0.2, 100.0)),
+    ]));
+    let all = |r: &[f32]| band(r, 0, W);
+    let (e_open, e_plate, e_slot) = (all(&open), all(&plate), all(&slot));
+    let background = all(&frame);
+    let fifth = W / 5;
+    let middle = band(&slot, 2 * fifth, 3 * fifth);
+    let sides = 0.5 * (band(&slot, 0, fifth) + band(&slot, W - fifth, W));
+    eprintln!(
+        "god rays added (mean luma, lower half): open {e_open:.5}, under a plate {e_plate:.5}, \
+         under a slot {e_slot:.5}; the frame without rays {background:.5}; the slot's middle fifth {middle:.5}, its side fifths {sides:.5}"
+    );
+    // Visible: on average over the lower half at least 2 % of the light of the water behind
+    // them (measured 4.8 %; 8-bit output steps are 0.4 %), and far more along their ridges.
+    assert!(
+        e_open > 0.02 * background,
+        "no rays in the open: {e_open} on {background}"
+    );
+    assert!(
+        e_plate < 0.1 * e_open,
+        "the plate should cut the rays: {e_plate} vs {e_open}"
+    );
+    assert!(
+        e_slot > 2.0 * e_plate && e_slot < 0.8 * e_open,
+        "the slot lets some through: {e_slot} (plate {e_plate}, open {e_open})"
+    );
+    assert!(
+        middle > 3.0 * sides.max(0.0),
+        "a shaft in the slot's shadow: middle {middle} vs sides {sides}"
+    );
+}
+
+/// The island with its own settings and a fixed camera, one frame at `time`, against the
+/// reference `name`.
+fn island_image(name: &str, eye: Vec3, target: Vec3, time: f32) {
+    let seafrost::scene_file::Loaded {
+        mut scene,
+        settings,
+    } = seafrost::scene_file::island::island();
+    scene.camera.path = CameraPath::fixed(eye, target);
+    let gpu = common::gpu();
+    let r = common::render_scene(&gpu, &scene, settings, time, (W, H));
+    let rgb = common::read_output_rgb8(&gpu, &r);
+    common::assert_no_gpu_errors(&gpu);
+    common::save_rgb8(
+        &common::output_dir().join(format!("{name}.latest.png")),
+        W,
+        H,
+        &rgb,
+    );
+    common::check_reference(name, W, H, &rgb);
+}
+
+#[test]
+fn island_under_the_pier() {
+    island_image(
+        "underwater_pier",
+        Vec3::new(106.03, -3.0, 10.58),
+        Vec3::new(108.58, -5.0, 19.16),
+        10.0,
+    );
+}
+
+#[test]
+fn island_looking_up() {
+    island_image(
+        "underwater_up",
+        Vec3::new(106.03, -3.0, 10.58),
+        Vec3::new(108.58, 2.0, 19.16),
+        10.0,
+    );
+}
