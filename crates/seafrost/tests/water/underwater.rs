@@ -144,6 +144,7 @@ fn surface_light(scene: &Scene, s: &RenderSettings) -> Vec3 {
 #[test]
 fn horizontal_view_converges_to_the_in_scatter_colour() {
     let mut colours = Vec::new();
+    let mut worst = 0.0f32;
     for depth in [3.0f32, 12.0] {
         let cam = Vec3::new(0.0, -depth, 0.0);
         let scene = pool(cam, cam + Vec3::new(0.0, 0.0, -10.0), 50.0);
@@ -169,9 +170,16 @@ fn horizontal_view_converges_to_the_in_scatter_colour() {
                 "depth {depth}, pixel ({x}, {y}): GPU {got} vs CPU twin {want} ({:.2} % off)",
                 err * 100.0
             );
+            worst = worst.max(err);
         }
         colours.push(px(&f, W / 2, H / 2));
     }
+    eprintln!(
+        "horizon against the CPU twin: worst {:.3} % per channel; luma at 3 m {:.4}, at 12 m {:.4}",
+        worst * 100.0,
+        luma(colours[0]),
+        luma(colours[1])
+    );
     assert!(
         luma(colours[1]) < 0.8 * luma(colours[0]),
         "deeper is darker: {} at 12 m vs {} at 3 m",
@@ -213,6 +221,10 @@ fn snells_window_from_below() {
     inside.sort_by(f32::total_cmp);
     let median_in = inside[inside.len() / 2];
     let (m_in, m_out) = (mean(&inside), mean(&outside));
+    eprintln!(
+        "Snell's window: mean luma inside {m_in:.4} (median {median_in:.4}), under TIR {m_out:.4} ({:.1}x darker)",
+        m_in / m_out
+    );
     assert!(m_in > 4.0 * m_out, "window {m_in} vs TIR {m_out}");
     let skylike = outside.iter().filter(|&&l| l > 0.5 * median_in).count();
     assert_eq!(
@@ -270,6 +282,7 @@ fn waterline_follows_the_wave_height_at_the_near_plane() {
             (g, c) => panic!("column {x}: GPU waterline {g:?}, CPU {c:?}"),
         }
     }
+    eprintln!("waterline: {crossings} columns, worst {worst} px from the CPU's");
     assert!(crossings >= (W / 4) as usize);
     assert!(worst <= 1, "the waterline is {worst} px off the CPU's");
 }
