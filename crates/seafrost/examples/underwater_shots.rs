@@ -57,7 +57,9 @@ fn main() {
     let mut r = Renderer::new(&gpu, &scene, (w, h), settings).expect("renderer");
     let dt = 1.0 / 30.0;
     // AT_SURFACE=DY: the eye DY metres above the surface under it (known after a frame).
-    let at_surface: Option<f32> = std::env::var("AT_SURFACE").ok().map(|v| v.parse().expect("DY"));
+    let at_surface: Option<f32> = std::env::var("AT_SURFACE")
+        .ok()
+        .map(|v| v.parse().expect("DY"));
     let mut lift = 0.0f32;
     for k in 0..=warmup {
         let time = t - (warmup - k) as f32 * dt;

@@ -28,7 +28,10 @@ pub struct WaterInputs<'a> {
 }
 
 pub struct UnderwaterPass {
+    /// With the per-pixel waterline (`fs_underwater`).
     pipeline: wgpu::RenderPipeline,
+    /// With the surface flat at the camera's height (`fs_underwater_flat`).
+    flat_pipeline: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
     uniform: wgpu::Buffer,
     /// Stands in for the displacement with the sum of sines.
@@ -58,14 +61,20 @@ impl UnderwaterPass {
                 immediate_size: 0,
             });
         let module = gpu.shader(names::UNDERWATER, WGSL);
-        let pipeline = util::fullscreen_pipeline(
-            gpu,
-            names::UNDERWATER,
-            &pl,
-            &module,
-            "fs_underwater",
-            HDR_FORMAT,
-            None,
+        let pipeline_for = |entry: &str| {
+            util::fullscreen_pipeline(
+                gpu,
+                names::UNDERWATER,
+                &pl,
+                &module,
+                entry,
+                HDR_FORMAT,
+                None,
+            )
+        };
+        let (pipeline, flat_pipeline) = (
+            pipeline_for("fs_underwater"),
+            pipeline_for("fs_underwater_flat"),
         );
         let uniform = util::uniform_buffer(
             gpu,
@@ -80,6 +89,7 @@ impl UnderwaterPass {
         );
         UnderwaterPass {
             pipeline,
+            flat_pipeline,
             layout,
             uniform,
             flat,
@@ -92,7 +102,7 @@ impl UnderwaterPass {
             a: [
                 w.tile.0,
                 w.tile.1,
-                if w.displacement.is_some() { 1.0 } else { 0.0 },
+                0.0,
                 s.meniscus_width * height as f32 / 720.0,
             ],
             b: [s.meniscus_darkness, w.sea_level, 0.0, 0.0],
@@ -114,6 +124,16 @@ impl UnderwaterPass {
         }
         let gpu = ctx.gpu;
         let u = Self::uniform(s, &w, ctx.size.1);
+        // The per-pixel waterline (the FFT surface read and inverted per pixel) only where the
+        // near plane crosses the surface; with all of it under the water every pixel is
+        // below, and the flat surface at the camera gives each its depth (3× cheaper on
+        // lavapipe at 720p).
+        let per_pixel = w.displacement.is_some() && ctx.water_camera.at_surface;
+        let pipeline = if per_pixel {
+            &self.pipeline
+        } else {
+            &self.flat_pipeline
+        };
         gpu.queue
             .write_buffer(&self.uniform, 0, bytemuck::bytes_of(&u));
         let disp_view = w
@@ -161,7 +181,7 @@ impl UnderwaterPass {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(&self.pipeline);
+            pass.set_pipeline(pipeline);
             pass.set_bind_group(0, ctx.gpu_scene.frame_bind(), &[]);
             pass.set_bind_group(1, &bind, &[]);
             pass.draw(0..3, 0..1);

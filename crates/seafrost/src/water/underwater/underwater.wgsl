@@ -16,8 +16,7 @@
 #import seafrost::waterline::wave_height
 
 struct Underwater {
-    // x = patch size L (m), y = grid size N, z = 1 with the FFT texture (0: flat at the
-    // camera's surface height), w = meniscus width (px)
+    // x = patch size L (m), y = grid size N, z = unused, w = meniscus width (px)
     a: vec4f,
     // x = meniscus darkness, y = sea level, zw unused
     b: vec4f,
@@ -33,21 +32,28 @@ fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
     return fullscreen_vertex(i);
 }
 
-// Height of the water surface (world) above the near-plane point of a pixel.
-fn surface_above(p: vec2f) -> f32 {
-    if (uw.a.z > 0.5) {
-        return uw.b.y + wave_height(displacement, p, uw.a.x, uw.a.y);
-    }
-    return frame.water_inscatter.w;
+// Two entry points, one pipeline each, so that the flat one carries no wave inversion at all
+// (a branch on the uniform would still cost its both sides on llvmpipe's GL):
+// `fs_underwater` with the per-pixel waterline (the FFT surface above each near-plane point),
+// `fs_underwater_flat` with the surface flat at the camera's height (the sum of sines, or the
+// whole near plane under the water).
+@fragment
+fn fs_underwater(in: FullscreenOut) -> @location(0) vec4f {
+    let pn = world_from_uv_depth(frame, in.uv, 1.0);
+    return underwater(in, pn, uw.b.y + wave_height(displacement, pn.xz, uw.a.x, uw.a.y));
 }
 
 @fragment
-fn fs_underwater(in: FullscreenOut) -> @location(0) vec4f {
+fn fs_underwater_flat(in: FullscreenOut) -> @location(0) vec4f {
+    let pn = world_from_uv_depth(frame, in.uv, 1.0);
+    return underwater(in, pn, frame.water_inscatter.w);
+}
+
+// `pn`: the pixel's point on the near plane; `h`: the surface's height above it.
+fn underwater(in: FullscreenOut, pn: vec3f, h: f32) -> vec4f {
     let px = vec2i(in.position.xy);
     let col = textureLoad(hdr_tex, px, 0).rgb;
     let d = textureLoad(depth_tex, px, 0).r;
-    let pn = world_from_uv_depth(frame, in.uv, 1.0);
-    let h = surface_above(pn.xz);
     // Signed height of the near-plane point over the surface; its screen gradient turns it
     // into a distance in pixels from the waterline.
     let side = pn.y - h;
