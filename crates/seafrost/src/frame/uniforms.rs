@@ -35,6 +35,10 @@ pub struct FrameUniform {
     /// rgb light falloff with depth Kd (1/m), w = where the camera is: 0 clear above the
     /// water, 1 below, 2 at the surface (the waterline crosses the screen).
     pub water_kd: [f32; 4],
+    /// Geometric specular anti-aliasing strength (`lighting::filtered_roughness`,
+    /// `[render.antialiasing] specular`): x = the materials' (0 unless `specular_materials`),
+    /// y = the water glitter's.
+    pub specular_aa: [f32; 4],
 }
 
 /// Keep in sync with `struct Object` in scene.wgsl and shadow.wgsl. One per object, at a
@@ -119,6 +123,7 @@ mod tests {
             water_extinction,
             water_inscatter,
             water_kd,
+            specular_aa,
         });
         check(&scene, "Frame", frame);
         let object = || {

@@ -371,6 +371,15 @@ pub fn frame_uniform(
                 },
             )
             .to_array(),
+        specular_aa: {
+            let a = &s.antialiasing;
+            let materials = if a.specular_materials {
+                a.specular
+            } else {
+                0.0
+            };
+            [materials, a.specular, 0.0, 0.0]
+        },
     }
 }
 

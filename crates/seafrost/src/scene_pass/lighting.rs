@@ -11,6 +11,22 @@ pub fn point_falloff(dist2: f32, radius: f32) -> f32 {
     w * w / dist2.max(1e-4)
 }
 
+/// Geometric specular anti-aliasing, the CPU twin of `filtered_roughness` in lighting.wgsl
+/// (Tokuyoshi & Kaplanyan, "Improved Geometric Specular Antialiasing", I3D 2019, isotropic
+/// form): `2σ²(|∂n/∂x|² + |∂n/∂y|²)`, twice the variance of the normal over the pixel (α² is
+/// twice the slope variance), scaled by `strength` and clamped at κ = 0.18, is added to
+/// α² = roughness⁴. σ² = 1/12 is a box pixel's variance, the filter `--supersample` averages
+/// with (the paper's Gaussian, σ² = 1/(2π), is about twice as wide). Returns the filtered
+/// perceptual roughness (≥ the input; equal where the normal does not change).
+pub fn filtered_roughness(roughness: f32, dndx: Vec3, dndy: Vec3, strength: f32) -> f32 {
+    const SIGMA2: f32 = 1.0 / 12.0;
+    const KAPPA: f32 = 0.18;
+    let a = roughness * roughness;
+    let kernel = 2.0 * SIGMA2 * (dndx.length_squared() + dndy.length_squared()) * strength;
+    let a2 = (a * a + kernel.min(KAPPA)).clamp(0.0, 1.0);
+    a2.sqrt().sqrt()
+}
+
 pub fn d_ggx(noh: f32, a: f32) -> f32 {
     let a2 = a * a;
     let d = noh * noh * (a2 - 1.0) + 1.0;
@@ -79,6 +95,36 @@ pub fn shade(s: &Surface, v: Vec3, l: Vec3) -> Vec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn specular_filter_widens_only_where_the_normal_changes() {
+        let z = Vec3::ZERO;
+        // No change of the normal across the pixel: the roughness is the material's.
+        for r in [0.02f32, 0.1, 0.5, 1.0] {
+            assert!((filtered_roughness(r, z, z, 1.0) - r).abs() < 1e-6);
+        }
+        // Strength 0 is off.
+        let d = Vec3::new(0.3, 0.0, 0.1);
+        assert!((filtered_roughness(0.1, d, d, 0.0) - 0.1).abs() < 1e-6);
+        // More change, rougher, up to the clamp κ = 0.18 on α²: roughness 0.18^(1/4).
+        let mut last = 0.0;
+        for k in 1..20 {
+            let r = filtered_roughness(0.05, d * k as f32 * 0.1, z, 1.0);
+            assert!(r >= last - 1e-7, "not monotone at {k}");
+            last = r;
+        }
+        let cap = 0.18f32.sqrt().sqrt();
+        assert!((filtered_roughness(0.02, d * 100.0, d * 100.0, 1.0) - cap).abs() < 1e-4);
+        // The added α² is 2σ²|∂n|² with σ² = 1/12: |∂n/∂x| = 0.1 adds 0.01/6.
+        let a2 = filtered_roughness(0.0, Vec3::new(0.1, 0.0, 0.0), z, 1.0).powi(4);
+        assert!((a2 - 0.01 / 6.0).abs() < 1e-6, "{a2}");
+        // Rough materials change less than smooth ones for the same change of the normal.
+        let (smooth, rough) = (
+            filtered_roughness(0.2, d, d, 1.0),
+            filtered_roughness(0.8, d, d, 1.0),
+        );
+        assert!(rough - 0.8 < smooth - 0.2, "{smooth} {rough}");
+    }
 
     #[test]
     fn falloff_reaches_zero_at_radius_and_is_inverse_square_near() {

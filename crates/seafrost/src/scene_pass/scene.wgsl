@@ -1,7 +1,7 @@
 // Scene geometry: the depth/normal/id/velocity prepass and the multi-pass forward lighting.
 
 #import seafrost::frozen::{Frost, FrostInput, FrostedSurface, frost_glint, frost_layer}
-#import seafrost::lighting::{Surface, f_schlick, point_falloff, shade}
+#import seafrost::lighting::{Surface, f_schlick, filtered_roughness, point_falloff, shade}
 #import seafrost::scene_common::{ambient, fog_amount, fog_color, frame, point_shadow_factor, sky_radiance, sun_shadow_factor}
 
 struct Object {
@@ -153,6 +153,17 @@ fn frosted_surface(in: VsOut, front: bool) -> FrostedSurface {
     return o;
 }
 
+// The lit surface: the material, the frost layer, and the roughness widened where the normal
+// changes within the pixel (geometric specular anti-aliasing, `filtered_roughness`; strength
+// `frame.specular_aa.x`, `[render.antialiasing] specular` with `specular_materials`). Called from the entry points, in uniform
+// control flow (screen derivatives).
+fn lit_surface(in: VsOut, front: bool) -> FrostedSurface {
+    var o = frosted_surface(in, front);
+    let n = o.s.normal;
+    o.s.roughness = filtered_roughness(o.s.roughness, dpdx(n), dpdy(n), frame.specular_aa.x);
+    return o;
+}
+
 fn batch_lights(fs: FrostedSurface, world: vec3f, v: vec3f) -> vec3f {
     let s = fs.s;
     var sum = vec3f(0.0);
@@ -173,7 +184,7 @@ fn batch_lights(fs: FrostedSurface, world: vec3f, v: vec3f) -> vec3f {
 
 @fragment
 fn fs_base(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
-    let fsurf = frosted_surface(in, front);
+    let fsurf = lit_surface(in, front);
     let s = fsurf.s;
     let v = normalize(frame.camera_pos.xyz - in.world);
     var c = material.emissive.rgb;
@@ -201,7 +212,7 @@ fn fs_base(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4f 
 // Further batches of 4 lights, blended additively.
 @fragment
 fn fs_add(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
-    let fsurf = frosted_surface(in, front);
+    let fsurf = lit_surface(in, front);
     let v = normalize(frame.camera_pos.xyz - in.world);
     let c = batch_lights(fsurf, in.world, v);
     return vec4f(c * (1.0 - fog_amount(in.world)), 1.0);

@@ -32,6 +32,9 @@ struct Frame {
     // rgb falloff of the light with depth (1/m), w = where the camera is: 0 clear above the
     // water, 1 below, 2 at the surface (decide per pixel)
     water_kd: vec4f,
+    // geometric specular anti-aliasing strength (`lighting::filtered_roughness`): x = the
+    // materials', y = the water glitter's
+    specular_aa: vec4f,
 };
 
 // Depth is reversed with an infinite far plane: d = near / view_distance.

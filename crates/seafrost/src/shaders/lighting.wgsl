@@ -10,6 +10,22 @@ fn point_falloff(dist2: f32, radius: f32) -> f32 {
     return w * w / max(dist2, 1e-4);
 }
 
+// Geometric specular anti-aliasing (Tokuyoshi & Kaplanyan, "Improved Geometric Specular
+// Antialiasing", I3D 2019; the isotropic form of their JCGT 2021 listing): the normal's change
+// across the pixel footprint (its screen derivatives) is a variance of the normal
+// distribution, added to α² = roughness⁴ (α² = 2 × the slope variance) and clamped at
+// κ = 0.18, so that a highlight narrower than a pixel widens to the pixel instead of
+// flickering between pixels. The pixel filter's variance is a box's, σ² = 1/12 (the paper
+// uses a Gaussian of σ² = 1/(2π), about twice as wide; our ground truth, `--supersample`,
+// averages a box). `strength` scales the added variance (0: off). CPU twin:
+// `lighting::filtered_roughness`.
+fn filtered_roughness(roughness: f32, dndx: vec3f, dndy: vec3f, strength: f32) -> f32 {
+    let a = roughness * roughness;
+    let kernel = 2.0 * (1.0 / 12.0) * (dot(dndx, dndx) + dot(dndy, dndy)) * strength;
+    let a2 = clamp(a * a + min(kernel, 0.18), 0.0, 1.0);
+    return sqrt(sqrt(a2));
+}
+
 // GGX / Trowbridge-Reitz normal distribution, a = roughness².
 fn d_ggx(noh: f32, a: f32) -> f32 {
     let a2 = a * a;

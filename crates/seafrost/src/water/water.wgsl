@@ -8,7 +8,7 @@
 
 #import seafrost::common::PI
 #import seafrost::frame::{linear_depth, world_from_uv_depth}
-#import seafrost::lighting::{d_ggx, v_smith}
+#import seafrost::lighting::{d_ggx, filtered_roughness, v_smith}
 #import seafrost::scene_common::{frame, fog_amount, fog_color, sky_radiance, sun_shadow_factor}
 #import seafrost_ocean::sines::ocean_sines
 #import seafrost::medium::{camera_side, medium_apply, medium_inscatter}
@@ -238,6 +238,9 @@ fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> @location(0) 
     let j = max(s.y, 0.05);
     var slope = vec2f(-s.x, -s.z) / j * mix(0.35, 1.0, in.fade) + detail_slope(in.grid, dist);
     var n = normalize(vec3f(-slope.x, 1.0, -slope.y));
+    // The normal's change across the pixel, for the glitter's specular anti-aliasing (taken
+    // here, in uniform control flow).
+    let dn = mat2x3f(dpdx(n), dpdy(n));
     let height = s.w;
     let below = pixel_below(screen_uv);
     if (below) { n = -n; }
@@ -261,11 +264,16 @@ fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> @location(0) 
     var refr: vec3f;
     if (flag(1u)) {
         // Chromatic dispersion: red bends least, blue most (offset scales 1 − k, 1, 1 + k).
+        // Only where all three samples pass the mask: a channel falling back alone to
+        // another sample would put a one-pixel red or blue fringe on every masked edge (the
+        // posts' sparkles); there all three take green's sample (issue 12, aliasing at the
+        // source).
         let k = water.optics.y;
         var uv_r = screen_uv + offset * (1.0 - k);
         var uv_b = screen_uv + offset * (1.0 + k);
-        if (!refraction_valid(uv_r, water_depth)) { uv_r = screen_uv; ok.x = straight_ok; }
-        if (!refraction_valid(uv_b, water_depth)) { uv_b = screen_uv; ok.z = straight_ok; }
+        let rb_ok = refraction_valid(uv_r, water_depth) && refraction_valid(uv_b, water_depth);
+        if (!rb_ok) { uv_r = uv_g; uv_b = uv_g; }
+        ok = vec3<bool>(ok.y);
         refr = vec3f(refraction_at(uv_r).r, refraction_at(uv_g).g, refraction_at(uv_b).b);
     } else {
         refr = refraction_at(uv_g);
@@ -309,7 +317,10 @@ fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> @location(0) 
     var spec = vec3f(0.0);
     if (sun_on && !below) {
         let h = normalize(v + sun);
-        let a = clamp(water.misc.y + dist * 0.0004, 0.02, 0.5);
+        // The distance term stands for the slopes the filtered (mipmapped) normals no longer
+        // hold; the normal-variance filter for what changes within the pixel.
+        let a0 = clamp(water.misc.y + dist * 0.0004, 0.02, 0.5);
+        let a = filtered_roughness(a0, dn[0], dn[1], frame.specular_aa.y);
         let nol = max(dot(n, sun), 0.0);
         spec = sun_light * d_ggx(max(dot(n, h), 0.0), a * a) * v_smith(cos_v + 1e-3, nol, a * a) * fres * nol;
     }

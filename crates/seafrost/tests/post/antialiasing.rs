@@ -111,6 +111,7 @@ fn fxaa_gpu_matches_the_cpu_twin() {
         subpix: 1.0,
         edge_threshold: 0.063,
         edge_threshold_min: 0.0,
+        ..Default::default()
     };
     let ties = (w * h) as usize * 15 / 1000;
     for (s, ties) in [

@@ -20,7 +20,7 @@ use seafrost::scene::*;
 /// per case.
 const TEST_WGSL: &str = r#"
 #import seafrost::common::{FullscreenOut, fullscreen_vertex}
-#import seafrost::lighting::{Surface, d_ggx, f_schlick, point_falloff, shade, v_smith}
+#import seafrost::lighting::{Surface, d_ggx, f_schlick, filtered_roughness, point_falloff, shade, v_smith}
 
 @vertex
 fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
@@ -74,6 +74,15 @@ fn fs_terms(in: FullscreenOut) -> @location(0) vec4u {
     let nov = max(dot(s.normal, v), 1e-4);
     let nol = max(dot(s.normal, l), 0.0);
     return bitcast<vec4u>(vec4f(d_ggx(max(dot(s.normal, h), 0.0), a), v_smith(nov, nol, a), f_schlick(vec3f(s.reflectance), max(dot(v, h), 0.0)).x, nol));
+}
+
+// The specular anti-aliasing filter: in_n = (∂n/∂x, roughness), in_v = (∂n/∂y, strength).
+@fragment
+fn fs_filter(in: FullscreenOut) -> @location(0) vec4u {
+    let p = vec2i(in.position.xy);
+    let a = textureLoad(in_n, p, 0);
+    let b = textureLoad(in_v, p, 0);
+    return bitcast<vec4u>(vec4f(filtered_roughness(a.w, a.xyz, b.xyz, b.w), 0.0, 0.0, 0.0));
 }
 "#;
 
@@ -259,6 +268,71 @@ fn wgsl_lighting_matches_cpu_twin() {
         "{} mismatches, first 20:\n{}",
         failures.len(),
         failures[..failures.len().min(20)].join("\n")
+    );
+    common::assert_no_gpu_errors(&gpu);
+}
+
+/// The geometric specular anti-aliasing filter (`filtered_roughness`) in WGSL against its CPU
+/// twin over 5 roughness × 7 derivative sizes × 3 strengths × 4 directions (420 cases), from
+/// no change of the normal to far past the clamp.
+#[test]
+fn specular_filter_matches_cpu_twin() {
+    let gpu = common::gpu();
+    let mut cases = Vec::new();
+    for r in [0.02f32, 0.1, 0.3, 0.7, 1.0] {
+        for m in [0.0f32, 0.003, 0.02, 0.1, 0.3, 1.0, 5.0] {
+            for k in [0.0f32, 0.5, 1.0] {
+                for d in 0..4 {
+                    let a = d as f32 * 1.3 + 0.2;
+                    let dx = Vec3::new(a.cos(), 0.3 * a.sin(), a.sin()).normalize() * m;
+                    let dy = Vec3::new(-a.sin(), 0.5, a.cos()).normalize() * m * 0.7;
+                    cases.push((r, dx, dy, k));
+                }
+            }
+        }
+    }
+    let (w, h) = (64u32, cases.len().div_ceil(64) as u32);
+    let n = (w * h) as usize;
+    let tex = |label, f: &dyn Fn(&(f32, Vec3, Vec3, f32)) -> [f32; 4]| {
+        let mut v: Vec<[f32; 4]> = cases.iter().map(f).collect();
+        v.resize(n, [0.0, 0.0, 0.0, 0.5]);
+        common::float_texture(&gpu, label, w, h, &v)
+    };
+    let t_n = tex("dndx", &|c| c.1.extend(c.0).to_array());
+    let t_v = tex("dndy", &|c| c.2.extend(c.3).to_array());
+    let t_0 = tex("unused", &|_| [0.0; 4]);
+    let got = common::run_fragment(
+        &gpu,
+        TEST_WGSL,
+        "fs_filter",
+        w,
+        h,
+        &[&t_n, &t_v, &t_0, &t_0, &t_0],
+    );
+    let mut worst = 0.0f32;
+    let mut widened = 0;
+    for (i, &(r, dx, dy, k)) in cases.iter().enumerate() {
+        let cpu = lighting::filtered_roughness(r, dx, dy, k);
+        let err = (got[i][0] - cpu).abs() / cpu.max(1e-3);
+        worst = worst.max(err);
+        assert!(
+            err < 1e-5,
+            "case {i} (roughness {r}, |dn| {}, strength {k}): gpu {} cpu {cpu}",
+            dx.length(),
+            got[i][0]
+        );
+        assert!(cpu >= r - 1e-6, "the filter never makes a surface smoother");
+        if cpu > r + 1e-3 {
+            widened += 1;
+        }
+    }
+    eprintln!(
+        "specular filter: {} cases, {widened} widened, worst relative error {worst:.2e}",
+        cases.len()
+    );
+    assert!(
+        widened > cases.len() / 4,
+        "the grid tests little ({widened})"
     );
     common::assert_no_gpu_errors(&gpu);
 }

@@ -105,6 +105,14 @@ crate::settings_struct! {
         /// FXAA's absolute floor of the threshold, for dark regions, [0, 0.0833] (0.0833 the
         /// default; 0.0312 the lowest FXAA suggests).
         pub edge_threshold_min: f32 = 0.0833 => "dark threshold", range(0.0, 0.0833);
+        /// Geometric specular anti-aliasing in every mode, [0, 1]: the normal's variance
+        /// within the pixel widens the water glitter's specular lobe (Tokuyoshi & Kaplanyan
+        /// 2019, `lighting::filtered_roughness`); 1 a box pixel's variance, 0 off.
+        pub specular: f32 = 1.0 => "specular anti-aliasing", range(0.0, 1.0);
+        /// The same filter on the materials' lobes too. Off by default: it helps the island's
+        /// normal-mapped wood and rails but widens the highlights of smooth curved objects at
+        /// low resolution past the supersampled reference's (docs/QUALITY.md).
+        pub specular_materials: bool = false => "specular AA on materials";
     }
 }
 
@@ -115,6 +123,8 @@ impl crate::schema::Panel for AntialiasingSettings {
         crate::schema::Row::Keys(&["mode"]),
         crate::schema::Row::Heading("FXAA"),
         crate::schema::Row::Keys(&["subpix", "edge_threshold", "edge_threshold_min"]),
+        crate::schema::Row::Heading("At the source"),
+        crate::schema::Row::Keys(&["specular", "specular_materials"]),
     ];
 }
 
