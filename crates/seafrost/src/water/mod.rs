@@ -536,7 +536,7 @@ impl Water {
         let max_height = match &sines {
             // The sum of sines: no higher than the sum of the amplitudes.
             Some(o) => o.waves().iter().map(|w| w.amplitude).sum::<f32>().max(0.1),
-            None => estimate_max_height(&settings.ocean),
+            None => textures::estimate_max_height(&settings.ocean),
         };
         if sines.is_some() {
             // The FFT textures are not used for the waves: flat (J = 1) for the passes that read
@@ -975,24 +975,6 @@ impl Water {
     pub fn max_height(&self) -> f32 {
         self.max_height
     }
-}
-
-/// Sample a few frames and take the largest height (cheap; done once).
-fn estimate_max_height(p: &OceanParams) -> f32 {
-    let Ok(mut o) = Ocean::new(OceanParams {
-        threads: 1,
-        ..p.clone()
-    }) else {
-        return 1.0;
-    };
-    let mut m = 0.0f32;
-    for i in 0..4 {
-        let f = o.step(i as f64 * 1.7);
-        for t in f.displacement_j() {
-            m = m.max(t[1]);
-        }
-    }
-    m.max(0.1)
 }
 
 /// Format of the water's copy of the scene depth: the Depth32Float values' bits (wgpu's GL

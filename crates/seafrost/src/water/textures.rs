@@ -221,3 +221,21 @@ pub fn caustic_pattern(size: u32) -> Vec<u8> {
     }
     out
 }
+
+/// Sample a few frames and take the largest height (cheap; done once).
+pub(super) fn estimate_max_height(p: &OceanParams) -> f32 {
+    let Ok(mut o) = Ocean::new(OceanParams {
+        threads: 1,
+        ..p.clone()
+    }) else {
+        return 1.0;
+    };
+    let mut m = 0.0f32;
+    for i in 0..4 {
+        let f = o.step(i as f64 * 1.7);
+        for t in f.displacement_j() {
+            m = m.max(t[1]);
+        }
+    }
+    m.max(0.1)
+}
