@@ -195,6 +195,19 @@ pub fn fullscreen_pass_load(
     bind_group: &wgpu::BindGroup,
     load: wgpu::LoadOp<wgpu::Color>,
 ) {
+    fullscreen_pass_groups(encoder, label, target, pipeline, &[bind_group], load);
+}
+
+/// One full-screen triangle into `target` with bind groups 0, 1, … = `groups` (e.g. the
+/// frame's group and the pass's own).
+pub fn fullscreen_pass_groups(
+    encoder: &mut wgpu::CommandEncoder,
+    label: &str,
+    target: &wgpu::TextureView,
+    pipeline: &wgpu::RenderPipeline,
+    groups: &[&wgpu::BindGroup],
+    load: wgpu::LoadOp<wgpu::Color>,
+) {
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some(label),
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -212,7 +225,9 @@ pub fn fullscreen_pass_load(
         multiview_mask: None,
     });
     pass.set_pipeline(pipeline);
-    pass.set_bind_group(0, bind_group, &[]);
+    for (k, g) in groups.iter().enumerate() {
+        pass.set_bind_group(k as u32, *g, &[]);
+    }
     pass.draw(0..3, 0..1);
 }
 

@@ -210,26 +210,14 @@ impl GodRays {
                 ),
             ];
             for (view, pipeline, bind, load) in passes {
-                let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some(names::GOD_RAYS),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load,
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                });
-                pass.set_pipeline(pipeline);
-                pass.set_bind_group(0, frame_bind, &[]);
-                pass.set_bind_group(1, bind, &[]);
-                pass.draw(0..3, 0..1);
+                util::fullscreen_pass_groups(
+                    enc,
+                    names::GOD_RAYS,
+                    view,
+                    pipeline,
+                    &[frame_bind, bind],
+                    load,
+                );
             }
             stats.ran(names::GOD_RAYS);
             stats.draw(names::GOD_RAYS, 2);

@@ -165,26 +165,14 @@ impl UnderwaterPass {
                     },
                 ],
             });
-            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some(names::UNDERWATER),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: dst,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, ctx.gpu_scene.frame_bind(), &[]);
-            pass.set_bind_group(1, &bind, &[]);
-            pass.draw(0..3, 0..1);
+            util::fullscreen_pass_groups(
+                enc,
+                names::UNDERWATER,
+                dst,
+                pipeline,
+                &[ctx.gpu_scene.frame_bind(), &bind],
+                wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+            );
             stats.ran(names::UNDERWATER);
             stats.draw(names::UNDERWATER, 1);
         });
