@@ -53,7 +53,7 @@ pub(super) fn key_time(k: usize) -> f32 {
 /// (under at about 55 s, crossing the surface slowly, by the boat), passes the wreck and the
 /// reefs and goes under the pier among its posts, comes up on the pier's north side (about
 /// 82 s, slowly again), looks into the sun through a palm (`crowns`, at about 93–98 s, the
-/// `sun` low in the east), and climbs over the summit to the cliffs and back to the start.
+/// `sun` low in the west), and climbs over the summit to the cliffs and back to the start.
 pub(super) fn camera(
     ground: &Ground,
     pier: &PierFrame,
