@@ -104,7 +104,7 @@ pub(super) fn render(scene: &Scene, s: RenderSettings) -> (Frame, Renderer) {
     (Frame { hdr, skipped }, r)
 }
 
-fn px(f: &Frame, x: u32, y: u32) -> Vec3 {
+pub(super) fn px(f: &Frame, x: u32, y: u32) -> Vec3 {
     let c = f.hdr[(y * W + x) as usize];
     Vec3::new(c[0], c[1], c[2])
 }
@@ -114,7 +114,7 @@ pub(super) fn luma(c: Vec3) -> f32 {
 }
 
 /// The view ray of pixel (x, y)'s centre and its point on the near plane.
-fn pixel_ray(scene: &Scene, x: u32, y: u32) -> (Vec3, Vec3) {
+pub(super) fn pixel_ray(scene: &Scene, x: u32, y: u32) -> (Vec3, Vec3) {
     let input = FrameInput::from_scene(scene, 0.0, 0, 30.0, true);
     let v = seafrost::render::prepare::view(scene, &input, (W, H), Mat4::IDENTITY);
     let inv = v.view_proj.inverse();

@@ -5,15 +5,19 @@
 //!   that `water.god_rays` adds (the HDR frame with them minus the frame without) lose nearly
 //!   all their light under an opaque plate 2 m down, and under a plate with a 3 m slot they
 //!   are a shaft in the slot's shadow: bright in the middle columns, dark at the sides.
+//! * `objects_above_show_in_snells_window_where_refraction_puts_them`: 3 m under a calm sea
+//!   looking up, a red box 3 m above the water and 2 m to the side shows through the surface
+//!   inside Snell's window only, and at the view angle that refraction gives (15.7° from the
+//!   vertical for its centre), not along the straight line (18.4°).
 //! * `island_under_the_pier` / `island_looking_up`: the island's default settings (god rays,
 //!   caustics, meniscus, distortion on), under the pier looking along it, and looking up at
 //!   Snell's window with the pier's planks and posts in it.
 
-use super::underwater::{Frame, H, W, luma, pool, render, settings};
+use super::underwater::{Frame, H, W, luma, pixel_ray, pool, px, render, settings};
 use crate::common;
 
 use glam::Vec3;
-use seafrost::scene::{CameraPath, MeshData, Object, Scene, Transform};
+use seafrost::scene::{CameraPath, Material, MeshData, Object, Scene, Transform};
 
 /// The pool with opaque boxes (centre, half size) in the water.
 fn pool_with(boxes: &[(Vec3, Vec3)]) -> Scene {
@@ -100,6 +104,89 @@ fn occluders_cut_the_god_rays() {
     assert!(
         middle > 3.0 * sides.max(0.0),
         "a shaft in the slot's shadow: middle {middle} vs sides {sides}"
+    );
+}
+
+/// The view angle from the vertical (degrees) at which a point `side` metres to the side and
+/// `up` metres above the water is seen from `depth` metres below a flat surface: the ray
+/// leaves the water where 3·tan θw + 3·tan θa = side, with sin θa = 1.33 sin θw (bisection).
+fn refracted_angle(depth: f32, up: f32, side: f32) -> f32 {
+    let reach = |tw: f32| {
+        let sa = (1.33 * tw.sin()).min(0.9999);
+        depth * tw.tan() + up * (sa / (1.0 - sa * sa).sqrt())
+    };
+    let (mut lo, mut hi) = (0.0f32, (1.0f32 / 1.33).asin() - 1e-4);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if reach(mid) < side {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    (0.5 * (lo + hi)).to_degrees()
+}
+
+#[test]
+fn objects_above_show_in_snells_window_where_refraction_puts_them() {
+    let (depth, up, side) = (3.0f32, 3.0f32, 2.0f32);
+    let eye = Vec3::new(0.0, -depth, 0.0);
+    let make = |with_box: bool| {
+        let mut s = pool(eye, eye + Vec3::new(0.0, 10.0, -0.05), 110.0);
+        if with_box {
+            let red = s.add_material(Material {
+                name: "red".into(),
+                base_color: [0.9, 0.02, 0.02, 1.0],
+                roughness: 0.8,
+                ..Default::default()
+            });
+            let mesh = s.add_mesh(MeshData::cuboid("box", Vec3::splat(0.4)));
+            s.add_object(Object {
+                name: "box".into(),
+                mesh,
+                material: red,
+                transform: Transform::from_translation(Vec3::new(side, up, 0.0)),
+                ..Default::default()
+            });
+        }
+        s
+    };
+    let mut st = settings(1.0);
+    st.water.detail = false;
+    let (with, _) = render(&make(true), st.clone());
+    let (without, _) = render(&make(false), st);
+    let scene = make(true);
+    let redness = |c: Vec3| c.x - c.y.max(c.z);
+    let (mut n, mut angle_sum, mut outside) = (0usize, 0.0f32, 0usize);
+    for y in 0..H {
+        for x in 0..W {
+            let gain = redness(px(&with, x, y)) - redness(px(&without, x, y));
+            if gain > 0.02 {
+                let (dir, _) = pixel_ray(&scene, x, y);
+                let a = dir.y.clamp(-1.0, 1.0).acos().to_degrees();
+                n += 1;
+                angle_sum += a;
+                if a > 50.0 {
+                    outside += 1;
+                }
+            }
+        }
+    }
+    let mean = angle_sum / n.max(1) as f32;
+    let want = refracted_angle(depth, up, side);
+    let straight = (side / (depth + up)).atan().to_degrees();
+    eprintln!(
+        "box through the window: {n} red pixels, mean view angle {mean:.2}° (refraction: \
+         {want:.2}°, straight line: {straight:.2}°), {outside} outside 50°"
+    );
+    assert!(
+        n > 30,
+        "the box does not show through the surface ({n} pixels)"
+    );
+    assert_eq!(outside, 0, "red where total internal reflection holds");
+    assert!(
+        (mean - want).abs() < 1.5 && (mean - want).abs() < (mean - straight).abs(),
+        "seen at {mean:.2}°, refraction puts it at {want:.2}° (straight: {straight:.2}°)"
     );
 }
 
