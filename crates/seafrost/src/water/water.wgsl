@@ -178,23 +178,40 @@ fn on_screen(uv: vec3f) -> bool {
 fn from_below(world: vec3f, n: vec3f, v: vec3f, uv: vec2f, water_depth: f32, e0: vec3f) -> vec3f {
     let cos_i = clamp(dot(n, v), 0.0, 1.0);
     let depth0 = max(water.grid.w - world.y, 0.0);
-    // Total internal reflection: the underwater scene along r (which goes down).
+    // Total internal reflection: the underwater scene along r (which goes down), found by
+    // marching r through the frame's depth: 14 steps growing 1.4× from 0.2 m (to about 90 m);
+    // the first point that lies behind what the frame shows there, within the step's length,
+    // on geometry under the water, is what the mirror shows. No early exit (lavapipe).
     let r = reflect(-v, n);
     let dy = max(-r.y, 0.0);
     var tir = medium_inscatter(e0, depth0, dy, 1e4);
-    let guess = world + r * 6.0;
-    let ruv = project_uv(guess);
-    if (on_screen(ruv)) {
-        let d = scene_depth_at(ruv.xy);
-        if (d > 0.0) {
-            let p = world_from_uv_depth(frame, ruv.xy, d);
-            if (p.y < water.grid.w) {
-                let s = length(p - world);
-                let edge = min(min(ruv.x, 1.0 - ruv.x), min(ruv.y, 1.0 - ruv.y));
-                let seen = medium_apply(refraction_at(ruv.xy), e0, depth0, dy, s);
-                tir = mix(tir, seen, clamp(edge * 10.0, 0.0, 1.0));
+    var found = false;
+    var hit = vec3f(0.0);
+    var hit_s = 0.0;
+    var s0 = 0.0;
+    var s1 = 0.2;
+    for (var i = 0u; i < 14u; i = i + 1u) {
+        let p = world + r * s1;
+        let puv = project_uv(p);
+        if (!found && on_screen(puv)) {
+            let d = scene_depth_at(puv.xy);
+            // Reversed z: the point is behind the frame's surface when its depth is smaller.
+            if (d > 0.0 && puv.z <= d) {
+                let q = world_from_uv_depth(frame, puv.xy, d);
+                if (q.y < water.grid.w && length(q - p) < (s1 - s0) * 1.5 + 0.3) {
+                    found = true;
+                    hit = puv;
+                    hit_s = length(q - world);
+                }
             }
         }
+        s0 = s1;
+        s1 = s1 * 1.4;
+    }
+    if (found) {
+        let edge = min(min(hit.x, 1.0 - hit.x), min(hit.y, 1.0 - hit.y));
+        let seen = medium_apply(refraction_at(hit.xy), e0, depth0, dy, hit_s);
+        tir = mix(tir, seen, clamp(edge * 10.0, 0.0, 1.0));
     }
     let sin_t2 = (1.0 - cos_i * cos_i) * 1.33 * 1.33;
     if (sin_t2 >= 1.0) { return tir; }

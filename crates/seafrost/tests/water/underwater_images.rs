@@ -190,6 +190,71 @@ fn objects_above_show_in_snells_window_where_refraction_puts_them() {
     );
 }
 
+/// Total internal reflection shows the underwater scene where the mirror puts it: 3 m down, a
+/// green box 6 m down and 14 m aside is reflected by the surface at 57.3° from the vertical
+/// (the mirror image 6 m above the surface), beyond the critical angle.
+#[test]
+fn total_internal_reflection_shows_objects_where_the_mirror_puts_them() {
+    let (depth, box_depth, side) = (3.0f32, 6.0f32, 14.0f32);
+    let eye = Vec3::new(0.0, -depth, 0.0);
+    // Looking 75° from the vertical toward +x: the box (102°) low in the frame, its
+    // reflection (57°) high.
+    let a = 75f32.to_radians();
+    let look = Vec3::new(a.sin(), a.cos(), 0.0);
+    let make = |with_box: bool| {
+        let mut s = pool(eye, eye + look * 10.0, 90.0);
+        if with_box {
+            let green = s.add_material(Material {
+                name: "green".into(),
+                base_color: [0.02, 0.9, 0.02, 1.0],
+                roughness: 0.8,
+                emissive: [0.0, 4.0, 0.0],
+                ..Default::default()
+            });
+            let mesh = s.add_mesh(MeshData::cuboid("box", Vec3::splat(1.0)));
+            s.add_object(Object {
+                name: "box".into(),
+                mesh,
+                material: green,
+                transform: Transform::from_translation(Vec3::new(side, -box_depth, 0.0)),
+                ..Default::default()
+            });
+        }
+        s
+    };
+    let mut st = settings(1.0);
+    st.water.detail = false;
+    let (with, _) = render(&make(true), st.clone());
+    let (without, _) = render(&make(false), st);
+    let scene = make(true);
+    let greenness = |c: Vec3| c.y - c.x.max(c.z);
+    let want = (side / (depth + box_depth)).atan().to_degrees();
+    let (mut n, mut sum) = (0usize, 0.0f32);
+    for y in 0..H {
+        for x in 0..W {
+            let (dir, _) = pixel_ray(&scene, x, y);
+            if dir.y <= 0.05 {
+                continue; // the box itself and the water below the eye
+            }
+            let gain = greenness(px(&with, x, y)) - greenness(px(&without, x, y));
+            if gain > 0.02 {
+                n += 1;
+                sum += dir.y.clamp(-1.0, 1.0).acos().to_degrees();
+            }
+        }
+    }
+    let mean = sum / n.max(1) as f32;
+    eprintln!(
+        "box in the total internal reflection: {n} green pixels above the eye, mean view angle \
+         {mean:.2}° (the mirror: {want:.2}°)"
+    );
+    assert!(n > 10, "the box is not in the reflection ({n} pixels)");
+    assert!(
+        (mean - want).abs() < 3.0,
+        "reflected at {mean:.2}°, the mirror puts it at {want:.2}°"
+    );
+}
+
 /// The island with its own settings and a fixed camera, one frame at `time`, against the
 /// reference `name`.
 fn island_image(name: &str, eye: Vec3, target: Vec3, time: f32) {
