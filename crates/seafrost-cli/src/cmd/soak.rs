@@ -8,7 +8,11 @@
 //! (`/proc/self/statm`) and wgpu's allocator report (`Device::generate_allocator_report`,
 //! Vulkan/DX12/Metal; the GL backend has none) are printed. The first third of the cycles (at least two) is the warm-up; the run fails when a
 //! later sample is more than [`LIMIT`] above the sample that ends the warm-up, or on any wgpu
-//! validation error.
+//! validation error. For the RSS, "a later sample" is its floor from then on
+//! ([`floors`]): the process's resident set also holds what the driver and the allocator
+//! free a little later (one sample of a 300-frame run on lavapipe stood 5.2 % up and the next
+//! 0.2 %), while a leak raises every later sample. wgpu's own report is exact and its largest
+//! sample counts.
 
 use super::common;
 use crate::error::{CliError, CliResult};
@@ -72,6 +76,17 @@ pub fn growth(values: &[u64]) -> (f64, usize) {
         return (0.0, i);
     }
     ((max - base) as f64 / base as f64, i)
+}
+
+/// Each sample's floor from then on: `out[k]` = the least of `values[k..]` (the baseline,
+/// first, is kept). A leak raises the floor; memory that is freed again by a later sample does
+/// not.
+pub fn floors(values: &[u64]) -> Vec<u64> {
+    let mut out = values.to_vec();
+    for k in (1..out.len().saturating_sub(1)).rev() {
+        out[k] = out[k].min(out[k + 1]);
+    }
+    out
 }
 
 /// `Err` with a message when `values` (baseline first) grow more than `limit`.
@@ -241,7 +256,8 @@ pub fn run(a: &SoakArgs) -> CliResult {
         Ok(g) => report.push(format!("{what} {:+.1} %", g * 100.0)),
         Err(e) => failures.push(e),
     };
-    check("rss", after.iter().map(|s| s.rss).collect());
+    let rss: Vec<u64> = after.iter().map(|s| s.rss).collect();
+    check("rss (floor)", floors(&rss));
     if after.iter().all(|s| s.alloc.is_some()) {
         check(
             "wgpu allocated",
@@ -290,9 +306,21 @@ mod tests {
         let e = check_growth("rss", &frames, &values, LIMIT).unwrap_err();
         assert!(e.contains("rss grew 9.0 %"), "{e}");
         assert!(e.contains("frame 600") && e.contains("frame 3300"), "{e}");
-        // A growth that comes back down still counts: the largest sample is compared.
+        // For wgpu's report a growth that comes back down still counts: the largest sample is
+        // compared.
         let spike = [100, 100, 120, 100];
         assert!(check_growth("wgpu allocated", &frames[..4], &spike, LIMIT).is_err());
+        // For the RSS its floor is: a spike freed by the next sample passes, a step that
+        // stays fails, and so does a rise at the last sample.
+        assert_eq!(floors(&spike), vec![100, 100, 100, 100]);
+        assert!(check_growth("rss (floor)", &frames[..4], &floors(&spike), LIMIT).is_ok());
+        let step = [100, 100, 120, 118];
+        assert!(check_growth("rss (floor)", &frames[..4], &floors(&step), LIMIT).is_err());
+        let last = [100, 101, 100, 120];
+        assert!(check_growth("rss (floor)", &frames[..4], &floors(&last), LIMIT).is_err());
+        // A leak of 2 % a sample still fails through its floor.
+        let leak: Vec<u64> = (0..10).map(|i| 200_000_000 + 4_000_000 * i).collect();
+        assert!(check_growth("rss (floor)", &frames, &floors(&leak), LIMIT).is_err());
     }
 
     #[test]
