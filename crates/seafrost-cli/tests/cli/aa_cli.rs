@@ -1,38 +1,7 @@
 //! `--aa MODE` on `render` and `bench`, and `render --supersample N`: bad input exits 2 with
 //! a message naming the flag; a supersampled render has the requested size.
 
-use std::path::PathBuf;
-use std::process::Command;
-
-fn seafrost() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_seafrost"))
-}
-
-fn out_dir(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn assert_exit(args: &[&str], code: i32, stderr_has: &[&str]) {
-    let o = seafrost().args(args).output().expect("run seafrost");
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(
-        o.status.code(),
-        Some(code),
-        "seafrost {args:?}: stderr:\n{err}"
-    );
-    for s in stderr_has {
-        assert!(
-            err.contains(s),
-            "seafrost {args:?}: expected '{s}' in stderr:\n{err}"
-        );
-    }
-    assert!(
-        !err.contains("panicked"),
-        "seafrost {args:?} panicked:\n{err}"
-    );
-}
+use crate::support::{assert_exit, out_dir, seafrost};
 
 #[test]
 fn bad_aa_and_supersample_are_bad_input() {

@@ -2,38 +2,8 @@
 //! scene's flight. A still with the flags is the same image, byte for byte, as a render of the
 //! scene file whose camera is that one pose; malformed values exit 2 naming the flag.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
-
-fn seafrost() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_seafrost"))
-}
-
-fn out_dir(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn assert_exit(args: &[&str], code: i32, stderr_has: &[&str]) {
-    let o = seafrost().args(args).output().expect("run seafrost");
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(
-        o.status.code(),
-        Some(code),
-        "seafrost {args:?}: stderr:\n{err}"
-    );
-    for s in stderr_has {
-        assert!(
-            err.contains(s),
-            "seafrost {args:?}: expected '{s}' in stderr:\n{err}"
-        );
-    }
-    assert!(
-        !err.contains("panicked"),
-        "seafrost {args:?} panicked:\n{err}"
-    );
-}
+use crate::support::{assert_exit, out_dir, seafrost};
+use std::path::Path;
 
 /// A small scene (ground, a post, a ball, a lamp; no sea, so that it renders quickly) with
 /// the `[camera]` keys given.

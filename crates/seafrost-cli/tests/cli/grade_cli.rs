@@ -1,11 +1,8 @@
 //! `seafrost grade` from the outside: exit codes, outputs, EXR input, `.cube` export/apply.
 
+use crate::support::seafrost;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn seafrost() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_seafrost"))
-}
+use std::process::Output;
 
 fn dir(name: &str) -> PathBuf {
     let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))

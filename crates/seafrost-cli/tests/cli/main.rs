@@ -10,5 +10,6 @@ mod ocean_cli;
 mod reliability_cli;
 mod render_cli;
 mod soak_cli;
+mod support;
 mod view_cli;
 mod view_tools_cli;

@@ -2,13 +2,10 @@
 //! must not fail silently (issue "Reliability", docs/RELIABILITY.md). Each command here ends
 //! in seconds with the exit code and message that `seafrost::limits` promises.
 
+use crate::support::seafrost;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
-
-fn seafrost() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_seafrost"))
-}
 
 fn dir(name: &str) -> PathBuf {
     let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))

@@ -1,17 +1,6 @@
 //! `seafrost render` and `seafrost bench` from the outside: exit codes and outputs.
 
-use std::path::PathBuf;
-use std::process::Command;
-
-fn seafrost() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_seafrost"))
-}
-
-fn out_dir(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use crate::support::{out_dir, seafrost};
 
 fn assert_exit(args: &[&str], code: i32, stderr_has: &str) {
     let o = seafrost().args(args).output().expect("run seafrost");

@@ -1,11 +1,7 @@
 //! `seafrost bench --soak` from the outside: a short soak passes; bad soak flags are bad input.
 //! (The growth check itself is unit-tested in `src/cmd/soak.rs` on synthetic samples.)
 
-use std::process::Command;
-
-fn seafrost() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_seafrost"))
-}
+use crate::support::seafrost;
 
 /// The island (every effect), 300 frames at 16×9: twelve cycles of six phases of settings and
 /// sizes. No validation error, and neither the RSS

@@ -4,19 +4,10 @@
 //! it was skipped and why, and passes. It renders with whatever `WGPU_BACKEND` the suite runs
 //! under (lavapipe presents to X11 surfaces; llvmpipe GL does too).
 
-use std::path::{Path, PathBuf};
+use crate::support::{out_dir, seafrost};
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
-
-fn seafrost() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_seafrost"))
-}
-
-fn out_dir(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn assert_exit(o: &Output, code: i32, stderr_has: &str, what: &str) {
     let err = String::from_utf8_lossy(&o.stderr);

@@ -19,22 +19,57 @@ use crate::common;
 use glam::Vec3;
 use seafrost::scene::{CameraPath, Material, MeshData, Object, Scene, Transform};
 
+/// Add a box (centre, half size) of `material` to `s`.
+fn add_box(s: &mut Scene, name: &str, centre: Vec3, half: Vec3, material: usize) {
+    let mesh = s.add_mesh(MeshData::cuboid(name, half));
+    s.add_object(Object {
+        name: name.into(),
+        mesh,
+        material,
+        transform: Transform::from_translation(centre),
+        ..Default::default()
+    });
+}
+
 /// The pool with opaque boxes (centre, half size) in the water.
 fn pool_with(boxes: &[(Vec3, Vec3)]) -> Scene {
     let eye = Vec3::new(0.0, -8.0, 0.0);
     let mut s = pool(eye, eye + Vec3::new(0.0, -1.5, 10.0), 60.0);
     let material = s.objects[0].material;
     for (k, (c, half)) in boxes.iter().enumerate() {
-        let mesh = s.add_mesh(MeshData::cuboid(&format!("plate{k}"), *half));
-        s.add_object(Object {
-            name: format!("plate{k}"),
-            mesh,
-            material,
-            transform: Transform::from_translation(*c),
-            ..Default::default()
-        });
+        add_box(&mut s, &format!("plate{k}"), *c, *half, material);
     }
     s
+}
+
+/// The pool seen from `eye` toward `target` on a calm sea (no detail normals), with and
+/// without a box of `colour` (and `emissive`) at `centre`: the two HDR frames and the scene
+/// with the box (for its pixel rays).
+fn with_and_without_a_box(
+    (eye, target, fov): (Vec3, Vec3, f32),
+    (centre, half): (Vec3, f32),
+    colour: [f32; 3],
+    emissive: [f32; 3],
+) -> (Frame, Frame, Scene) {
+    let make = |with_box: bool| {
+        let mut s = pool(eye, target, fov);
+        if with_box {
+            let m = s.add_material(Material {
+                name: "box".into(),
+                base_color: [colour[0], colour[1], colour[2], 1.0],
+                roughness: 0.8,
+                emissive,
+                ..Default::default()
+            });
+            add_box(&mut s, "box", centre, Vec3::splat(half), m);
+        }
+        s
+    };
+    let mut st = settings(1.0);
+    st.water.detail = false;
+    let (with, _) = render(&make(true), st.clone());
+    let (without, _) = render(&make(false), st);
+    (with, without, make(true))
 }
 
 /// Luma that `water.god_rays` adds, per pixel, and the frame's own luma without them.
@@ -131,31 +166,12 @@ fn refracted_angle(depth: f32, up: f32, side: f32) -> f32 {
 fn objects_above_show_in_snells_window_where_refraction_puts_them() {
     let (depth, up, side) = (3.0f32, 3.0f32, 2.0f32);
     let eye = Vec3::new(0.0, -depth, 0.0);
-    let make = |with_box: bool| {
-        let mut s = pool(eye, eye + Vec3::new(0.0, 10.0, -0.05), 110.0);
-        if with_box {
-            let red = s.add_material(Material {
-                name: "red".into(),
-                base_color: [0.9, 0.02, 0.02, 1.0],
-                roughness: 0.8,
-                ..Default::default()
-            });
-            let mesh = s.add_mesh(MeshData::cuboid("box", Vec3::splat(0.4)));
-            s.add_object(Object {
-                name: "box".into(),
-                mesh,
-                material: red,
-                transform: Transform::from_translation(Vec3::new(side, up, 0.0)),
-                ..Default::default()
-            });
-        }
-        s
-    };
-    let mut st = settings(1.0);
-    st.water.detail = false;
-    let (with, _) = render(&make(true), st.clone());
-    let (without, _) = render(&make(false), st);
-    let scene = make(true);
+    let (with, without, scene) = with_and_without_a_box(
+        (eye, eye + Vec3::new(0.0, 10.0, -0.05), 110.0),
+        (Vec3::new(side, up, 0.0), 0.4),
+        [0.9, 0.02, 0.02],
+        [0.0; 3],
+    );
     let redness = |c: Vec3| c.x - c.y.max(c.z);
     let (mut n, mut angle_sum, mut outside) = (0usize, 0.0f32, 0usize);
     for y in 0..H {
@@ -201,32 +217,12 @@ fn total_internal_reflection_shows_objects_where_the_mirror_puts_them() {
     // reflection (57°) high.
     let a = 75f32.to_radians();
     let look = Vec3::new(a.sin(), a.cos(), 0.0);
-    let make = |with_box: bool| {
-        let mut s = pool(eye, eye + look * 10.0, 90.0);
-        if with_box {
-            let green = s.add_material(Material {
-                name: "green".into(),
-                base_color: [0.02, 0.9, 0.02, 1.0],
-                roughness: 0.8,
-                emissive: [0.0, 4.0, 0.0],
-                ..Default::default()
-            });
-            let mesh = s.add_mesh(MeshData::cuboid("box", Vec3::splat(1.0)));
-            s.add_object(Object {
-                name: "box".into(),
-                mesh,
-                material: green,
-                transform: Transform::from_translation(Vec3::new(side, -box_depth, 0.0)),
-                ..Default::default()
-            });
-        }
-        s
-    };
-    let mut st = settings(1.0);
-    st.water.detail = false;
-    let (with, _) = render(&make(true), st.clone());
-    let (without, _) = render(&make(false), st);
-    let scene = make(true);
+    let (with, without, scene) = with_and_without_a_box(
+        (eye, eye + look * 10.0, 90.0),
+        (Vec3::new(side, -box_depth, 0.0), 1.0),
+        [0.02, 0.9, 0.02],
+        [0.0, 4.0, 0.0],
+    );
     let greenness = |c: Vec3| c.y - c.x.max(c.z);
     let want = (side / (depth + box_depth)).atan().to_degrees();
     let (mut n, mut sum) = (0usize, 0.0f32);
