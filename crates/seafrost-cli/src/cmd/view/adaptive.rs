@@ -9,10 +9,13 @@
 //! The controller here does that. Its cost model is the one dynamic-resolution controllers use:
 //! the frame time is mostly proportional to the pixel count, `t ≈ k · s²` for a render scale
 //! `s`, so the scale that meets a target time `T` is `s · √(T / t)`. Each moving frame moves
-//! halfway toward that estimate, in steps of [`STEP`] (a resize re-creates the render targets,
-//! so the scale does not change for less). Fixed costs (shadow maps, the ocean's FFT) make the
-//! model optimistic at small scales; the halfway step and the frame-to-frame feedback absorb
-//! that, and at [`MIN_SCALE`] the controller stops shrinking.
+//! halfway toward that estimate, and renders at the step of [`STEP`] at or below it (a resize
+//! re-creates the render targets, so the scale does not change for less). Fixed costs (shadow
+//! maps, the ocean's FFT, the viewer's own panel and blit) make the model optimistic when it
+//! shrinks and pessimistic when it grows, so the estimate approaches the scale that takes
+//! exactly the target from below once it is near; rounding down then keeps the frame at or
+//! under the target instead of hovering half a step above it (rounding to the nearest step
+//! held the island at 7.3 fps against 8). At [`MIN_SCALE`] the controller stops shrinking.
 //!
 //! When nothing moves (the camera, the clock, a setting, the sun), the next frame renders at
 //! the ceiling (the panel's "render scale", 1.0 by default), and after [`SETTLE_FRAMES`] still
@@ -56,8 +59,13 @@ impl Default for AdaptiveScale {
     }
 }
 
+/// The largest multiple of [`STEP`] at or below `s` (a hair of slack so that a scale that is a
+/// multiple up to rounding stays itself). Rounding down, not to the nearest, is what makes the
+/// controller hold the target rather than hover around it: the continuous scale converges to
+/// where the frame takes exactly the target time (from below, see [`AdaptiveScale::update`]),
+/// and the step at or below it is never slower than that.
 fn quantize(s: f32) -> f32 {
-    (s / STEP).round() * STEP
+    (s / STEP + 1e-3).floor() * STEP
 }
 
 impl AdaptiveScale {
@@ -128,6 +136,31 @@ mod tests {
             a.current()
         );
         assert!(a.current() < 0.35 && a.current() >= MIN_SCALE);
+    }
+
+    #[test]
+    fn holds_at_or_above_the_target_with_large_fixed_costs() {
+        // Island-like on lavapipe (measured 2026-12-24): 557 ms at full scale, about 115 ms
+        // of it fixed (shadow maps, prepass vertices, the panel and the blit), so the scale
+        // that meets 125 ms lies between two steps.
+        let mut a = AdaptiveScale::default();
+        let mut ms = None;
+        let mut tail = Vec::new();
+        for i in 0..60 {
+            let s = a.update(true, ms, 1.0);
+            ms = Some(cost(s, 115.0, 442.0));
+            if i >= 40 {
+                tail.push(ms.unwrap());
+            }
+        }
+        for t in &tail {
+            let fps = 1000.0 / t;
+            assert!(
+                (8.0..8.0 * 1.15).contains(&fps),
+                "fps {fps:.2} at scale {}",
+                a.current()
+            );
+        }
     }
 
     #[test]
