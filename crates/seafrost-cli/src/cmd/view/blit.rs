@@ -9,6 +9,8 @@ pub struct Blit {
     layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     bind: Option<wgpu::BindGroup>,
+    /// The texture `bind` reads, so that pointing at the same one again makes nothing.
+    source: Option<wgpu::Texture>,
 }
 
 impl Blit {
@@ -83,11 +85,18 @@ impl Blit {
             layout,
             sampler,
             bind: None,
+            source: None,
         }
     }
 
-    /// Point the blit at a (new) source texture, e.g. after the renderer resized or was re-created.
+    /// Point the blit at a source texture. The viewer calls this every frame; a new bind group
+    /// is made only when the texture changed (the renderer resized or was re-created, the
+    /// split view switched sides).
     pub fn set_source(&mut self, gpu: &Gpu, source: &wgpu::Texture) {
+        if self.source.as_ref() == Some(source) {
+            return;
+        }
+        self.source = Some(source.clone());
         let view = source.create_view(&wgpu::TextureViewDescriptor::default());
         self.bind = Some(gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("view.blit"),
