@@ -92,6 +92,9 @@ pub struct DrawState {
     pub frozen: bool,
     /// How it appears in the planar reflection; `Only` objects skip every main-view pass.
     pub in_reflection: InReflection,
+    /// Its material is blended (alpha or additive): drawn by `scene.transparent`, not the
+    /// prepass and `scene.opaque`.
+    pub blended: bool,
 }
 
 impl DrawState {
@@ -180,8 +183,27 @@ impl FrameContext<'_> {
         self.draws
             .iter()
             .enumerate()
-            .filter(|(_, s)| s.main() && self.view.frustum.intersects_sphere(s.center, s.radius))
+            .filter(|(_, s)| {
+                !s.blended && s.main() && self.view.frustum.intersects_sphere(s.center, s.radius)
+            })
             .map(|(i, _)| i)
+    }
+
+    /// The visible blended drawables, farthest first (their bounding spheres' centres from
+    /// the camera): the order `scene.transparent` draws them in.
+    pub fn visible_blended(&self) -> Vec<usize> {
+        let eye = self.view.position;
+        let mut v: Vec<(f32, usize)> = self
+            .draws
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| {
+                s.blended && s.main() && self.view.frustum.intersects_sphere(s.center, s.radius)
+            })
+            .map(|(i, s)| (s.center.distance_squared(eye), i))
+            .collect();
+        v.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        v.into_iter().map(|(_, i)| i).collect()
     }
     /// Spheres of the visible point lights.
     pub fn light_spheres(&self) -> Vec<(Vec3, f32)> {

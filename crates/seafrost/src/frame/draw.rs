@@ -167,7 +167,10 @@ impl SceneGpu {
             .map(|(i, o): (usize, &Object)| Drawable {
                 mesh: o.mesh,
                 material: o.material,
-                cast_shadows: o.cast_shadows && o.in_reflection != InReflection::Only,
+                // Blended surfaces cast no shadow (docs/TRANSPARENCY.md says why).
+                cast_shadows: o.cast_shadows
+                    && o.in_reflection != InReflection::Only
+                    && !scene.materials[o.material].blend.is_blended(),
                 first_person: o.first_person,
                 skinned: None,
                 object: Some(i),
@@ -544,6 +547,7 @@ pub fn static_batches(scene: &Scene) -> Vec<(MeshData, usize, Vec<usize>)> {
             || !complete
             || m.determinant() <= 0.0
             || n > max
+            || scene.materials[o.material].blend.is_blended()
         {
             continue;
         }

@@ -3,7 +3,7 @@
 use super::uniforms::{MaterialUniform, UNIFORM_STRIDE};
 use crate::gpu::Gpu;
 use crate::gpu::util;
-use crate::scene::{MeshData, Scene, ShadingModel};
+use crate::scene::{Blend, MeshData, Scene, ShadingModel};
 use wgpu::util::DeviceExt;
 
 /// Interleaved vertex: position, normal, uv, tangent (48 bytes).
@@ -38,6 +38,7 @@ pub struct GpuMaterial {
     pub bind_group: wgpu::BindGroup,
     pub double_sided: bool,
     pub model: ShadingModel,
+    pub blend: Blend,
 }
 
 pub fn interleave(m: &MeshData) -> Vec<f32> {
@@ -199,16 +200,28 @@ pub fn material_uniform(m: &crate::scene::Material) -> MaterialUniform {
         ShadingModel::Ggx => 1.0,
         ShadingModel::Foliage => 2.0,
     };
+    let [r, g, b, a] = m.base_color;
+    let blend = match m.blend {
+        Blend::Opaque => 0.0,
+        Blend::Mask => 1.0,
+        Blend::Alpha => 2.0,
+        Blend::Additive => 3.0,
+    };
     MaterialUniform {
-        base_color: m.base_color,
+        base_color: [r, g, b, a * m.opacity],
         emissive: [m.emissive[0], m.emissive[1], m.emissive[2], model],
         params: [m.roughness, m.metallic, m.f0, m.normal_scale],
         params2: [
             m.translucency,
             m.wrap,
             if m.normal_texture.is_some() { 1.0 } else { 0.0 },
-            0.0,
+            if m.blend == Blend::Mask {
+                m.alpha_cutoff
+            } else {
+                0.0
+            },
         ],
+        params3: [blend, 0.0, 0.0, 0.0],
     }
 }
 
@@ -279,6 +292,7 @@ pub fn upload_materials(
                 bind_group,
                 double_sided: m.double_sided,
                 model: m.model,
+                blend: m.blend,
             }
         })
         .collect()

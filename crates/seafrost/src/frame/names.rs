@@ -8,6 +8,10 @@ pub const SHADOW_POINTS: &str = "shadow.points";
 pub const PREPASS: &str = "scene.prepass";
 pub const OPAQUE: &str = "scene.opaque";
 pub const SKY: &str = "sky";
+/// Blended surfaces (`crate::scene_pass::transparent`): the scope of both of its nodes.
+pub const TRANSPARENT: &str = "scene.transparent";
+/// The node that draws the blended surfaces beyond the water, before it.
+pub const TRANSPARENT_FAR: &str = "scene.transparent.far";
 pub const WATER_REFLECTION: &str = "water.reflection";
 pub const WATER_REFRACTION_COPY: &str = "water.refraction_copy";
 pub const WATER_CAUSTICS: &str = "water.caustics";

@@ -56,10 +56,14 @@ pub struct ObjectUniform {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct MaterialUniform {
+    /// Linear rgb, alpha × opacity.
     pub base_color: [f32; 4],
     pub emissive: [f32; 4],
     pub params: [f32; 4],
+    /// translucency, wrap, has a normal map, alpha cutoff (`Blend::Mask`, else 0).
     pub params2: [f32; 4],
+    /// x = blend (0 opaque, 1 mask, 2 alpha, 3 additive), yzw unused.
+    pub params3: [f32; 4],
 }
 
 /// Keep in sync with `struct PointLight` in scene.wgsl.
@@ -141,7 +145,8 @@ mod tests {
             base_color,
             emissive,
             params,
-            params2
+            params2,
+            params3
         });
         check(&scene, "Material", material);
         check(

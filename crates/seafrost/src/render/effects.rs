@@ -18,6 +18,8 @@ pub struct Effects {
     pub sky: SkyPass,
     pub shadows: Shadows,
     pub scene: ScenePass,
+    /// `scene.transparent` (when the scene has blended materials).
+    pub transparent: Option<crate::scene_pass::transparent::TransparentPass>,
     /// The water with its planar reflection (when the scene has a sea and the water is on).
     pub water: Option<WaterEffect>,
     pub motion_blur: MotionBlur,

@@ -166,6 +166,7 @@ pub fn objects(
             motion: motion.1,
             frozen: amount > 0.0,
             in_reflection: dr.in_reflection,
+            blended: g.materials[dr.material].blend.is_blended(),
         });
     }
     g.objects.upload(gpu, g.drawables.len());

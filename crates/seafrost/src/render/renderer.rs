@@ -131,9 +131,13 @@ impl Renderer {
             None
         };
         let l = &gpu_scene.layouts;
+        let needs = crate::scene_pass::Needs::of(scene);
         let effects = Effects {
             skin,
-            scene: ScenePass::new(gpu, &shader),
+            scene: ScenePass::new(gpu, &shader, needs),
+            transparent: needs.blended.then(|| {
+                crate::scene_pass::transparent::TransparentPass::new(gpu, &shader, with_water)
+            }),
             shadows,
             water,
             motion_blur: MotionBlur::new(gpu, size, &l.frame, &l.object),

@@ -10,6 +10,7 @@ use super::effects::Effects;
 use super::settings::RenderSettings;
 use crate::frame::Slot::*;
 use crate::frame::{FrameContext, Recorder, Slot, effect, names};
+use crate::scene_pass::transparent::Side;
 
 /// Records a node's passes; false when it recorded nothing.
 pub type Run = fn(&mut Effects, &RenderSettings, &FrameContext, &mut Recorder) -> bool;
@@ -47,12 +48,18 @@ pub const FRAME: &[Node] = &[
     node(names::OPAQUE, &[Depth, ShadowMaps, SkyLut], &[Hdr], |e, _, c, r| e.scene.record_opaque(c, r)),
     node(names::SKY, &[Depth, SkyLut], &[Hdr], |e, _, c, r| e.sky.record(c, r)),
     node(names::WATER_REFLECTION, &[ShadowMaps, SkyLut], &[Reflection],
-        |e, _, c, r| e.water.as_ref().is_some_and(|w| w.record_reflection(c, r, &e.sky))),
+        |e, _, c, r| e.water.as_ref().is_some_and(|w| w.record_reflection(c, r, &e.sky, e.transparent.as_ref()))),
+    node(names::TRANSPARENT_FAR, &[Depth, ShadowMaps, SkyLut], &[Hdr],
+        |e, _, c, r| e.transparent.as_ref().is_some_and(|t| t.record(c, r, Side::Far))),
     node(names::WATER_SURFACE, &[Hdr, Depth, Normal, Reflection], &[Hdr, Depth, WaterCopies],
         |e, _, c, r| e.water.as_ref().is_some_and(|w| w.record_surface(c, r))),
     node(names::WATER_VISIBILITY, &[Depth, WaterCopies], &[WaterCopies],
         |e, _, c, r| e.water.as_mut().is_some_and(|w| w.record_visibility(c, r))),
     node(names::UNDERWATER, &[Hdr, Depth], &[Hdr], |e, s, c, r| e.record_underwater(c, r, &s.underwater)),
+    node(names::TRANSPARENT, &[Depth, ShadowMaps, SkyLut], &[Hdr], |e, _, c, r| {
+        let side = if e.water.is_some() { Side::Near } else { Side::All };
+        e.transparent.as_ref().is_some_and(|t| t.record(c, r, side))
+    }),
     node(names::GOD_RAYS, &[Depth], &[Hdr], |e, s, c, r| e.record_god_rays(c, r, &s.underwater)),
     node(names::TAA, &[Hdr, Depth, Id, Velocity], &[Hdr],
         |e, s, c, r| e.taa.record(c, r, (&s.antialiasing, &s.taa, &s.exposure), e.finish.exposure.buffer())),

@@ -13,9 +13,11 @@
 //!   parent chain baked in. When that matrix has shear (which a [`Transform`] cannot hold), it
 //!   is baked into the vertices instead and the object gets the identity transform.
 //! * **Materials**: base colour factor and texture, normal texture and scale, metallic and
-//!   roughness factors, emissive factor, double sided. Every glTF material becomes a GGX
-//!   [`Material`]. The metallic-roughness, occlusion and emissive *textures*, alpha modes, and
-//!   texture coordinate sets other than 0 are not supported and are ignored (logged).
+//!   roughness factors, emissive factor, double sided, and the alpha mode (`OPAQUE`, `MASK`
+//!   with its `alphaCutoff`, default 0.5, and `BLEND`, which become [`Blend`]s; the base
+//!   colour factor's alpha is the opacity). Every glTF material becomes a GGX [`Material`].
+//!   The metallic-roughness, occlusion and emissive *textures* and texture coordinate sets
+//!   other than 0 are not supported and are ignored (logged).
 //! * **Textures**: PNG and JPEG images (in the GLB binary chunk, in data: URIs, or in files next
 //!   to the .gltf) decoded with the `image` crate into RGBA8; sRGB for colour, linear for
 //!   normal maps. Samplers are ignored (the renderer uses repeat + trilinear).
@@ -37,7 +39,7 @@
 
 use super::gltf_uri::{base64_decode, uri_decode};
 use super::{
-    ChannelValues, Joint, JointChannel, Material, MeshData, Object, Scene, SceneError,
+    Blend, ChannelValues, Joint, JointChannel, Material, MeshData, Object, Scene, SceneError,
     ShadingModel, Skin, SkinAnimation, TextureData, Transform,
 };
 use crate::limits::{AssetDir, FileKind, PathPolicy};
@@ -672,6 +674,12 @@ impl Importer<'_> {
             metallic: pbr.metallic_factor().clamp(0.0, 1.0),
             emissive: m.emissive_factor(),
             double_sided: m.double_sided(),
+            blend: match m.alpha_mode() {
+                gltf::material::AlphaMode::Opaque => Blend::Opaque,
+                gltf::material::AlphaMode::Mask => Blend::Mask,
+                gltf::material::AlphaMode::Blend => Blend::Alpha,
+            },
+            alpha_cutoff: m.alpha_cutoff().unwrap_or(0.5).clamp(0.0, 1.0),
             ..Default::default()
         };
         Ok(self.scene.add_material(mat))

@@ -125,6 +125,31 @@ pub enum ShadingModel {
     Foliage,
 }
 
+/// How a material's fragments combine with what is behind them (glTF's `alphaMode`, plus
+/// additive). See `scene_pass::transparent` for how blended surfaces are drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Blend {
+    /// Written to depth, lit in `scene.opaque`.
+    #[default]
+    Opaque,
+    /// Opaque where the base colour's alpha (texture × factor × opacity) is at least
+    /// [`Material::alpha_cutoff`], absent elsewhere (glTF `MASK`): foliage cards, fences.
+    Mask,
+    /// Blended over the scene by its alpha, `c·α + dst·(1 − α)`, sorted back to front, no
+    /// depth write (glTF `BLEND`).
+    Alpha,
+    /// Added to the scene, `c·α + dst`: glows, light shafts, where order does not matter.
+    Additive,
+}
+
+impl Blend {
+    /// Drawn by the transparent pass (blended), not the prepass and `scene.opaque`.
+    pub fn is_blended(self) -> bool {
+        matches!(self, Blend::Alpha | Blend::Additive)
+    }
+}
+
 /// A surface description. Colours are linear RGB.
 #[derive(Clone, Debug)]
 pub struct Material {
@@ -155,6 +180,12 @@ pub struct Material {
     /// Frost amount in [0, 1] of every object with this material (see [`crate::frozen`]);
     /// an object's own [`Object::frost`] can add to it.
     pub frozen: f32,
+    /// How its fragments combine with the scene behind.
+    pub blend: Blend,
+    /// Multiplies the base colour's alpha, [0, 1].
+    pub opacity: f32,
+    /// [`Blend::Mask`]: fragments whose alpha is below this are discarded, [0, 1].
+    pub alpha_cutoff: f32,
 }
 
 impl Default for Material {
@@ -174,6 +205,9 @@ impl Default for Material {
             emissive: [0.0; 3],
             double_sided: false,
             frozen: 0.0,
+            blend: Blend::Opaque,
+            opacity: 1.0,
+            alpha_cutoff: 0.5,
         }
     }
 }

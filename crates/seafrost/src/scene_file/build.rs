@@ -257,6 +257,8 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
         in_range(&p, "wrap", m.wrap, 0.0, 1.0)?;
         in_range(&p, "normal_scale", m.normal_scale, 0.0, 10.0)?;
         in_range(&p, "frozen", m.frozen, 0.0, 1.0)?;
+        in_range(&p, "opacity", m.opacity, 0.0, 1.0)?;
+        in_range(&p, "alpha_cutoff", m.alpha_cutoff, 0.0, 1.0)?;
         let tex = |r: &Option<Ref>, key: &str| -> Result<Option<usize>, DescError> {
             r.as_ref()
                 .map(|r| tex_names.resolve(r, &format!("{p}.{key}")))
@@ -279,6 +281,9 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
             emissive: m.emissive,
             double_sided: m.double_sided,
             frozen: m.frozen,
+            blend: m.blend,
+            opacity: m.opacity,
+            alpha_cutoff: m.alpha_cutoff,
         };
         mat_names.add(&m.name, s.materials.len(), &p)?;
         s.materials.push(mat);

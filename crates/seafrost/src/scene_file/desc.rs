@@ -6,7 +6,7 @@ use crate::scene::procedural::{
     HullParams, PalmFrondParams, PalmTrunkParams, RockParams, TextureKind,
 };
 use crate::scene::terrain::TerrainParams;
-use crate::scene::{Camera, Material, PointLight, Sea, ShadingModel, Sun};
+use crate::scene::{Blend, Camera, Material, PointLight, Sea, ShadingModel, Sun};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -413,6 +413,24 @@ pub struct MaterialDesc {
     /// Frost amount of everything with this material, [0, 1] (see [`crate::frozen`]).
     #[serde(skip_serializing_if = "is_default")]
     pub frozen: f32,
+    /// `"opaque"`, `"mask"` (cut out below `alpha_cutoff`), `"alpha"` (blended, sorted) or
+    /// `"additive"`.
+    #[serde(skip_serializing_if = "is_default")]
+    pub blend: Blend,
+    /// Multiplies the base colour's alpha, [0, 1].
+    #[serde(skip_serializing_if = "is_one")]
+    pub opacity: f32,
+    /// `blend = "mask"`: fragments with alpha below this are cut, [0, 1].
+    #[serde(skip_serializing_if = "is_half")]
+    pub alpha_cutoff: f32,
+}
+
+fn is_one(v: &f32) -> bool {
+    *v == 1.0
+}
+
+fn is_half(v: &f32) -> bool {
+    *v == 0.5
 }
 
 impl Default for MaterialDesc {
@@ -433,6 +451,9 @@ impl Default for MaterialDesc {
             emissive: m.emissive,
             double_sided: m.double_sided,
             frozen: m.frozen,
+            blend: m.blend,
+            opacity: m.opacity,
+            alpha_cutoff: m.alpha_cutoff,
         }
     }
 }

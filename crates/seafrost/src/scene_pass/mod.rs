@@ -9,6 +9,7 @@
 //! pipelines without it. [`lighting`] holds the CPU twins of the shading models.
 
 pub mod lighting;
+pub mod transparent;
 
 use crate::frame::draw::{FrameLayouts, vertex_layouts};
 use crate::frame::gpu_scene::UniformArray;
@@ -36,6 +37,37 @@ pub struct Variant<'a> {
     pub frost: bool,
     /// Front faces clockwise: the planar reflection's mirror flips the winding.
     pub mirrored: bool,
+    /// Cut fragments whose alpha is below the material's cutoff (`ALPHA_MASK`).
+    pub mask: bool,
+    /// The transparent pass's side of the water (`CLIP_SIDE`: 0 all, 1 far, 2 near).
+    pub clip_side: u32,
+    /// The blend of the colour targets (None: replace).
+    pub blend: Option<wgpu::BlendState>,
+}
+
+impl Variant<'_> {
+    /// An opaque variant: no mask, no clip, no blend.
+    pub fn opaque<'a>(
+        label: &'a str,
+        fragment: &'a str,
+        targets: &'a [Option<wgpu::ColorTargetState>],
+        depth: (bool, wgpu::CompareFunction),
+        frost: bool,
+        mirrored: bool,
+    ) -> Variant<'a> {
+        Variant {
+            label,
+            fragment,
+            targets,
+            depth_write: depth.0,
+            depth_compare: depth.1,
+            frost,
+            mirrored,
+            mask: false,
+            clip_side: 0,
+            blend: None,
+        }
+    }
 }
 
 /// The scene shader's module and pipeline layouts, for this pass and for the others that draw
@@ -77,6 +109,16 @@ impl SceneShader {
     /// `[back-face culled, double-sided]` pipelines of one variant (lit: groups 0–3; the
     /// prepass fragment: groups 0–2).
     pub fn pipelines(&self, gpu: &Gpu, v: &Variant) -> [wgpu::RenderPipeline; 2] {
+        self.pipelines_culled(gpu, v, [Some(wgpu::Face::Back), None])
+    }
+
+    /// The pipelines of one variant for each of `culls`.
+    pub fn pipelines_culled(
+        &self,
+        gpu: &Gpu,
+        v: &Variant,
+        culls: [Option<wgpu::Face>; 2],
+    ) -> [wgpu::RenderPipeline; 2] {
         let layout = if v.fragment == "fs_prepass" {
             &self.prepass_layout
         } else {
@@ -84,8 +126,13 @@ impl SceneShader {
         };
         let buffers = vertex_layouts();
         let bufs = [Some(buffers[0].clone()), Some(buffers[1].clone())];
-        let constants = [("FROST_LAYER", if v.frost { 1.0 } else { 0.0 })];
-        [Some(wgpu::Face::Back), None].map(|cull| {
+        let flag = |b: bool| if b { 1.0 } else { 0.0 };
+        let constants = [
+            ("FROST_LAYER", flag(v.frost)),
+            ("ALPHA_MASK", flag(v.mask)),
+            ("CLIP_SIDE", f64::from(v.clip_side)),
+        ];
+        culls.map(|cull| {
             gpu.device
                 .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                     label: Some(v.label),
@@ -145,8 +192,28 @@ pub fn hdr_target() -> [Option<wgpu::ColorTargetState>; 1] {
     [target(HDR_FORMAT, None)]
 }
 
+/// What the scene's materials need beyond the opaque pipelines.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Needs {
+    /// Some material is `blend = "mask"`.
+    pub mask: bool,
+    /// Some material is blended (alpha or additive).
+    pub blended: bool,
+}
+
+impl Needs {
+    pub fn of(scene: &crate::scene::Scene) -> Needs {
+        use crate::scene::Blend;
+        Needs {
+            mask: scene.materials.iter().any(|m| m.blend == Blend::Mask),
+            blended: scene.materials.iter().any(|m| m.blend.is_blended()),
+        }
+    }
+}
+
 pub struct ScenePass {
     prepass: [wgpu::RenderPipeline; 2],
+    prepass_mask: Option<[wgpu::RenderPipeline; 2]>,
     base: [wgpu::RenderPipeline; 2],
     add: [wgpu::RenderPipeline; 2],
     base_frost: [wgpu::RenderPipeline; 2],
@@ -154,7 +221,7 @@ pub struct ScenePass {
 }
 
 impl ScenePass {
-    pub fn new(gpu: &Gpu, shader: &SceneShader) -> ScenePass {
+    pub fn new(gpu: &Gpu, shader: &SceneShader, needs: Needs) -> ScenePass {
         let prepass_targets = [
             target(NORMAL_FORMAT, None),
             target(ID_FORMAT, None),
@@ -168,34 +235,43 @@ impl ScenePass {
             },
             alpha: wgpu::BlendComponent::REPLACE,
         };
-        let prepass = shader.pipelines(
-            gpu,
-            &Variant {
-                label: names::PREPASS,
-                fragment: "fs_prepass",
-                targets: &prepass_targets,
-                depth_write: true,
-                depth_compare: wgpu::CompareFunction::Greater,
-                frost: false,
-                mirrored: false,
-            },
+        let prepass_variant = Variant::opaque(
+            names::PREPASS,
+            "fs_prepass",
+            &prepass_targets,
+            (true, wgpu::CompareFunction::Greater),
+            false,
+            false,
         );
-        let lit = |label, fragment, blend, frost| {
+        let prepass = shader.pipelines(gpu, &prepass_variant);
+        // Cut-out materials get prepass pipelines of their own: on CPU rasterisers the alpha
+        // test would cost every other pixel its texture read too.
+        let prepass_mask = needs.mask.then(|| {
             shader.pipelines(
                 gpu,
                 &Variant {
+                    label: "scene.prepass.mask",
+                    mask: true,
+                    ..prepass_variant
+                },
+            )
+        });
+        let lit = |label, fragment, blend, frost| {
+            shader.pipelines(
+                gpu,
+                &Variant::opaque(
                     label,
                     fragment,
-                    targets: &[target(HDR_FORMAT, blend)],
-                    depth_write: false,
-                    depth_compare: wgpu::CompareFunction::Equal,
+                    &[target(HDR_FORMAT, blend)],
+                    (false, wgpu::CompareFunction::Equal),
                     frost,
-                    mirrored: false,
-                },
+                    false,
+                ),
             )
         };
         ScenePass {
             prepass,
+            prepass_mask,
             base: lit("scene.opaque", "fs_base", None, false),
             add: lit("scene.opaque.add", "fs_add", Some(add_blend), false),
             base_frost: lit("scene.opaque.frozen", "fs_base", None, true),
@@ -240,7 +316,11 @@ impl ScenePass {
             pass.set_bind_group(0, g.frame_bind(), &[]);
             for di in ctx.visible() {
                 let m = &g.materials[g.drawables[di].material];
-                pass.set_pipeline(&self.prepass[m.double_sided as usize]);
+                let pipes = match (&self.prepass_mask, m.blend) {
+                    (Some(masked), crate::scene::Blend::Mask) => masked,
+                    _ => &self.prepass,
+                };
+                pass.set_pipeline(&pipes[m.double_sided as usize]);
                 pass.set_bind_group(2, &m.bind_group, &[]);
                 g.draw(&mut pass, di, stats, names::PREPASS);
             }

@@ -3,6 +3,7 @@
 #import seafrost::frozen::{Frost, FrostInput, FrostedSurface, frost_glint, frost_layer}
 #import seafrost::lighting::{Surface, f_schlick, filtered_roughness, point_falloff, shade}
 #import seafrost::scene_common::{ambient, fog_amount, fog_color, frame, point_shadow_factor, sky_radiance, sun_shadow_factor}
+#import seafrost::medium::{camera_side, medium_apply, medium_transmittance, surface_light}
 
 struct Object {
     model: mat4x4f,
@@ -16,7 +17,8 @@ struct Material {
     base_color: vec4f,
     emissive: vec4f,   // rgb, w = shading model
     params: vec4f,     // roughness, metallic, f0, normal scale
-    params2: vec4f,    // translucency, wrap, has normal map, unused
+    params2: vec4f,    // translucency, wrap, has normal map, alpha cutoff (mask; 0 = none)
+    params3: vec4f,    // x = blend: 0 opaque, 1 mask, 2 alpha, 3 additive
 };
 // Read-only storage, not uniform, on purpose: the shading branches on the material (its
 // shading model in `shade`, once per light, and its normal-map flag). Mesa's lavapipe 22.x
@@ -49,6 +51,12 @@ struct LightBatch {
 // Set by the pipelines of frozen objects only: CPU rasterisers run a skipped branch's body
 // anyway (masked SIMD), so the layer must not be in the others' code at all.
 override FROST_LAYER: bool = false;
+// Set by the prepass pipelines of `blend = "mask"` materials: cut where alpha < the cutoff.
+override ALPHA_MASK: bool = false;
+// The transparent pass's side of the water (`scene_pass::transparent`): 0 everything, 1 only
+// fragments on the other side of the sea plane from the camera (drawn before the water, so
+// they are refracted), 2 only those on the camera's side (drawn after it).
+override CLIP_SIDE: u32 = 0u;
 
 struct VsIn {
     @location(0) position: vec3f,
@@ -107,6 +115,10 @@ struct PrepassOut {
 @fragment
 fn fs_prepass(in: VsOut, @builtin(front_facing) front: bool) -> PrepassOut {
     var o: PrepassOut;
+    if (ALPHA_MASK) {
+        let a = textureSample(base_tex, mat_sampler, in.uv).a * material.base_color.a;
+        if (a < material.params2.w) { discard; }
+    }
     // The frost layer's normal is not evaluated here: on CPU rasterisers a skipped branch
     // still costs its whole body (masked SIMD execution), which made this pass 100× slower.
     o.normal = vec4f(surface_normal(in, front), material.params.x);
@@ -216,4 +228,74 @@ fn fs_add(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
     let v = normalize(frame.camera_pos.xyz - in.world);
     let c = batch_lights(fsurf, in.world, v);
     return vec4f(c * (1.0 - fog_amount(in.world)), 1.0);
+}
+
+// ---- blended surfaces (`scene_pass::transparent`) -------------------------------------------
+
+// Whether this pass leaves the fragment to the other one (`CLIP_SIDE`).
+fn clipped(world: vec3f) -> bool {
+    let level = frame.fog.y;
+    let same = (frame.camera_pos.y >= level) == (world.y >= level);
+    return (CLIP_SIDE == 1u && same) || (CLIP_SIDE == 2u && !same);
+}
+
+// Fog above the water or the medium below it, on light `c` leaving `world` toward the eye;
+// `in_scatter`: add the fog's or the water's own light (alpha blending: the surface hides
+// what is behind it, so the air or water in front of it glows instead) or not (additive:
+// only the surface's added light is attenuated).
+fn toward_eye(c: vec3f, world: vec3f, in_scatter: bool) -> vec3f {
+    let cam = frame.camera_pos.xyz;
+    if (camera_side() == 1 && world.y < frame.fog.y) {
+        // Both under the water: the medium along the whole way (water.underwater's model).
+        let ray = world - cam;
+        let s = length(ray);
+        let dy = -ray.y / max(s, 1e-6);
+        let d0 = max(frame.water_inscatter.w - cam.y, 0.0);
+        if (in_scatter) { return medium_apply(c, surface_light(), d0, dy, s); }
+        return c * medium_transmittance(s);
+    }
+    let f = fog_amount(world);
+    if (in_scatter) { return mix(c, fog_color(world) * frame.sun_color.w, f); }
+    return c * (1.0 - f);
+}
+
+// The base of a blended surface: emissive, sun with shadows, sky ambient and reflection, the
+// first 4 point lights, then fog or the medium; premultiplied by alpha (the pipelines blend
+// `One, OneMinusSrcAlpha` for alpha materials and `One, One` for additive ones).
+@fragment
+fn fs_transparent(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
+    let fsurf = lit_surface(in, front);
+    let s = fsurf.s;
+    let alpha = textureSample(base_tex, mat_sampler, in.uv).a * material.base_color.a;
+    let v = normalize(frame.camera_pos.xyz - in.world);
+    var c = material.emissive.rgb;
+    if (frame.sun_dir.w > 0.0) {
+        let l = frame.sun_dir.xyz;
+        let sh = sun_shadow_factor(in.world, s.normal);
+        c = c + shade(s, v, l) * frame.sun_color.rgb * sh;
+    }
+    let amb = ambient(s.normal) * frame.sun_color.w;
+    let diffuse_k = select(1.0 - s.metallic, 1.0, s.model == 2u);
+    c = c + s.albedo * amb * diffuse_k;
+    let r = reflect(-v, s.normal);
+    let nov = max(dot(s.normal, v), 0.0);
+    let f0 = mix(vec3f(s.reflectance), s.albedo, s.metallic);
+    let fr = f_schlick(f0, nov) * (1.0 - s.roughness) * (1.0 - s.roughness);
+    c = c + fr * sky_radiance(normalize(vec3f(r.x, max(r.y, 0.0), r.z))) * frame.sun_color.w;
+    c = c + batch_lights(fsurf, in.world, v);
+    let additive = material.params3.x > 2.5;
+    let out = toward_eye(c, in.world, !additive) * alpha;
+    if (clipped(in.world)) { discard; }
+    return vec4f(out, select(alpha, 0.0, additive));
+}
+
+// Further batches of 4 lights on a blended surface, added (`One, One`), times its alpha.
+@fragment
+fn fs_transparent_add(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
+    let fsurf = lit_surface(in, front);
+    let alpha = textureSample(base_tex, mat_sampler, in.uv).a * material.base_color.a;
+    let v = normalize(frame.camera_pos.xyz - in.world);
+    let c = toward_eye(batch_lights(fsurf, in.world, v), in.world, false) * alpha;
+    if (clipped(in.world)) { discard; }
+    return vec4f(c, 0.0);
 }

@@ -12,6 +12,7 @@ use crate::frame::{FrameContext, FrameStats, MirrorView, Recorder, Targets, View
 use crate::gpu::Gpu;
 use crate::gpu::formats::HDR_FORMAT;
 use crate::gpu::util;
+use crate::scene_pass::transparent::TransparentPass;
 use crate::sky::SkyPass;
 use glam::Vec3;
 
@@ -115,9 +116,20 @@ impl WaterEffect {
     }
 
     /// `water.reflection`.
-    pub fn record_reflection(&self, ctx: &FrameContext, rec: &mut Recorder, sky: &SkyPass) -> bool {
-        self.reflection_pass
-            .record(ctx, rec, &self.reflection, &self.water.settings, sky)
+    pub fn record_reflection(
+        &self,
+        ctx: &FrameContext,
+        rec: &mut Recorder,
+        sky: &SkyPass,
+        transparent: Option<&TransparentPass>,
+    ) -> bool {
+        self.reflection_pass.record(
+            ctx,
+            rec,
+            (&self.reflection, &self.water.settings),
+            sky,
+            transparent,
+        )
     }
 
     /// `water.refraction_copy` (depth), `water.caustics`, `water.refraction_copy` (colour),

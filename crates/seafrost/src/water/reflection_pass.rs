@@ -17,6 +17,7 @@ use crate::frame::uniforms::FrameUniform;
 use crate::frame::{FrameContext, FrameStats, MirrorView, Recorder, View, names};
 use crate::gpu::Gpu;
 use crate::scene::InReflection;
+use crate::scene_pass::transparent::TransparentPass;
 use crate::scene_pass::{SceneShader, Variant, hdr_target};
 use crate::sky::SkyPass;
 use glam::Vec3;
@@ -39,15 +40,14 @@ impl ReflectionPass {
     ) -> ReflectionPass {
         let pipelines = shader.pipelines(
             gpu,
-            &Variant {
-                label: names::WATER_REFLECTION,
-                fragment: "fs_base",
-                targets: &hdr_target(),
-                depth_write: true,
-                depth_compare: wgpu::CompareFunction::Greater,
-                frost: false,
-                mirrored: true,
-            },
+            &Variant::opaque(
+                names::WATER_REFLECTION,
+                "fs_base",
+                &hdr_target(),
+                (true, wgpu::CompareFunction::Greater),
+                false,
+                true,
+            ),
         );
         ReflectionPass {
             pipelines,
@@ -61,9 +61,9 @@ impl ReflectionPass {
         &self,
         ctx: &FrameContext,
         rec: &mut Recorder,
-        refl: &Reflection,
-        ws: &WaterSettings,
+        (refl, ws): (&Reflection, &WaterSettings),
         sky: &SkyPass,
+        transparent: Option<&TransparentPass>,
     ) -> bool {
         let Some(mirror) = &ctx.mirror else {
             return false;
@@ -98,6 +98,9 @@ impl ReflectionPass {
                 pass.set_bind_group(3, &g.batch_bind, &[UniformArray::offset(0)]);
                 let mut skipped = 0;
                 for di in 0..ctx.draws.len() {
+                    if ctx.draws[di].blended {
+                        continue;
+                    }
                     if cut(ctx, mirror, refl, ws, di) {
                         skipped += 1;
                         continue;
@@ -110,6 +113,10 @@ impl ReflectionPass {
                 stats.counter("reflection_skipped_objects", skipped as f64);
                 sky.draw_background(&mut pass, &self.sky_bind);
                 stats.draw(names::WATER_REFLECTION, 1);
+                if let Some(t) = transparent {
+                    let keep = |di| !cut(ctx, mirror, refl, ws, di);
+                    t.draw_mirrored(&mut pass, ctx, mirror, keep, stats);
+                }
             }
             refl.record_blur(ctx.gpu, enc, ws.reflection_blur);
             stats.draw(names::WATER_REFLECTION, 1);

@@ -15,3 +15,4 @@ mod render_lighting;
 mod render_shadows;
 mod render_twins;
 mod shaders;
+mod transparency;
