@@ -114,6 +114,9 @@ impl ReflectionPass {
                 sky.draw_background(&mut pass, &self.sky_bind);
                 stats.draw(names::WATER_REFLECTION, 1);
                 if let Some(t) = transparent {
+                    // The sky's draw bound its own group 0.
+                    pass.set_bind_group(0, &self.frame_bind, &[]);
+                    pass.set_bind_group(3, &g.batch_bind, &[UniformArray::offset(0)]);
                     let keep = |di| !cut(ctx, mirror, refl, ws, di);
                     t.draw_mirrored(&mut pass, ctx, mirror, keep, stats);
                 }

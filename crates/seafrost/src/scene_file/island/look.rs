@@ -119,6 +119,13 @@ pub(super) fn materials() -> Vec<MaterialDesc> {
             metallic: 1.0,
             ..material("iron", ShadingModel::Ggx, [0.56, 0.57, 0.58], 0.45)
         },
+        // Green glass: blended at 45 %, both faces (the far side shows through the near).
+        MaterialDesc {
+            blend: crate::scene::Blend::Alpha,
+            opacity: 0.45,
+            double_sided: true,
+            ..material("float_glass", ShadingModel::Ggx, [0.2, 0.55, 0.4], 0.06)
+        },
         textured(
             material("plaster", ShadingModel::Ggx, [1.0, 1.0, 1.0], 0.9),
             "plaster",

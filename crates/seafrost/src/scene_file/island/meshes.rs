@@ -71,6 +71,15 @@ fn shapes() -> Vec<MeshDesc> {
             }),
             ..shape("lamp_globe")
         },
+        // A glass fishing float (a blended material: `scene.transparent`).
+        MeshDesc {
+            sphere: Some(SphereDesc {
+                radius: 0.35,
+                segments: 20,
+                rings: 12,
+            }),
+            ..shape("glass_float")
+        },
         MeshDesc {
             cylinder: Some(CylinderDesc {
                 radius: 0.055,

@@ -49,7 +49,32 @@ pub(super) fn objects(
     objects.extend(palms(ground, pier, trunks, &placed, &mut trees, rng));
     objects.extend(bushes(ground, &mut trees, rng));
     objects.extend(boat(pier));
+    objects.extend(glass_floats(pier));
     (objects, lamps)
+}
+
+/// Three glass fishing floats on the water by the pier end, riding the waves half under.
+fn glass_floats(pier: &PierFrame) -> Vec<ObjectDesc> {
+    [(-4.0, 3.2), (1.5, -3.4), (-9.0, -3.8)]
+        .iter()
+        .enumerate()
+        .map(|(k, &(x, z))| {
+            let w = pier.world(pier.length + x, 0.0, z);
+            let mut o = obj(
+                &format!("glass_float.{k}"),
+                "glass_float",
+                "float_glass",
+                cm3(Vec3::new(w.x, 0.05, w.z)),
+            );
+            o.floating = Some(FloatingDesc {
+                half_extents: [0.35, 0.35],
+                draft: -0.05,
+                tilt: 1.0,
+            });
+            o.cast_shadows = false;
+            o
+        })
+        .collect()
 }
 
 fn obj(name: &str, mesh: &str, mat: &str, at: [f32; 3]) -> ObjectDesc {
