@@ -2,7 +2,7 @@
 //! errors, and no input panics.
 
 use seafrost::limits::{AssetDir, PathPolicy};
-use seafrost::scene::{Scene, SceneError};
+use seafrost::scene::{Blend, Scene, SceneError};
 use seafrost::scene_file::island::{island, island_desc};
 use seafrost::scene_file::{
     Loaded, load_scene, parse_scene, parse_scene_file, parse_scene_with, to_toml,
@@ -718,5 +718,43 @@ fn arrays_have_their_length_and_positions_their_range() {
     assert!(
         err.to_string().contains("length 5, expected an array of 4"),
         "{err}"
+    );
+}
+
+#[test]
+fn material_blend_modes() {
+    let text = base_with(
+        "roughness = 0.9",
+        "roughness = 0.9\nblend = \"alpha\"\nopacity = 0.4",
+    );
+    let s = parse(&text, Path::new(".")).unwrap();
+    let m = s.materials.iter().find(|m| m.name == "ground").unwrap();
+    assert_eq!(m.blend, Blend::Alpha);
+    assert_eq!(m.opacity, 0.4);
+    let text = base_with(
+        "roughness = 0.9",
+        "roughness = 0.9\nblend = \"mask\"\nalpha_cutoff = 0.3",
+    );
+    let s = parse(&text, Path::new(".")).unwrap();
+    let m = s.materials.iter().find(|m| m.name == "ground").unwrap();
+    assert_eq!((m.blend, m.alpha_cutoff), (Blend::Mask, 0.3));
+    let d = Path::new(".");
+    expect_error(
+        &base_with("roughness = 0.9", "roughness = 0.9\nblend = \"glass\""),
+        d,
+        "blend = \"glass\"",
+        &["glass", "alpha"],
+    );
+    expect_error(
+        &base_with("roughness = 0.9", "roughness = 0.9\nopacity = 1.5"),
+        d,
+        "opacity = 1.5",
+        &["opacity", "out of range"],
+    );
+    expect_error(
+        &base_with("roughness = 0.9", "roughness = 0.9\nalpha_cutoff = -0.1"),
+        d,
+        "alpha_cutoff = -0.1",
+        &["alpha_cutoff", "out of range"],
     );
 }

@@ -9,7 +9,7 @@ use seafrost::scene::gltf_export::{
     GlbSkin, flag_glb, png_rgba8, write_glb,
 };
 use seafrost::scene::gltf_import::{import_gltf, import_gltf_slice};
-use seafrost::scene::{ChannelValues, MeshData, Scene, SceneError, Transform};
+use seafrost::scene::{Blend, ChannelValues, MeshData, Scene, SceneError, Transform};
 use std::path::PathBuf;
 
 fn temp_dir(name: &str) -> PathBuf {
@@ -427,4 +427,51 @@ fn errors_point_at_their_line_and_column_in_the_json() {
     let wrong_type = "{\n \"asset\": {\"version\": \"2.0\"},\n \"nodes\": [{\"name\": 3}]\n}";
     let e = place(wrong_type);
     assert!(e.starts_with("test.glb:3:21: not a valid glTF file"), "{e}");
+}
+
+/// glTF's alpha modes become blend modes: OPAQUE, MASK (with its cutoff, 0.5 when absent) and
+/// BLEND (alpha); the base colour factor's alpha is kept as the material's alpha.
+#[test]
+fn alpha_modes_import_as_blend_modes() {
+    let uri = format!(
+        "data:application/octet-stream;base64,{}",
+        b64(&triangle_bytes())
+    );
+    let with_material = |material: &str| {
+        triangle_gltf(&uri, "VEC3", 3)
+            .replace(
+                r#"{"attributes":{"POSITION":0}}"#,
+                r#"{"attributes":{"POSITION":0},"material":0}"#,
+            )
+            .replace(
+                r#""scene":0,"#,
+                &format!(r#""scene":0,"materials":[{material}],"#),
+            )
+    };
+    let cases = [
+        (r#"{"name":"a"}"#, Blend::Opaque, 0.5, 1.0),
+        (r#"{"name":"b","alphaMode":"MASK"}"#, Blend::Mask, 0.5, 1.0),
+        (
+            r#"{"name":"c","alphaMode":"MASK","alphaCutoff":0.25}"#,
+            Blend::Mask,
+            0.25,
+            1.0,
+        ),
+        (
+            r#"{"name":"d","alphaMode":"BLEND","pbrMetallicRoughness":{"baseColorFactor":[1,0,0,0.3]}}"#,
+            Blend::Alpha,
+            0.5,
+            0.3,
+        ),
+    ];
+    for (json, blend, cutoff, alpha) in cases {
+        let (s, added) = import(with_material(json).as_bytes()).unwrap();
+        let m = &s.materials[s.objects[added[0]].material];
+        assert_eq!(m.blend, blend, "{json}");
+        assert_eq!(m.alpha_cutoff, cutoff, "{json}");
+        assert!((m.base_color[3] - alpha).abs() < 1e-6, "{json}");
+    }
+    // A mode glTF does not have is an error at its place in the JSON, not a panic.
+    let r = import(with_material(r#"{"name":"e","alphaMode":"GLASS"}"#).as_bytes());
+    assert!(r.is_err(), "alphaMode GLASS must not import");
 }
