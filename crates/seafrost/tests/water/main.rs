@@ -6,6 +6,7 @@
 mod common;
 
 mod lens_water;
+mod transparent_water;
 mod underwater;
 mod underwater_images;
 mod water_reflection;
