@@ -110,6 +110,7 @@ impl Renderer {
             sh.point_resolution,
             &l.shadow_view,
             &l.object,
+            &l.material,
         );
         let mut sky = crate::sky::SkyPass::new(gpu);
         sky.bind_main(gpu, &gpu_scene.frame_buf, gpu_scene.clamp_sampler());

@@ -57,6 +57,9 @@ pub fn shadow_wgsl() -> &'static str {
 
 pub struct Shadows {
     pipeline: wgpu::RenderPipeline,
+    /// For `blend = "mask"` casters: the alpha test in a fragment stage (group 2: the
+    /// material).
+    masked: wgpu::RenderPipeline,
     sun_layers: Vec<wgpu::TextureView>,
     point_layers: Vec<wgpu::TextureView>,
     /// Array views, for frame group 0.
@@ -72,6 +75,7 @@ impl Shadows {
         point_resolution: u32,
         shadow_view_layout: &wgpu::BindGroupLayout,
         object_layout: &wgpu::BindGroupLayout,
+        material_layout: &wgpu::BindGroupLayout,
     ) -> Shadows {
         let d = &gpu.device;
         let array = |label, res: u32, layers: u32| {
@@ -121,46 +125,97 @@ impl Shadows {
             offset: 0,
             shader_location: 0,
         }];
-        let pipeline = d.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("shadow"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_shadow"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: VERTEX_STRIDE,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &pos_only,
-                })],
-            },
-            primitive: wgpu::PrimitiveState {
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: SHADOW_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                stencil: Default::default(),
-                bias: wgpu::DepthBiasState {
-                    constant: 2,
-                    slope_scale: 2.0,
-                    clamp: 0.0,
-                },
-            }),
-            multisample: Default::default(),
-            fragment: None,
-            multiview_mask: None,
-            cache: None,
+        let masked_layout = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("shadow.masked"),
+            bind_group_layouts: &[
+                Some(shadow_view_layout),
+                Some(object_layout),
+                Some(material_layout),
+            ],
+            immediate_size: 0,
         });
+        let pos_uv = [
+            pos_only[0],
+            wgpu::VertexAttribute {
+                format: wgpu::VertexFormat::Float32x2,
+                offset: 24,
+                shader_location: 2,
+            },
+        ];
+        let masked = Self::pipeline(
+            gpu,
+            "shadow.masked",
+            &masked_layout,
+            &module,
+            ("vs_shadow_masked", Some("fs_shadow_masked")),
+            &pos_uv,
+        );
+        let pipeline = Self::pipeline(
+            gpu,
+            "shadow",
+            &layout,
+            &module,
+            ("vs_shadow", None),
+            &pos_only,
+        );
         Shadows {
             pipeline,
+            masked,
             sun_layers,
             point_layers,
             sun_view,
             point_view,
         }
+    }
+
+    /// A depth-only pipeline of the shadow shader (`entries`: vertex, optional fragment).
+    fn pipeline(
+        gpu: &Gpu,
+        label: &str,
+        layout: &wgpu::PipelineLayout,
+        module: &wgpu::ShaderModule,
+        entries: (&str, Option<&str>),
+        attributes: &[wgpu::VertexAttribute],
+    ) -> wgpu::RenderPipeline {
+        gpu.device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(layout),
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some(entries.0),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: VERTEX_STRIDE,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes,
+                    })],
+                },
+                primitive: wgpu::PrimitiveState {
+                    cull_mode: None,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: SHADOW_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                    stencil: Default::default(),
+                    bias: wgpu::DepthBiasState {
+                        constant: 2,
+                        slope_scale: 2.0,
+                        clamp: 0.0,
+                    },
+                }),
+                multisample: Default::default(),
+                fragment: entries.1.map(|fs| wgpu::FragmentState {
+                    module,
+                    entry_point: Some(fs),
+                    compilation_options: Default::default(),
+                    targets: &[],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
     }
 
     fn depth_pass<'e>(
@@ -185,6 +240,27 @@ impl Shadows {
         })
     }
 
+    /// Draw caster `di` into a shadow pass: positions only, or with its material's alpha
+    /// test when it is cut out (`blend = "mask"`).
+    fn draw_caster(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        g: &crate::frame::draw::SceneGpu,
+        di: usize,
+        stats: &mut crate::frame::FrameStats,
+        name: &str,
+    ) {
+        let m = &g.materials[g.drawables[di].material];
+        if m.blend == crate::scene::Blend::Mask {
+            pass.set_pipeline(&self.masked);
+            pass.set_bind_group(2, &m.bind_group, &[]);
+            g.draw(pass, di, stats, name);
+        } else {
+            pass.set_pipeline(&self.pipeline);
+            g.draw_positions(pass, di, stats, name);
+        }
+    }
+
     /// `shadow.sun`: each cascade, drawing the casters inside its light-space box (extended
     /// toward the sun). Skipped when the sun is down.
     pub fn record_sun(&self, ctx: &FrameContext, rec: &mut Recorder) -> bool {
@@ -195,7 +271,6 @@ impl Shadows {
         rec.scope(names::SHADOW_SUN, |enc, stats, _| {
             for (ci, c) in ctx.cascades.iter().enumerate() {
                 let mut pass = Self::depth_pass(enc, names::SHADOW_SUN, &self.sun_layers[ci]);
-                pass.set_pipeline(&self.pipeline);
                 pass.set_bind_group(0, &g.shadow_view_bind, &[UniformArray::offset(ci)]);
                 for (di, st) in ctx.draws.iter().enumerate() {
                     let dr = &g.drawables[di];
@@ -212,7 +287,7 @@ impl Shadows {
                     if depth + st.radius < c.depth_range.0 || depth - st.radius > c.depth_range.1 {
                         continue;
                     }
-                    g.draw_positions(&mut pass, di, stats, names::SHADOW_SUN);
+                    self.draw_caster(&mut pass, g, di, stats, names::SHADOW_SUN);
                 }
                 stats.ran(names::SHADOW_SUN);
             }
@@ -235,7 +310,6 @@ impl Shadows {
                     let fr = Frustum::from_matrix(*m);
                     let mut pass =
                         Self::depth_pass(enc, names::SHADOW_POINTS, &self.point_layers[layer]);
-                    pass.set_pipeline(&self.pipeline);
                     let offset = UniformArray::offset(4 + layer);
                     pass.set_bind_group(0, &g.shadow_view_bind, &[offset]);
                     for (di, st) in ctx.draws.iter().enumerate() {
@@ -248,7 +322,7 @@ impl Shadows {
                         {
                             continue;
                         }
-                        g.draw_positions(&mut pass, di, stats, names::SHADOW_POINTS);
+                        self.draw_caster(&mut pass, g, di, stats, names::SHADOW_POINTS);
                     }
                     stats.ran(names::SHADOW_POINTS);
                 }

@@ -238,3 +238,138 @@ fn nothing_blended_skips_the_pass() {
     );
     assert!(r.stats.skipped.iter().any(|n| n == "scene.transparent"));
 }
+
+/// An 8×1 texture: the left half transparent, the right half opaque (white).
+fn half_alpha(s: &mut Scene) -> usize {
+    let rgba8 = (0..8u8)
+        .flat_map(|i| [255, 255, 255, if i < 4 { 0 } else { 255 }])
+        .collect();
+    s.textures.push(TextureData {
+        name: "half".into(),
+        width: 8,
+        height: 1,
+        rgba8,
+        srgb: true,
+    });
+    s.textures.len() - 1
+}
+
+/// A cut-out material (`blend = "mask"`, glTF MASK): where the texture's alpha is under the
+/// cutoff the quad is absent, in the view (the wall shows, exactly as without the quad) and in
+/// the sun's shadow (the floor under the cut half is lit, under the solid half shadowed).
+#[test]
+fn a_mask_cuts_the_surface_and_its_shadow() {
+    let gpu = common::gpu();
+    let masked = |s: &mut Scene| Material {
+        base_color: [0.8, 0.1, 0.1, 1.0],
+        base_color_texture: Some(half_alpha(s)),
+        blend: Blend::Mask,
+        alpha_cutoff: 0.5,
+        double_sided: true,
+        ..Default::default()
+    };
+    // 1. In the view: a 3 m quad (not casting) 3 m in front of a lit wall.
+    let view = |with: bool| {
+        let mut s = base_scene(false);
+        quad(&mut s, "wall", -3.0, 30.0, Material::default());
+        if with {
+            let m = masked(&mut s);
+            let q = quad(&mut s, "quad", 0.0, 1.0, m);
+            s.objects[q].transform.scale = Vec3::splat(3.0);
+            s.objects[q].cast_shadows = false;
+        }
+        look_from(&mut s, 5.0);
+        s
+    };
+    let (_, wall) = hdr(&gpu, &view(false), settings(true));
+    let (_, cut) = hdr(&gpu, &view(true), settings(true));
+    let (w, h) = SIZE;
+    let pose = view(true).camera_at(0.0);
+    let vp = common::view_proj(&view(true), &pose, SIZE);
+    let px = |p: Vec3| {
+        let c = vp * p.extend(1.0);
+        let x = (c.x / c.w * 0.5 + 0.5) * w as f32;
+        let y = (0.5 - c.y / c.w * 0.5) * h as f32;
+        (x as usize, y as usize)
+    };
+    // Inside each half, away from its edges (the quad spans x in [-1.5, 1.5]).
+    let (mut same, mut red, mut n_cut, mut n_solid) = (0, 0, 0, 0);
+    for (half, x0, x1) in [(0, -1.2, -0.3), (1, 0.3, 1.2)] {
+        let (a, b) = (px(Vec3::new(x0, 2.7, 0.0)), px(Vec3::new(x1, 0.3, 0.0)));
+        for y in a.1..b.1 {
+            for x in a.0..b.0 {
+                let i = y * w as usize + x;
+                let (p, q) = (cut[i], wall[i]);
+                let eq = (0..3).all(|c| (p[c] - q[c]).abs() <= 1e-3 + 1e-3 * q[c]);
+                if half == 0 {
+                    n_cut += 1;
+                    same += eq as usize;
+                } else {
+                    n_solid += 1;
+                    red += (p[0] > 2.0 * p[2] && !eq) as usize;
+                }
+            }
+        }
+    }
+    assert!(n_cut > 100 && n_solid > 100, "{n_cut} / {n_solid} px");
+    assert_eq!(same, n_cut, "the cut half must show the wall alone");
+    assert_eq!(red, n_solid, "the solid half must be the red quad");
+
+    // 2. In the shadow: the quad lies flat 6 m above a floor, out of the camera's view.
+    let shadow = |with: bool| {
+        let mut s = base_scene(false);
+        let floor = s.add_mesh(MeshData::plane("floor", 60.0, 4));
+        let grey = s.add_material(Material::default());
+        s.add_object(Object {
+            name: "floor".into(),
+            mesh: floor,
+            material: grey,
+            ..Default::default()
+        });
+        if with {
+            let m = masked(&mut s);
+            let q = quad(&mut s, "quad", 0.0, 1.0, m);
+            s.objects[q].transform = Transform {
+                translation: Vec3::new(0.0, 6.0, 0.0),
+                rotation: Quat::IDENTITY,
+                scale: Vec3::splat(3.0),
+            };
+        }
+        s.camera.path = CameraPath::fixed(Vec3::new(0.0, 3.0, 9.0), Vec3::new(0.0, 0.0, 0.0));
+        s
+    };
+    let scene = shadow(true);
+    let (_, lit) = hdr(&gpu, &shadow(false), settings(false));
+    let (_, sh) = hdr(&gpu, &scene, settings(false));
+    let to_sun = scene.sun.direction_at(0.0);
+    assert!(to_sun.y > 0.5, "the sun is high: {to_sun}");
+    let pose = scene.camera_at(0.0);
+    let inv = common::view_proj(&scene, &pose, SIZE).inverse();
+    let (mut lit_ok, mut n_cut, mut dark, mut n_solid) = (0, 0, 0, 0);
+    for y in 0..h {
+        for x in 0..w {
+            let (o, d) = common::pixel_ray(inv, x, y, SIZE);
+            let Some(p) = common::hit_plane_y(o, d, 0.0) else {
+                continue;
+            };
+            // Where the ray from this floor point to the sun crosses the quad's plane.
+            let q = p + to_sun * (6.0 / to_sun.y);
+            if q.z.abs() > 1.2 || q.x.abs() > 1.2 || q.x.abs() < 0.3 {
+                continue;
+            }
+            let i = (y * w + x) as usize;
+            let ratio = sh[i][1] / lit[i][1].max(1e-6);
+            if q.x < 0.0 {
+                n_cut += 1;
+                lit_ok += (ratio > 0.98) as usize;
+            } else {
+                n_solid += 1;
+                dark += (ratio < 0.6) as usize;
+            }
+        }
+    }
+    assert!(n_cut > 30 && n_solid > 30, "{n_cut} / {n_solid} floor px");
+    assert_eq!(lit_ok, n_cut, "under the cut half the floor is lit");
+    assert_eq!(dark, n_solid, "under the solid half it is in shadow");
+    common::assert_no_gpu_errors(&gpu);
+}
