@@ -215,8 +215,17 @@ impl Renderer {
         );
         let frame_bind = g.frame_group(gpu, &reflection.frame_buf, resources);
         let sky_bind = sky.bind_for(gpu, &reflection.frame_buf, g.clamp_sampler());
-        let pass =
-            crate::water::reflection_pass::ReflectionPass::new(gpu, shader, frame_bind, sky_bind);
+        let pass = crate::water::reflection_pass::ReflectionPass::new(
+            gpu,
+            shader,
+            frame_bind,
+            sky_bind,
+            {
+                g.materials
+                    .iter()
+                    .any(|m| m.blend == crate::scene::Blend::Mask)
+            },
+        );
         Ok(crate::water::passes::WaterEffect::new(
             water, reflection, pass,
         ))

@@ -217,6 +217,11 @@ fn fs_base(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4f 
     c = c + fr * sky_radiance(normalize(vec3f(r.x, max(r.y, 0.0), r.z))) * frame.sun_color.w;
     // The first batch of point lights.
     c = c + batch_lights(fsurf, in.world, v);
+    // Cut-outs where no prepass ran first (the planar reflection's pipelines for masks).
+    if (ALPHA_MASK) {
+        let a = textureSample(base_tex, mat_sampler, in.uv).a * material.base_color.a;
+        if (a < material.params2.w) { discard; }
+    }
     let f = fog_amount(in.world);
     return vec4f(mix(c, fog_color(in.world) * frame.sun_color.w, f), 1.0);
 }

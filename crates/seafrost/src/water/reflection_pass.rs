@@ -26,6 +26,8 @@ pub struct ReflectionPass {
     /// `fs_base` (sun, ambient, the first 4 lights, no frost), depth-tested and written,
     /// front faces clockwise (the mirror flips winding).
     pipelines: [wgpu::RenderPipeline; 2],
+    /// The same with the alpha test of `blend = "mask"` materials (no prepass runs here).
+    masked: Option<[wgpu::RenderPipeline; 2]>,
     /// Frame group 0 and the sky's group over the mirrored camera's uniform.
     frame_bind: wgpu::BindGroup,
     sky_bind: wgpu::BindGroup,
@@ -37,20 +39,33 @@ impl ReflectionPass {
         shader: &SceneShader,
         frame_bind: wgpu::BindGroup,
         sky_bind: wgpu::BindGroup,
+        any_mask: bool,
     ) -> ReflectionPass {
-        let pipelines = shader.pipelines(
-            gpu,
-            &Variant::opaque(
-                names::WATER_REFLECTION,
-                "fs_base",
-                &hdr_target(),
-                (true, wgpu::CompareFunction::Greater),
-                false,
-                true,
-            ),
+        let targets = hdr_target();
+        let variant = Variant::opaque(
+            names::WATER_REFLECTION,
+            "fs_base",
+            &targets,
+            (true, wgpu::CompareFunction::Greater),
+            false,
+            true,
         );
+        let pipelines = shader.pipelines(gpu, &variant);
+        // Made only for scenes with cut-out materials (each pipeline costs a CPU rasteriser
+        // a shader compile).
+        let masked = any_mask.then(|| {
+            shader.pipelines(
+                gpu,
+                &Variant {
+                    label: "water.reflection.mask",
+                    mask: true,
+                    ..variant
+                },
+            )
+        });
         ReflectionPass {
             pipelines,
+            masked,
             frame_bind,
             sky_bind,
         }
@@ -106,7 +121,11 @@ impl ReflectionPass {
                         continue;
                     }
                     let m = &g.materials[g.drawables[di].material];
-                    pass.set_pipeline(&self.pipelines[m.double_sided as usize]);
+                    let pipes = match (&self.masked, m.blend) {
+                        (Some(masked), crate::scene::Blend::Mask) => masked,
+                        _ => &self.pipelines,
+                    };
+                    pass.set_pipeline(&pipes[m.double_sided as usize]);
                     pass.set_bind_group(2, &m.bind_group, &[]);
                     g.draw(&mut pass, di, stats, names::WATER_REFLECTION);
                 }

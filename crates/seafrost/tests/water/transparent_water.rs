@@ -20,6 +20,11 @@ struct Panel {
 }
 
 fn pool(panel: Option<Panel>) -> Scene {
+    pool_with(panel, Blend::Alpha)
+}
+
+/// The pool with a panel of `blend` (`Mask`: its left half cut out by the texture's alpha).
+fn pool_with(panel: Option<Panel>, blend: Blend) -> Scene {
     let mut s = Scene {
         name: "glass pool".into(),
         ..Default::default()
@@ -42,13 +47,24 @@ fn pool(panel: Option<Panel>) -> Scene {
     });
     if let Some(p) = panel {
         let mesh = s.add_mesh(MeshData::plane("panel", 1.0, 1));
+        let rgba8 = (0..8u8)
+            .flat_map(|i| [255, 255, 255, if i < 4 { 0 } else { 255 }])
+            .collect();
+        s.textures.push(TextureData {
+            name: "half".into(),
+            width: 8,
+            height: 1,
+            rgba8,
+            srgb: true,
+        });
         let green = s.add_material(Material {
             name: "green glass".into(),
             base_color: [0.0, 0.0, 0.0, 1.0],
+            base_color_texture: (blend == Blend::Mask).then_some(s.textures.len() - 1),
             roughness: 1.0,
             f0: 0.0,
             emissive: [0.0, 60.0, 0.0],
-            blend: Blend::Alpha,
+            blend,
             opacity: 0.5,
             double_sided: true,
             ..Default::default()
@@ -104,6 +120,12 @@ fn greenish(c: [f32; 4]) -> bool {
 /// Rows of the green pixels of a render, with the row where the water plane meets the panel's
 /// plane (below it: seen in or through the water).
 fn green_rows(scene: &Scene, st: RenderSettings) -> (Vec<u32>, f32) {
+    let (px, line) = green_pixels(scene, st);
+    (px.into_iter().map(|(_, y)| y).collect(), line)
+}
+
+/// The green pixels (x, y) of a render, and the panel's waterline row.
+fn green_pixels(scene: &Scene, st: RenderSettings) -> (Vec<(u32, u32)>, f32) {
     let gpu = common::gpu();
     let size = (common::W, common::H);
     let r = common::render_scene(&gpu, scene, st, 0.5, size);
@@ -111,7 +133,7 @@ fn green_rows(scene: &Scene, st: RenderSettings) -> (Vec<u32>, f32) {
     common::assert_no_gpu_errors(&gpu);
     let rows = (0..hdr.len())
         .filter(|&i| greenish(hdr[i]))
-        .map(|i| i as u32 / size.0)
+        .map(|i| (i as u32 % size.0, i as u32 / size.0))
         .collect();
     // The waterline on the panel: (0, 0, −5) projected.
     let pose = scene.camera_at(0.0);
@@ -152,4 +174,30 @@ fn a_panel_above_the_water_is_over_it_and_in_its_reflection() {
         mirrored > 50,
         "the panel's reflection covers {mirrored} water pixels"
     );
+}
+
+/// A cut-out panel hovering above the water: its reflection, drawn without a prepass, cuts
+/// the same half (the left one, on the screen's left: the camera looks along −z).
+#[test]
+fn a_cut_out_panel_is_cut_in_the_reflection_too() {
+    let hover = Some(Panel { y: 1.5, half: 0.5 });
+    let (px, line) = green_pixels(&pool_with(hover, Blend::Mask), settings(true));
+    let mid = common::W / 2;
+    let count = |below: bool, left: bool| {
+        px.iter()
+            .filter(|&&(x, y)| ((y as f32) > line) == below && (x < mid) == left)
+            .count()
+    };
+    assert!(
+        count(false, false) > 100,
+        "the solid half: {}",
+        count(false, false)
+    );
+    assert_eq!(count(false, true), 0, "the cut half shows in the view");
+    assert!(
+        count(true, false) > 30,
+        "the solid half's reflection: {}",
+        count(true, false)
+    );
+    assert_eq!(count(true, true), 0, "the cut half shows in the reflection");
 }
