@@ -17,6 +17,7 @@ pub mod lens_water;
 pub mod passes;
 pub mod reflection;
 pub mod reflection_pass;
+pub mod spray;
 pub mod textures;
 pub mod underwater;
 

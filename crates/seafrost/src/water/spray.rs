@@ -1,0 +1,444 @@
+//! Where the water throws spray and splashes (issue 13, part 3), decided on the CPU from the
+//! shared ocean, the same surface the physics and the floating objects use. Each frame this
+//! gives a list of [`Burst`]s (a place, a mean velocity, a spread and a particle count) that
+//! the particle system spawns.
+//!
+//! The seed lists "water splashes" among its things for the future and "water particles
+//! similar to soft-particles". What raises them here:
+//! - **Breaking crests** ([`crest_bursts`]): where the surface is compressed, the Jacobian of
+//!   the horizontal displacement J below `crest_jacobian` (the same test the wave foam uses,
+//!   Tessendorf 2001 §4.5), and the wind is strong enough to tear spray off it. Sampled on a
+//!   jittered grid around the camera; the count grows with how far J is below the threshold and
+//!   with the wind above its minimum, and the spray leaves with the wind.
+//! - **Hulls meeting the waves** ([`hull_bursts`]): at sample points on a floating object's
+//!   waterline (its bow first), the vertical speed of the point *relative to the water surface*
+//!   under it, `d/dt (y_point − h(x_point, z_point, t))`, by a finite difference over the
+//!   frame of the point's pose and the CPU ocean's height at t and t − dt. A point that drives
+//!   down into the water faster than `impact_speed` throws a splash whose count grows with
+//!   the excess speed and whose spray rises at a fraction of it.
+//! - **Objects entering the water** ([`entry_bursts`]): an object whose lowest point was above
+//!   the surface a frame ago and is below it now, moving down, splashes a ring.
+//! - **Surf** ([`surf_bursts`]): fixed points along the shore (the beach's waterline, rocks in
+//!   the shallows) throw spray when the water at them rises fast (a wave arriving).
+//!
+//! Everything here is deterministic: the jitter is a hash of the grid cell and the frame
+//! index, never a random stream.
+
+use glam::{Vec2, Vec3};
+use seafrost_ocean::WaterSurface;
+
+/// What raised a burst (its emitter's look: crest spray is fine mist, splashes are drops).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BurstKind {
+    Crest,
+    Hull,
+    Entry,
+    Surf,
+}
+
+/// Particles to spawn this frame at one place.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Burst {
+    pub kind: BurstKind,
+    pub position: Vec3,
+    /// Mean initial velocity, m/s.
+    pub velocity: Vec3,
+    /// Spread of the initial velocity around the mean, m/s.
+    pub spread: f32,
+    pub count: u32,
+}
+
+/// The spray's settings (`[render.spray]`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpraySettings {
+    /// Crest spray on.
+    pub crests: bool,
+    /// Compression below which a crest breaks (J), as the wave foam's `foam_jacobian`.
+    pub crest_jacobian: f32,
+    /// Wind below which no spray leaves the crests, m/s.
+    pub crest_wind: f32,
+    /// Crest spray particles per sample at full strength.
+    pub crest_count: f32,
+    /// Spacing of the crest samples, m.
+    pub crest_spacing: f32,
+    /// Radius around the camera where crests are sampled, m.
+    pub crest_radius: f32,
+    /// Splashes at hulls and on entry on.
+    pub splashes: bool,
+    /// Relative vertical speed below which a hull point throws nothing, m/s.
+    pub impact_speed: f32,
+    /// Splash particles per m/s above `impact_speed`.
+    pub splash_count: f32,
+    /// Surf spray on.
+    pub surf: bool,
+    /// Rise speed of the water at a shore point above which it throws surf, m/s.
+    pub surf_speed: f32,
+}
+
+impl Default for SpraySettings {
+    fn default() -> Self {
+        SpraySettings {
+            crests: true,
+            crest_jacobian: 0.35,
+            crest_wind: 6.0,
+            crest_count: 12.0,
+            crest_spacing: 4.0,
+            crest_radius: 80.0,
+            splashes: true,
+            impact_speed: 0.6,
+            splash_count: 60.0,
+            surf: true,
+            surf_speed: 0.4,
+        }
+    }
+}
+
+/// A hash in [0, 1) of three integers (PCG-style mixing).
+fn hash(a: i32, b: i32, c: u32) -> f32 {
+    let mut h = (a as u32).wrapping_mul(0x9E37_79B1)
+        ^ (b as u32).wrapping_mul(0x85EB_CA77)
+        ^ c.wrapping_mul(0xC2B2_AE3D);
+    h ^= h >> 16;
+    h = h.wrapping_mul(0x7FEB_352D);
+    h ^= h >> 15;
+    h = h.wrapping_mul(0x846C_A68B);
+    h ^= h >> 16;
+    (h >> 8) as f32 / (1u32 << 24) as f32
+}
+
+/// Crest spray on a jittered grid of `s.crest_spacing` within `s.crest_radius` of `around`
+/// (xz), for wind `wind` (m/s, xz). `frame`: the frame index (the jitter's seed); `dt`: the
+/// frame's length, so that the count per second does not depend on the frame rate.
+pub fn crest_bursts(
+    water: &dyn WaterSurface,
+    around: Vec2,
+    wind: Vec2,
+    s: &SpraySettings,
+    frame: u32,
+    dt: f32,
+) -> Vec<Burst> {
+    let speed = wind.length();
+    if !s.crests || speed <= s.crest_wind || s.crest_spacing <= 0.0 {
+        return vec![];
+    }
+    let dir = wind / speed;
+    let strength = ((speed - s.crest_wind) / s.crest_wind).min(2.0);
+    let n = (s.crest_radius / s.crest_spacing).ceil() as i32;
+    // Snap the grid to world cells, so samples do not swim with the camera.
+    let c0 = (around / s.crest_spacing).floor().as_ivec2();
+    let mut out = vec![];
+    for j in -n..=n {
+        for i in -n..=n {
+            let (ci, cj) = (c0.x + i, c0.y + j);
+            let p = Vec2::new(
+                (ci as f32 + hash(ci, cj, frame)) * s.crest_spacing,
+                (cj as f32 + hash(cj, ci, frame ^ 0x5bd1)) * s.crest_spacing,
+            );
+            if p.distance(around) > s.crest_radius {
+                continue;
+            }
+            let smp = water.sample(p.x, p.y);
+            let excess = s.crest_jacobian - smp.jacobian;
+            if !(excess > 0.0) {
+                continue;
+            }
+            // Expected count this frame; its fraction decides by the hash.
+            let expect =
+                s.crest_count * strength * (excess / s.crest_jacobian).min(1.0) * dt * 30.0;
+            let count =
+                expect.floor() as u32 + (hash(ci, cj, frame ^ 0x2545) < expect.fract()) as u32;
+            if count == 0 {
+                continue;
+            }
+            let v = smp.velocity.map(Vec3::from).unwrap_or(Vec3::ZERO);
+            out.push(Burst {
+                kind: BurstKind::Crest,
+                position: Vec3::from(smp.position),
+                velocity: v + Vec3::new(dir.x, 0.0, dir.y) * speed * 0.3 + Vec3::Y * 1.0,
+                spread: 0.8,
+                count,
+            });
+        }
+    }
+    out
+}
+
+/// A point of a hull's waterline now and one frame ago (world).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HullPoint {
+    pub now: Vec3,
+    pub before: Vec3,
+}
+
+/// The relative vertical speed of a hull point against the water under it (m/s, negative:
+/// driving down into the water), from the water now and one frame ago.
+pub fn relative_vertical_speed(
+    now: &dyn WaterSurface,
+    before: &dyn WaterSurface,
+    p: HullPoint,
+    dt: f32,
+) -> f32 {
+    let gap_now = p.now.y - now.height_at(p.now.x, p.now.z);
+    let gap_before = p.before.y - before.height_at(p.before.x, p.before.z);
+    (gap_now - gap_before) / dt.max(1e-4)
+}
+
+/// Splashes at hull points driving into the water faster than `s.impact_speed`.
+pub fn hull_bursts(
+    now: &dyn WaterSurface,
+    before: &dyn WaterSurface,
+    points: &[HullPoint],
+    s: &SpraySettings,
+    dt: f32,
+) -> Vec<Burst> {
+    if !s.splashes {
+        return vec![];
+    }
+    let mut out = vec![];
+    for p in points {
+        let w = relative_vertical_speed(now, before, *p, dt);
+        let excess = -w - s.impact_speed;
+        if excess <= 0.0 {
+            continue;
+        }
+        let count = (s.splash_count * excess * dt * 30.0).round() as u32;
+        if count == 0 {
+            continue;
+        }
+        // The water thrown up and out along the hull's own horizontal motion.
+        let v = (p.now - p.before) / dt.max(1e-4);
+        let out_dir = Vec3::new(v.x, 0.0, v.z) * 0.3;
+        out.push(Burst {
+            kind: BurstKind::Hull,
+            position: Vec3::new(p.now.x, now.height_at(p.now.x, p.now.z), p.now.z),
+            velocity: out_dir + Vec3::Y * (0.8 * excess + 0.5),
+            spread: 0.5 + 0.3 * excess,
+            count,
+        });
+    }
+    out
+}
+
+/// A splash ring where an object's lowest point (`now`, and `before` one frame ago) went
+/// from above the water to below it, moving down.
+pub fn entry_bursts(
+    now: &dyn WaterSurface,
+    before: &dyn WaterSurface,
+    lowest: HullPoint,
+    s: &SpraySettings,
+    dt: f32,
+) -> Vec<Burst> {
+    if !s.splashes {
+        return vec![];
+    }
+    let above_before = lowest.before.y > before.height_at(lowest.before.x, lowest.before.z);
+    let h = now.height_at(lowest.now.x, lowest.now.z);
+    let below_now = lowest.now.y <= h;
+    let down = (lowest.before.y - lowest.now.y) / dt.max(1e-4);
+    if !(above_before && below_now) || down <= s.impact_speed {
+        return vec![];
+    }
+    let excess = down - s.impact_speed;
+    vec![Burst {
+        kind: BurstKind::Entry,
+        position: Vec3::new(lowest.now.x, h, lowest.now.z),
+        velocity: Vec3::Y * (0.6 * excess + 0.5),
+        spread: 0.6 * excess + 0.4,
+        count: (s.splash_count * excess).round().max(1.0) as u32,
+    }]
+}
+
+/// Surf spray at fixed shore points where the water rises faster than `s.surf_speed`.
+pub fn surf_bursts(
+    now: &dyn WaterSurface,
+    before: &dyn WaterSurface,
+    shore: &[Vec3],
+    s: &SpraySettings,
+    dt: f32,
+) -> Vec<Burst> {
+    if !s.surf {
+        return vec![];
+    }
+    let mut out = vec![];
+    for p in shore {
+        let rise = (now.height_at(p.x, p.z) - before.height_at(p.x, p.z)) / dt.max(1e-4);
+        let excess = rise - s.surf_speed;
+        if excess <= 0.0 {
+            continue;
+        }
+        let count = (s.splash_count * 0.5 * excess * dt * 30.0).round() as u32;
+        if count == 0 {
+            continue;
+        }
+        out.push(Burst {
+            kind: BurstKind::Surf,
+            position: Vec3::new(p.x, now.height_at(p.x, p.z).max(p.y), p.z),
+            velocity: Vec3::Y * (1.5 + excess),
+            spread: 0.9,
+            count,
+        });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use seafrost_ocean::SurfaceSample;
+
+    /// A flat sea at `h` with a constant Jacobian.
+    struct Flat {
+        h: f32,
+        j: f32,
+    }
+
+    impl WaterSurface for Flat {
+        fn sample(&self, x: f32, z: f32) -> SurfaceSample {
+            SurfaceSample {
+                position: [x, self.h, z],
+                normal: [0.0, 1.0, 0.0],
+                jacobian: self.j,
+                grid_point: [x, z],
+                velocity: Some([0.0; 3]),
+                residual: 0.0,
+                iterations: 0,
+            }
+        }
+    }
+
+    fn drop(speed: f32, dt: f32) -> HullPoint {
+        HullPoint {
+            now: Vec3::new(0.0, -0.01, 0.0),
+            before: Vec3::new(0.0, -0.01 + speed * dt, 0.0),
+        }
+    }
+
+    #[test]
+    fn splash_counts_rise_with_impact_speed() {
+        let s = SpraySettings::default();
+        let sea = Flat { h: 0.0, j: 1.0 };
+        let dt = 1.0 / 30.0;
+        let counts: Vec<u32> = [0.3f32, 1.0, 2.0, 4.0, 8.0]
+            .iter()
+            .map(|&v| {
+                hull_bursts(&sea, &sea, &[drop(v, dt)], &s, dt)
+                    .iter()
+                    .map(|b| b.count)
+                    .sum()
+            })
+            .collect();
+        assert_eq!(counts[0], 0, "below the impact speed: nothing");
+        for w in counts.windows(2) {
+            assert!(w[1] > w[0], "{counts:?}");
+        }
+    }
+
+    #[test]
+    fn rising_water_against_a_still_hull_splashes_too() {
+        // The relative speed counts: a hull held still while the water rises 2 m/s past it.
+        let s = SpraySettings::default();
+        let dt = 1.0 / 30.0;
+        let before = Flat {
+            h: -2.0 * dt,
+            j: 1.0,
+        };
+        let now = Flat { h: 0.0, j: 1.0 };
+        let p = HullPoint {
+            now: Vec3::new(0.0, 0.0, 0.0),
+            before: Vec3::new(0.0, 0.0, 0.0),
+        };
+        let w = relative_vertical_speed(&now, &before, p, dt);
+        assert!((w + 2.0).abs() < 1e-3, "{w}");
+        assert!(!hull_bursts(&now, &before, &[p], &s, dt).is_empty());
+    }
+
+    #[test]
+    fn entry_needs_crossing_the_surface_downward() {
+        let s = SpraySettings::default();
+        let sea = Flat { h: 0.0, j: 1.0 };
+        let dt = 1.0 / 30.0;
+        let falling = HullPoint {
+            now: Vec3::new(0.0, -0.05, 0.0),
+            before: Vec3::new(0.0, 0.1, 0.0),
+        };
+        let counts: Vec<u32> = [falling, {
+            // Faster: from higher up in the same frame.
+            HullPoint {
+                before: Vec3::new(0.0, 0.4, 0.0),
+                ..falling
+            }
+        }]
+        .iter()
+        .map(|p| {
+            entry_bursts(&sea, &sea, *p, &s, dt)
+                .iter()
+                .map(|b| b.count)
+                .sum()
+        })
+        .collect();
+        assert!(counts[0] > 0 && counts[1] > counts[0], "{counts:?}");
+        // Already under: no new splash.
+        let under = HullPoint {
+            now: Vec3::new(0.0, -0.5, 0.0),
+            before: Vec3::new(0.0, -0.3, 0.0),
+        };
+        assert!(entry_bursts(&sea, &sea, under, &s, dt).is_empty());
+    }
+
+    #[test]
+    fn crest_spray_needs_compression_and_wind_and_is_deterministic() {
+        let s = SpraySettings::default();
+        let dt = 1.0 / 30.0;
+        let calm = Flat { h: 0.0, j: 1.0 };
+        let breaking = Flat { h: 0.0, j: 0.0 };
+        let c = Vec2::new(3.0, -7.0);
+        let strong = Vec2::new(12.0, 0.0);
+        assert!(
+            crest_bursts(&calm, c, strong, &s, 0, dt).is_empty(),
+            "no compression"
+        );
+        assert!(
+            crest_bursts(&breaking, c, Vec2::new(4.0, 0.0), &s, 0, dt).is_empty(),
+            "too little wind"
+        );
+        let a = crest_bursts(&breaking, c, strong, &s, 7, dt);
+        assert!(!a.is_empty());
+        assert_eq!(
+            a,
+            crest_bursts(&breaking, c, strong, &s, 7, dt),
+            "same frame, same bursts"
+        );
+        assert!(
+            a.iter().all(|b| b.velocity.x > 0.0),
+            "spray leaves with the wind"
+        );
+        // Per second, not per frame: 60 fps gives about the same spray per second as 30.
+        let per_second = |fps: u32| -> f32 {
+            let dt = 1.0 / fps as f32;
+            (0..fps)
+                .map(|f| {
+                    crest_bursts(&breaking, c, strong, &s, f, dt)
+                        .iter()
+                        .map(|b| b.count)
+                        .sum::<u32>() as f32
+                })
+                .sum()
+        };
+        let (a30, a60) = (per_second(30), per_second(60));
+        assert!((a60 / a30 - 1.0).abs() < 0.1, "30 fps {a30}, 60 fps {a60}");
+    }
+
+    #[test]
+    fn surf_rises_with_the_water() {
+        let s = SpraySettings::default();
+        let dt = 1.0 / 30.0;
+        let shore = [Vec3::new(1.0, 0.0, 2.0)];
+        let still = Flat { h: 0.0, j: 1.0 };
+        assert!(surf_bursts(&still, &still, &shore, &s, dt).is_empty());
+        let before = Flat {
+            h: -1.5 * dt,
+            j: 1.0,
+        };
+        assert!(!surf_bursts(&still, &before, &shore, &s, dt).is_empty());
+    }
+}
