@@ -281,6 +281,83 @@ pub fn surf_bursts(
     out
 }
 
+/// The waterline of every floating object, now and one frame ago: the ends of its footprint's
+/// long axis (the bow first) and the four corners, at the waterline height of its pose
+/// ([`crate::scene::Floating::draft`] above its origin, in its own frame). `worlds` and
+/// `prev`: the objects' world matrices at t and t − dt.
+pub fn hull_points(
+    scene: &crate::scene::Scene,
+    worlds: &[glam::Mat4],
+    prev: &[glam::Mat4],
+) -> Vec<HullPoint> {
+    let mut out = vec![];
+    for (i, o) in scene.objects.iter().enumerate() {
+        let Some(f) = &o.floating else {
+            continue;
+        };
+        let (Some(now), Some(before)) = (worlds.get(i), prev.get(i)) else {
+            continue;
+        };
+        let [hx, hz] = f.half_extents;
+        for (x, z) in [
+            (hx, 0.0),
+            (-hx, 0.0),
+            (hx * 0.6, hz),
+            (hx * 0.6, -hz),
+            (-hx * 0.6, hz),
+            (-hx * 0.6, -hz),
+        ] {
+            let local = Vec3::new(x, f.draft, z);
+            out.push(HullPoint {
+                now: now.transform_point3(local),
+                before: before.transform_point3(local),
+            });
+        }
+    }
+    out
+}
+
+/// Points every `spacing` metres (at most one per cell of that size) where static geometry
+/// crosses the sea plane `level`: the beach's waterline, rocks and posts standing in the
+/// water. Found once per scene from the triangles' edges that cross the plane.
+pub fn shore_points(scene: &crate::scene::Scene, level: f32, spacing: f32) -> Vec<Vec3> {
+    use std::collections::BTreeMap;
+    let mut cells: BTreeMap<(i32, i32), Vec3> = BTreeMap::new();
+    for (i, o) in scene.objects.iter().enumerate() {
+        let moving = !matches!(o.animation, crate::scene::Animation::None)
+            || o.floating.is_some()
+            || o.skin.is_some()
+            || o.first_person
+            || o.in_reflection == crate::scene::InReflection::Only;
+        if moving {
+            continue;
+        }
+        let m = scene.object_transform(i, 0.0);
+        let mesh = &scene.meshes[o.mesh];
+        let world: Vec<Vec3> = mesh
+            .positions
+            .iter()
+            .map(|p| m.transform_point3(Vec3::from(*p)))
+            .collect();
+        for tri in mesh.indices.chunks_exact(3) {
+            for k in 0..3 {
+                let (a, b) = (world[tri[k] as usize], world[tri[(k + 1) % 3] as usize]);
+                let (da, db) = (a.y - level, b.y - level);
+                if da * db >= 0.0 {
+                    continue;
+                }
+                let p = a + (b - a) * (da / (da - db));
+                let cell = (
+                    (p.x / spacing).floor() as i32,
+                    (p.z / spacing).floor() as i32,
+                );
+                cells.entry(cell).or_insert(Vec3::new(p.x, level, p.z));
+            }
+        }
+    }
+    cells.into_values().collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -440,5 +517,36 @@ mod tests {
             j: 1.0,
         };
         assert!(!surf_bursts(&still, &before, &shore, &s, dt).is_empty());
+    }
+}
+
+#[cfg(test)]
+mod scene_tests {
+    use super::*;
+    use crate::scene::{MeshData, Object, Scene, Transform};
+
+    #[test]
+    fn shore_points_follow_the_waterline_of_static_geometry() {
+        let mut s = Scene::default();
+        // A 20 m plane tilted so that it crosses y = 0 along x = 0.
+        let mut plane = MeshData::plane("beach", 20.0, 20);
+        for p in &mut plane.positions {
+            p[1] = 0.1 * p[0] + 0.05;
+        }
+        let mesh = s.add_mesh(plane);
+        let mat = s.add_material(Default::default());
+        s.add_object(Object {
+            name: "beach".into(),
+            mesh,
+            material: mat,
+            transform: Transform::default(),
+            ..Default::default()
+        });
+        let pts = shore_points(&s, 0.0, 2.0);
+        assert!(pts.len() >= 9 && pts.len() <= 11, "{} points", pts.len());
+        for p in &pts {
+            assert!((p.x + 0.5).abs() < 0.05, "{p}");
+            assert_eq!(p.y, 0.0);
+        }
     }
 }
