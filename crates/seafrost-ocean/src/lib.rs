@@ -118,6 +118,7 @@ pub mod frame;
 mod lanes;
 mod params;
 pub mod physics;
+pub mod rigid;
 mod rng;
 mod sim;
 mod sines;
@@ -136,6 +137,7 @@ pub use params::{
 pub use physics::{
     Body, Buoyancy, BuoyancyParams, Footprint, Plane, Shape, SurfaceSample, WaterSurface,
 };
+pub use rigid::{BodyState, Drag, FloatingBody, StepInfo};
 pub use rng::SplitMix64;
 pub use sim::Ocean;
 pub use sines::{
