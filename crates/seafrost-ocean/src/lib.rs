@@ -115,6 +115,7 @@
 mod error;
 mod floor;
 pub mod frame;
+pub mod interaction;
 mod lanes;
 mod params;
 pub mod physics;
@@ -130,6 +131,7 @@ pub use error::OceanError;
 #[doc(hidden)]
 pub use floor::FftFloor;
 pub use frame::OceanFrame;
+pub use interaction::{Disturbed, Pusher, WakeField};
 pub use params::{
     Cutoff, DEFAULT_SIZE, GRAVITY, MAX_SIZE, MAX_THREADS, MIN_SIZE, OceanParams,
     PHILLIPS_PM_AMPLITUDE, Spectrum, Spreading,
