@@ -244,11 +244,14 @@ fn clipped(world: vec3f) -> bool {
     return (CLIP_SIDE == 1u && same) || (CLIP_SIDE == 2u && !same);
 }
 
-// Fog above the water or the medium below it, on light `c` leaving `world` toward the eye;
-// `in_scatter`: add the fog's or the water's own light (alpha blending: the surface hides
-// what is behind it, so the air or water in front of it glows instead) or not (additive:
-// only the surface's added light is attenuated).
-fn toward_eye(c: vec3f, world: vec3f, in_scatter: bool) -> vec3f {
+// The light a blended surface sends toward the eye, premultiplied: `diffuse · α + specular`
+// (the surface's own light is as opaque as the surface; its reflections are not: glass at
+// opacity 0.1 still mirrors the sun, as Unity HDRP's "preserve specular lighting"), then fog
+// above the water or the medium below it. `alpha`: what the surface hides of what is behind
+// it, which the air or water in front of it lights instead (0 for additive surfaces, which hide
+// nothing).
+fn toward_eye(diffuse: vec3f, specular: vec3f, alpha: f32, world: vec3f) -> vec3f {
+    let c = diffuse * alpha + specular;
     let cam = frame.camera_pos.xyz;
     if (camera_side() == 1 && world.y < frame.fog.y) {
         // Both under the water: the medium along the whole way (water.underwater's model).
@@ -256,51 +259,101 @@ fn toward_eye(c: vec3f, world: vec3f, in_scatter: bool) -> vec3f {
         let s = length(ray);
         let dy = -ray.y / max(s, 1e-6);
         let d0 = max(frame.water_inscatter.w - cam.y, 0.0);
-        if (in_scatter) { return medium_apply(c, surface_light(), d0, dy, s); }
-        return c * medium_transmittance(s);
+        return c * medium_transmittance(s)
+            + (medium_apply(vec3f(0.0), surface_light(), d0, dy, s)) * alpha;
     }
     let f = fog_amount(world);
-    if (in_scatter) { return mix(c, fog_color(world) * frame.sun_color.w, f); }
-    return c * (1.0 - f);
+    return c * (1.0 - f) + fog_color(world) * frame.sun_color.w * f * alpha;
+}
+
+// The specular part of `shade` (the same lobe on a black surface; exact for dielectrics, and
+// for metals the base colour tints it, as `shade` does).
+fn shade_specular(s: Surface, v: vec3f, l: vec3f) -> vec3f {
+    var black = s;
+    black.albedo = vec3f(0.0);
+    let spec = shade(black, v, l);
+    return select(spec, shade(s, v, l), s.metallic > 0.0);
+}
+
+// Point lights of the current batch on a blended surface: (diffuse, specular).
+fn batch_lights_split(s: Surface, world: vec3f, v: vec3f) -> array<vec3f, 2> {
+    var diffuse = vec3f(0.0);
+    var specular = vec3f(0.0);
+    let count = min(batch.count.x, 4u);
+    for (var i = 0u; i < count; i = i + 1u) {
+        let pl = batch.lights[i];
+        let d = pl.pos_radius.xyz - world;
+        let d2 = dot(d, d);
+        let r = pl.pos_radius.w;
+        if (d2 >= r * r) { continue; }
+        let l = d * inverseSqrt(max(d2, 1e-8));
+        let k = pl.color_shadow.rgb * point_falloff(d2, r)
+            * point_shadow_factor(i32(pl.color_shadow.w), pl.pos_radius.xyz, world, s.normal);
+        let all = shade(s, v, l) * k;
+        let spec = shade_specular(s, v, l) * k;
+        diffuse = diffuse + all - spec;
+        specular = specular + spec;
+    }
+    return array<vec3f, 2>(diffuse, specular);
 }
 
 // The base of a blended surface: emissive, sun with shadows, sky ambient and reflection, the
-// first 4 point lights, then fog or the medium; premultiplied by alpha (the pipelines blend
-// `One, OneMinusSrcAlpha` for alpha materials and `One, One` for additive ones).
+// first 4 point lights, then fog or the medium (`toward_eye`); premultiplied by alpha (the
+// pipelines blend `One, OneMinusSrcAlpha` for alpha materials and `One, One` for additive
+// ones, whose light is all scaled by alpha).
 @fragment
 fn fs_transparent(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
     let fsurf = lit_surface(in, front);
     let s = fsurf.s;
     let alpha = textureSample(base_tex, mat_sampler, in.uv).a * material.base_color.a;
     let v = normalize(frame.camera_pos.xyz - in.world);
-    var c = material.emissive.rgb;
+    var diffuse = material.emissive.rgb;
+    var specular = vec3f(0.0);
     if (frame.sun_dir.w > 0.0) {
         let l = frame.sun_dir.xyz;
-        let sh = sun_shadow_factor(in.world, s.normal);
-        c = c + shade(s, v, l) * frame.sun_color.rgb * sh;
+        let k = frame.sun_color.rgb * sun_shadow_factor(in.world, s.normal);
+        let spec = shade_specular(s, v, l) * k;
+        diffuse = diffuse + shade(s, v, l) * k - spec;
+        specular = specular + spec;
     }
     let amb = ambient(s.normal) * frame.sun_color.w;
     let diffuse_k = select(1.0 - s.metallic, 1.0, s.model == 2u);
-    c = c + s.albedo * amb * diffuse_k;
+    diffuse = diffuse + s.albedo * amb * diffuse_k;
     let r = reflect(-v, s.normal);
     let nov = max(dot(s.normal, v), 0.0);
     let f0 = mix(vec3f(s.reflectance), s.albedo, s.metallic);
     let fr = f_schlick(f0, nov) * (1.0 - s.roughness) * (1.0 - s.roughness);
-    c = c + fr * sky_radiance(normalize(vec3f(r.x, max(r.y, 0.0), r.z))) * frame.sun_color.w;
-    c = c + batch_lights(fsurf, in.world, v);
+    specular = specular + fr * sky_radiance(normalize(vec3f(r.x, max(r.y, 0.0), r.z))) * frame.sun_color.w;
+    let lights = batch_lights_split(s, in.world, v);
+    diffuse = diffuse + lights[0];
+    specular = specular + lights[1];
     let additive = material.params3.x > 2.5;
-    let out = toward_eye(c, in.world, !additive) * alpha;
+    // Additive surfaces: all their light scaled by alpha, hiding nothing.
+    let out = select(
+        toward_eye(diffuse, specular, alpha, in.world),
+        toward_eye(diffuse + specular, vec3f(0.0), alpha, in.world) - fog_hidden(alpha, in.world),
+        additive,
+    );
     if (clipped(in.world)) { discard; }
     return vec4f(out, select(alpha, 0.0, additive));
 }
 
-// Further batches of 4 lights on a blended surface, added (`One, One`), times its alpha.
+// What `toward_eye` adds for the air or water a surface hides (removed for additive surfaces).
+fn fog_hidden(alpha: f32, world: vec3f) -> vec3f {
+    return toward_eye(vec3f(0.0), vec3f(0.0), alpha, world);
+}
+
+// Further batches of 4 lights on a blended surface, added (`One, One`).
 @fragment
 fn fs_transparent_add(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
     let fsurf = lit_surface(in, front);
     let alpha = textureSample(base_tex, mat_sampler, in.uv).a * material.base_color.a;
     let v = normalize(frame.camera_pos.xyz - in.world);
-    let c = toward_eye(batch_lights(fsurf, in.world, v), in.world, false) * alpha;
+    let lights = batch_lights_split(fsurf.s, in.world, v);
+    let additive = material.params3.x > 2.5;
+    let spec = select(lights[1], vec3f(0.0), additive);
+    let diff = select(lights[0], lights[0] + lights[1], additive);
+    let c = toward_eye(diff, spec, alpha, in.world) - fog_hidden(alpha, in.world);
     if (clipped(in.world)) { discard; }
     return vec4f(c, 0.0);
 }

@@ -82,10 +82,13 @@ fn centre(px: &[[f32; 4]]) -> [f32; 3] {
     [p[0], p[1], p[2]]
 }
 
-/// A red quad at opacity 0.5 in front of a blue wall, sun and sky light and fog on: where the
-/// quad covers the wall, the frame is half the quad as an opaque surface plus half the wall
-/// alone (the CPU formula `c·α + dst·(1 − α)`), lighting, shadows and fog included. An
-/// additive quad adds `c·α` to the wall.
+/// A red quad at opacity 0.5 in front of a blue wall, sun and sky light and fog on. The CPU
+/// formula of a blended surface with its specular kept whole is `D·α + S + dst·(1 − α)` (D its
+/// diffuse light and S its specular, both fogged, plus the fog it hides, `fog·α`). Each term is
+/// measured from renders of opaque quads: the red one (D + S + fog), the same black (S + fog)
+/// and black without any specular (fog), so where the quad covers the wall the frame must be
+/// `0.5·red + 0.5·black − 0.5·fog-only + 0.5·wall`, lighting, shadows and fog included. An
+/// additive quad adds `c·α` to the wall (its specular scaled too: it hides nothing).
 #[test]
 fn alpha_and_additive_blend_as_their_formulas() {
     let gpu = common::gpu();
@@ -93,6 +96,34 @@ fn alpha_and_additive_blend_as_their_formulas() {
         base_color: [0.8, 0.1, 0.1, 1.0],
         roughness: 0.4,
         ..Default::default()
+    };
+    let black = Material {
+        base_color: [0.0, 0.0, 0.0, 1.0],
+        ..red.clone()
+    };
+    let fog_only = Material {
+        base_color: [0.0, 0.0, 0.0, 1.0],
+        roughness: 1.0,
+        f0: 0.0,
+        ..Default::default()
+    };
+    let scene_of = |quad_material: Option<Material>| {
+        let mut s = base_scene(false);
+        quad(
+            &mut s,
+            "wall",
+            -3.0,
+            30.0,
+            Material {
+                base_color: [0.1, 0.2, 0.8, 1.0],
+                ..Default::default()
+            },
+        );
+        if let Some(m) = quad_material {
+            quad(&mut s, "quad", 0.0, 2.0, m);
+        }
+        look_from(&mut s, 5.0);
+        s
     };
     let scene_with = |blend: Blend, opacity: f32| {
         let mut s = base_scene(false);
@@ -125,6 +156,8 @@ fn alpha_and_additive_blend_as_their_formulas() {
     for fog in [true, false] {
         let (_, wall) = hdr(&gpu, &scene_with(Blend::Opaque, 0.0), settings(fog));
         let (_, solid) = hdr(&gpu, &scene_with(Blend::Opaque, 1.0), settings(fog));
+        let (_, dark) = hdr(&gpu, &scene_of(Some(black.clone())), settings(fog));
+        let (_, fogged) = hdr(&gpu, &scene_of(Some(fog_only.clone())), settings(fog));
         let (r, half) = hdr(&gpu, &scene_with(Blend::Alpha, 0.5), settings(fog));
         let ran = r
             .stats
@@ -143,8 +176,9 @@ fn alpha_and_additive_blend_as_their_formulas() {
             if s[0] < 2.0 * s[2] || (0..3).any(|c| (s[c] - w[c]).abs() < 1e-3) {
                 continue;
             }
+            let (b, f) = (dark[i], fogged[i]);
             for c in 0..3 {
-                let want = 0.5 * s[c] + 0.5 * w[c];
+                let want = 0.5 * s[c] + 0.5 * b[c] - 0.5 * f[c] + 0.5 * w[c];
                 worst = worst.max((h[c] - want).abs() / want.max(1e-3));
             }
             checked += 1;
