@@ -85,6 +85,9 @@ crate::settings_struct! {
     pub struct WaterSettings in "water" {
         pub enabled: bool = true => "enabled (off: a flat sea plane)";
         pub model: WaveModel = WaveModel::Fft => "wave model";
+        /// The water's clock against the scene's: 1 real time, 0.5 slow motion, 0 the waves
+        /// held at their state at t = 0 (the temporal-stability measure of docs/QUALITY.md).
+        pub time_scale: f32 = 1.0 => "time scale (0: frozen)", range(0.0, 10.0);
         /// Number of waves of the sum of sines (`model = "sines"`), 1..=64.
         pub sine_count: u32 = 24 => "sines", range(1, seafrost_ocean::SINES_MAX_WAVES);
         /// Grid spacing (m) where the vertex displacement starts to fade, and where it is gone.
@@ -969,6 +972,7 @@ impl Water {
         underwater::god_rays::Pattern {
             view: &self.caustics_view,
             scale,
+            time: self.time,
         }
     }
 

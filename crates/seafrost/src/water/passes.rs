@@ -66,8 +66,17 @@ impl WaterEffect {
         );
         self.update = update;
         let (refl_view, refl_size) = (self.reflection.view(), self.reflection.size());
+        // The water's own clock (`time_scale`; 0 holds the waves).
+        let k = settings.time_scale;
         self.water.prepare(
-            gpu, time, dt, sea_level, camera.0, camera.1, available, refl_size,
+            gpu,
+            time * k,
+            dt * k,
+            sea_level,
+            camera.0,
+            camera.1,
+            available,
+            refl_size,
         );
         self.water.ensure_size(
             gpu,

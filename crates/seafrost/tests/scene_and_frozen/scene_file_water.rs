@@ -122,6 +122,15 @@ fn water_errors_are_located() {
         &["water.reflection_scale", "out of range", "[0.125, 1]"],
     );
     expect_error(
+        &water_with(
+            "reflection_scale = 0.25",
+            "reflection_scale = 0.25\ntime_scale = -1.0",
+        ),
+        d,
+        "time_scale = -1.0",
+        &["water.time_scale", "out of range", "[0, 10]"],
+    );
+    expect_error(
         &water_with("reflection_blur = 4.0", "reflection_blur = -1.0"),
         d,
         "reflection_blur = -1.0",

@@ -14,12 +14,12 @@ use std::f32::consts::FRAC_PI_2;
 
 /// Where the panel is: its centre's height, and its half height.
 #[derive(Clone, Copy)]
-struct Panel {
+pub(crate) struct Panel {
     y: f32,
     half: f32,
 }
 
-fn pool(panel: Option<Panel>) -> Scene {
+pub(crate) fn pool(panel: Option<Panel>) -> Scene {
     pool_with(panel, Blend::Alpha)
 }
 
@@ -95,7 +95,7 @@ fn pool_with(panel: Option<Panel>, blend: Blend) -> Scene {
     s
 }
 
-fn settings(reflection: bool) -> RenderSettings {
+pub(crate) fn settings(reflection: bool) -> RenderSettings {
     let mut s = RenderSettings::default();
     let w = &mut s.water;
     w.reflection = reflection;

@@ -37,6 +37,8 @@ pub struct Pattern<'a> {
     pub view: &'a wgpu::TextureView,
     /// Frequency (1/m).
     pub scale: f32,
+    /// The water's time (s): the caustics move with the waves' clock.
+    pub time: f32,
 }
 
 fn entry(binding: u32, resource: wgpu::BindingResource<'_>) -> wgpu::BindGroupEntry<'_> {
@@ -168,7 +170,7 @@ impl GodRays {
                 s.god_ray_planes as f32,
                 s.god_ray_distance,
                 s.god_ray_intensity,
-                ctx.input.time,
+                pattern.time,
             ],
             b: [pattern.scale, ctx.scene.sea.level, ds as f32, 0.0],
             sun: [sw.x, sw.y, sw.z, 0.0],
