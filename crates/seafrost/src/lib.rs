@@ -186,6 +186,7 @@ pub mod frozen;
 pub mod gpu;
 pub mod limits;
 pub mod noise;
+pub mod particles;
 pub mod post;
 pub mod render;
 pub mod scene;

@@ -13,6 +13,10 @@ pub const WATER_REFRACTION_COPY: &str = "water.refraction_copy";
 pub const WATER_CAUSTICS: &str = "water.caustics";
 pub const WATER_SURFACE: &str = "water.surface";
 pub const WATER_VISIBILITY: &str = "water.visibility";
+/// The particles' fixed-step simulation, compute (`crate::particles`).
+pub const PARTICLES_SIMULATE: &str = "particles.simulate";
+/// The particles' soft, lit sprites (`crate::particles`).
+pub const PARTICLES_DRAW: &str = "particles.draw";
 /// Underwater light scattering and the per-pixel waterline (`crate::water::underwater`).
 pub const UNDERWATER: &str = "water.underwater";
 /// Underwater god rays (`crate::water::underwater::god_rays`).

@@ -33,6 +33,8 @@ pub struct Effects {
     pub underwater: crate::water::underwater::pass::UnderwaterPass,
     /// `water.god_rays`.
     pub god_rays: crate::water::underwater::god_rays::GodRays,
+    /// `particles.simulate` and `particles.draw`: the scene's emitters.
+    pub particles: crate::particles::Particles,
     /// Sums of `--motion-reference` sub-frames (created on first use).
     pub reference: Option<Accumulator>,
     /// This frame's look (the scene's looks at the sun's hour, or the settings' override);
@@ -90,6 +92,20 @@ impl Effects {
     ) -> bool {
         let pattern = self.water.as_ref().map(|w| w.water.caustic_pattern());
         self.god_rays.record(ctx, rec, s, pattern)
+    }
+
+    /// `particles.simulate`, against the water's surface (the FFT displacement, or flat).
+    pub fn record_particles_simulate(&mut self, ctx: &FrameContext, rec: &mut Recorder) -> bool {
+        let level = ctx.scene.sea.level;
+        let water = self.water.as_ref().map(|w| {
+            let i = w.water.underwater_inputs(level);
+            crate::particles::WaterSurface {
+                displacement: i.displacement,
+                tile: i.tile,
+                sea_level: i.sea_level,
+            }
+        });
+        self.particles.record_simulate(ctx, rec, water)
     }
 
     /// `post.grade` with this frame's look.

@@ -148,6 +148,7 @@ impl Renderer {
             taa: crate::post::taa::Taa::new(gpu, size),
             underwater: crate::water::underwater::pass::UnderwaterPass::new(gpu, &l.frame),
             god_rays: crate::water::underwater::god_rays::GodRays::new(gpu, &l.frame),
+            particles: crate::particles::Particles::new(gpu, &l.frame),
             reference: None,
             look: None,
             keep_ldr: false,
@@ -372,6 +373,7 @@ impl Renderer {
         if let Some(w) = &mut self.effects.water {
             w.after_submit();
         }
+        self.effects.particles.after_submit();
         Ok(())
     }
 

@@ -9,6 +9,7 @@
 //! sea level is y = 0.
 
 pub mod animation;
+pub mod emitter;
 pub mod frost;
 pub mod gltf_export;
 pub mod gltf_import;
@@ -21,6 +22,7 @@ pub mod procedural;
 pub mod terrain;
 
 pub use animation::{Animation, CameraKey, CameraPath};
+pub use emitter::Emitter;
 pub use mesh::{Aabb, MeshData};
 
 use glam::{Mat4, Quat, Vec3};
@@ -451,6 +453,8 @@ pub struct Scene {
     pub sun: Sun,
     pub camera: Camera,
     pub sea: Sea,
+    /// Particle emitters (`crate::particles` simulates and draws them).
+    pub emitters: Vec<Emitter>,
 }
 
 impl Scene {

@@ -429,6 +429,8 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
         });
     }
 
+    emitters(f, &mut s)?;
+
     if let Some(sun) = &f.sun {
         s.sun = Sun {
             time_of_day: sun.time_of_day,
@@ -515,4 +517,40 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
     settings.grade.looks = looks;
     s.validate().map_err(|e| derr("", e.to_string()))?;
     Ok(Loaded { scene: s, settings })
+}
+
+/// `[[emitters]]`: each over the defaults, range-checked by its schema (`emitters.N.KEY`),
+/// then the limits of the particle system: at most [`MAX_EMITTERS`] emitters and
+/// [`MAX_PARTICLES`] slots in all.
+fn emitters(f: &SceneFile, s: &mut Scene) -> Result<(), DescError> {
+    use crate::scene::emitter::{MAX_EMITTERS, MAX_PARTICLES};
+    if f.emitters.len() > MAX_EMITTERS {
+        return Err(derr(
+            format!("emitters.{MAX_EMITTERS}"),
+            format!(
+                "{} emitters; a scene has at most {MAX_EMITTERS}",
+                f.emitters.len()
+            ),
+        ));
+    }
+    let mut total = 0u64;
+    for (i, d) in f.emitters.iter().enumerate() {
+        let p = format!("emitters.{i}");
+        let mut e = crate::scene::Emitter::default();
+        d.apply(&mut e);
+        by_schema(&p, &e)?;
+        total += e.capacity() as u64;
+        if total > MAX_PARTICLES as u64 {
+            return Err(derr(
+                format!("{p}.rate"),
+                format!(
+                    "rate × lifetime needs {} particles here, {total} with the emitters before; \
+                     the scene may have at most {MAX_PARTICLES}",
+                    e.capacity()
+                ),
+            ));
+        }
+        s.emitters.push(e);
+    }
+    Ok(())
 }

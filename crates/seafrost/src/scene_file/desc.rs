@@ -160,10 +160,17 @@ pub struct SceneFile {
     pub gltf: Vec<GltfDesc>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub lights: Vec<LightDesc>,
+    /// `[[emitters]]`: particle emitters, every key of [`crate::scene::Emitter`] optional
+    /// (absent keys keep its defaults).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub emitters: Vec<EmitterDesc>,
     /// `[grade]`: colour grading by time of day.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub grade: Option<GradeDesc>,
 }
+
+/// One `[[emitters]]` table: the keys of [`crate::scene::Emitter`], each optional.
+pub type EmitterDesc = crate::schema::Overrides<crate::scene::Emitter>;
 
 /// `[grade]`: `looks` names a look schedule file (keyframes by hour, see
 /// [`crate::post::grade::LookSchedule`]) or `look` a single look file, relative to the scene

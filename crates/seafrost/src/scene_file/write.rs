@@ -31,6 +31,7 @@ pub fn to_toml(f: &SceneFile, header: &str) -> String {
         "objects",
         "gltf",
         "lights",
+        "emitters",
     ];
     let mut keys: Vec<&String> = t.keys().collect();
     keys.sort_by_key(|k| order.iter().position(|o| o == k).unwrap_or(order.len()));

@@ -25,6 +25,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("scene_pass", 4),
     ("water", 4),
     ("post", 4),
+    ("particles", 4),
     ("render", 5),
     ("settings", 5),
     ("scene_file", 6),

@@ -103,6 +103,7 @@ pub fn island_desc() -> SceneFile {
         objects: all_objects,
         gltf: objects::flags(&pier),
         lights: lights_camera::lights(&lamps),
+        emitters: Vec::new(),
         grade: Some(look::grade()),
     }
 }
