@@ -233,7 +233,7 @@ pub struct CpuSystem {
     pub ranges: Vec<(u32, u32)>,
     pub particles: Vec<Particle>,
     pub clock: Clock,
-    /// Where particles drowned so far (x, z, foam), for the foam.
+    /// Where particles drowned so far (x, z, the emitter's foam).
     pub drowned: Vec<[f32; 3]>,
 }
 
@@ -274,9 +274,7 @@ impl CpuSystem {
                     if let Some(k) = born_in_step(e, cap, slot, n) {
                         *p = spawn(e, k as u32);
                     }
-                    if let Event::Drowned([x, z]) = step_particle(e, p, STEP, surface)
-                        && e.foam > 0.0
-                    {
+                    if let Event::Drowned([x, z]) = step_particle(e, p, STEP, surface) {
                         self.drowned.push([x, z, e.foam]);
                     }
                 }

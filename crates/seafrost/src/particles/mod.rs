@@ -452,6 +452,7 @@ impl Particles {
         time: f32,
         water: Option<WaterSurface>,
     ) -> Advance {
+        self.readback.collect();
         self.ensure(gpu, emitters);
         let warm = cpu::warm_steps(emitters).min(MAX_STEPS_PER_FRAME);
         let adv = self.clock.advance(time, warm);
@@ -530,7 +531,6 @@ impl Particles {
         rec: &mut Recorder,
         water: Option<WaterSurface>,
     ) -> bool {
-        self.readback.collect();
         let emitters = &ctx.scene.emitters;
         if emitters.is_empty() {
             self.sized = None;
