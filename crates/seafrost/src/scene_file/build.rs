@@ -538,7 +538,11 @@ fn emitters(f: &SceneFile, s: &mut Scene) -> Result<(), DescError> {
         let p = format!("emitters.{i}");
         let mut e = crate::scene::Emitter::default();
         d.apply(&mut e);
-        by_schema(&p, &e)?;
+        // `emitters.0.size[1]` names an element: locate it as the path `emitters.0.size.1`
+        by_schema(&p, &e).map_err(|mut err| {
+            err.path = err.path.replace('[', ".").replace(']', "");
+            err
+        })?;
         total += e.capacity() as u64;
         if total > MAX_PARTICLES as u64 {
             return Err(derr(
