@@ -19,15 +19,18 @@
 //!   (seed, spawn index) by a per-step table of birth counts computed on the CPU in f64,
 //!   semi-implicit Euler, and the water surface (the FFT displacement the water pass draws,
 //!   inverted by the same fixed-point steps as `water.underwater`'s waterline; a flat sea
-//!   with the sum of sines or none). Then each live particle is appended to its blend mode's
-//!   list with an atomic counter that is the instance count of an indirect draw.
+//!   with the sum of sines or none). Then each live particle is appended to its emitter's
+//!   list (within the emitter's range of an instance buffer) with an atomic counter that is
+//!   the instance count of the emitter's indirect draw.
 //! * **Drawing** (`draw.wgsl`): instanced quads (6 vertices from the vertex index, no vertex
 //!   buffer but the instance list), facing the camera; the fragment reads the Depth target
 //!   (the scene's and, after `water.surface`, the water's) and applies
 //!   [`cpu::soft_fade`]; lit by the sun with its cascaded shadow (`sun_shadow_factor`) and the
-//!   sky's hemisphere ambient, fogged as the scene. Additive lists are not sorted (their sum
-//!   does not depend on order); alpha lists are drawn in the order they were appended, which
-//!   is not back to front (see docs/PARTICLES.md, "Sorting").
+//!   sky's hemisphere ambient, fogged as the scene. Additive emitters are drawn first and
+//!   not sorted (their sum does not depend on order); then the alpha-blended emitters, one
+//!   draw each, back to front by their distance from the camera (sorted on the CPU). Within
+//!   an alpha emitter the particles come in the order the atomics appended them, not sorted
+//!   (see docs/PARTICLES.md, "Sorting").
 //!
 //! **When it runs.** `particles.simulate` is skipped without emitters; `particles.draw` also
 //! when no particle can be alive (none born within a lifetime). The counter `particles_live`
@@ -207,8 +210,11 @@ pub struct Particles {
     may_draw: bool,
 }
 
-/// The indirect draws' arguments at the start of a frame: 6 vertices, no instance yet.
-const ARGS_CLEAR: [u32; 8] = [6, 0, 0, 0, 6, 0, 0, 0];
+/// The indirect draws' arguments at the start of a frame, one per emitter: 6 vertices, no
+/// instance yet.
+const ARGS_CLEAR: [[u32; 4]; MAX_EMITTERS] = [[6, 0, 0, 0]; MAX_EMITTERS];
+/// Bytes of the indirect draws' arguments.
+const ARGS_BYTES: u64 = (MAX_EMITTERS * 16) as u64;
 
 impl Particles {
     pub fn new(gpu: &Gpu, frame_layout: &wgpu::BindGroupLayout) -> Particles {
@@ -328,7 +334,7 @@ impl Particles {
         );
         let args_buf = d.create_buffer(&wgpu::BufferDescriptor {
             label: Some("particles.draw_args"),
-            size: 32,
+            size: ARGS_BYTES,
             usage: wgpu::BufferUsages::STORAGE
                 | wgpu::BufferUsages::INDIRECT
                 | wgpu::BufferUsages::COPY_DST
@@ -381,7 +387,7 @@ impl Particles {
             flat,
             sized: None,
             clock: Clock::default(),
-            readback: readback::AsyncReadback::new(gpu, "particles.live", 32),
+            readback: readback::AsyncReadback::new(gpu, "particles.live", ARGS_BYTES),
             indirect,
             may_draw: false,
         }
@@ -402,11 +408,11 @@ impl Particles {
         self.sized.as_ref().map(|s| &s.particles)
     }
 
-    /// The live count of the latest frame read back (additive + alpha), if any yet.
+    /// The live count of the latest frame read back (all emitters), if any yet.
     pub fn live(&self) -> Option<u32> {
         let b = self.readback.latest()?;
         let w: &[u32] = bytemuck::cast_slice(b);
-        Some(w[1] + w[5])
+        Some(w.chunks_exact(4).map(|a| a[1]).sum())
     }
 
     /// Make buffers for `emitters` unless they are the current ones.
@@ -484,7 +490,7 @@ impl Particles {
                 adv.reset as u32,
                 sized.layout.total,
             ],
-            lists: [sized.layout.additive, self.indirect as u32, 0, 0],
+            lists: [0, self.indirect as u32, 0, 0],
             water: wat,
             frame: [frac, STEP, 0.0, 0.0],
         };
@@ -560,6 +566,7 @@ impl Particles {
         frame_bind: &wgpu::BindGroup,
         color: &wgpu::TextureView,
         depth: &wgpu::TextureView,
+        camera: glam::Vec3,
     ) -> u32 {
         let Some(sized) = &self.sized else { return 0 };
         let bind = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -585,22 +592,23 @@ impl Particles {
         });
         pass.set_bind_group(0, frame_bind, &[]);
         pass.set_bind_group(1, &bind, &[]);
-        let l = &sized.layout;
         let stride = std::mem::size_of::<Instance>() as u64;
         let mut calls = 0;
-        for (list, pipeline, first, count) in [
-            (0u64, &self.additive_pipeline, 0, l.additive),
-            (1, &self.alpha_pipeline, l.additive, l.total - l.additive),
-        ] {
+        for (i, alpha) in draw_order(&sized.emitters, camera) {
+            let (first, count) = sized.layout.ranges[i];
             if count == 0 {
                 continue;
             }
-            pass.set_pipeline(pipeline);
+            pass.set_pipeline(if alpha {
+                &self.alpha_pipeline
+            } else {
+                &self.additive_pipeline
+            });
             let from = first as u64 * stride;
             let to = (first + count) as u64 * stride;
             pass.set_vertex_buffer(0, sized.instances.slice(from..to));
             if self.indirect {
-                pass.draw_indirect(&self.args_buf, list * 16);
+                pass.draw_indirect(&self.args_buf, i as u64 * 16);
             } else {
                 pass.draw(0..6, 0..count);
             }
@@ -623,6 +631,7 @@ impl Particles {
                 ctx.gpu_scene.frame_bind(),
                 tg.hdr_current(),
                 &tg.depth_view,
+                ctx.view.position,
             );
             stats.ran(names::PARTICLES_DRAW);
             for _ in 0..calls {
@@ -637,6 +646,23 @@ impl Particles {
     pub fn after_submit(&mut self) {
         self.readback.after_submit();
     }
+}
+
+/// The order of the emitters' draws seen from `camera`: the additive ones (in scene order:
+/// their sum does not depend on it), then the alpha-blended ones back to front by the
+/// distance of their emitter's position. Each with whether it blends by alpha.
+pub fn draw_order(emitters: &[Emitter], camera: glam::Vec3) -> Vec<(usize, bool)> {
+    let mut additive: Vec<(usize, bool)> = Vec::new();
+    let mut alpha: Vec<(usize, f32)> = Vec::new();
+    for (i, e) in emitters.iter().enumerate() {
+        match e.blend {
+            Blend::Additive => additive.push((i, false)),
+            Blend::Alpha => alpha.push((i, camera.distance(glam::Vec3::from(e.position)))),
+        }
+    }
+    alpha.sort_by(|a, b| b.1.total_cmp(&a.1));
+    additive.extend(alpha.into_iter().map(|(i, _)| (i, true)));
+    additive
 }
 
 fn entry(binding: u32, resource: wgpu::BindingResource<'_>) -> wgpu::BindGroupEntry<'_> {
@@ -688,6 +714,32 @@ mod tests {
             panic!("{e}");
         }
         compose_module(names::PARTICLES_DRAW, DRAW_WGSL).unwrap();
+    }
+
+    #[test]
+    fn alpha_emitters_are_drawn_back_to_front() {
+        let at = |x: f32, blend| Emitter {
+            position: [x, 0.0, 0.0],
+            blend,
+            ..Default::default()
+        };
+        let es = [
+            at(5.0, Blend::Alpha),
+            at(50.0, Blend::Additive),
+            at(20.0, Blend::Alpha),
+            at(-40.0, Blend::Alpha),
+            at(1.0, Blend::Additive),
+        ];
+        let order = draw_order(&es, glam::Vec3::ZERO);
+        assert_eq!(
+            order,
+            vec![(1, false), (4, false), (3, true), (2, true), (0, true)]
+        );
+        let order = draw_order(&es, glam::Vec3::new(30.0, 0.0, 0.0));
+        assert_eq!(
+            order,
+            vec![(1, false), (4, false), (3, true), (0, true), (2, true)]
+        );
     }
 
     #[test]

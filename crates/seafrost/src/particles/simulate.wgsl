@@ -35,7 +35,7 @@ struct Emitter {
 // Keep in sync with `SimUniform` in particles/mod.rs.
 struct Sim {
     counts: vec4u, // steps this frame, emitters, reset (1: clear every slot first), total slots
-    lists: vec4u,  // first instance of the alpha list, compact (1: append to the lists, 0: one instance per slot), unused, unused
+    lists: vec4u,  // unused, compact (1: append to the lists, 0: one instance per slot), unused, unused
     water: vec4f,  // sea level (m), tile size L (m), tile texels N, water (1) or none (0)
     frame: vec4f,  // seconds past the last step (extrapolation), step (s), unused, unused
 };
@@ -51,8 +51,8 @@ const ROW: u32 = 16u;
 @group(0) @binding(2) var<storage, read> spawn_table: array<u32>;
 @group(0) @binding(3) var<storage, read_write> particles: array<Particle>;
 @group(0) @binding(4) var<storage, read_write> instances: array<Instance>;
-// Two indirect draws (additive, alpha): vertex count, instance count, first vertex, first instance.
-@group(0) @binding(5) var<storage, read_write> draw_args: array<atomic<u32>, 8>;
+// One indirect draw per emitter: vertex count, instance count, first vertex, first instance.
+@group(0) @binding(5) var<storage, read_write> draw_args: array<atomic<u32>, 64>;
 // The FFT ocean's displacement [λDx, h, λDz, J] (a 1×1 zero texture with a flat sea).
 @group(0) @binding(6) var displacement: texture_2d<f32>;
 
@@ -155,13 +155,11 @@ fn simulate(@builtin(global_invocation_id) gid: vec3u) {
     }
     particles[i] = p;
 
-    // The draw lists.
-    let list = e.spawn.w;
+    // The emitter's draw list, over its own slots' range of the instances.
     var out = i;
     if (sim.lists.y == 1u) {
         if (p.age == DEAD) { return; }
-        let n = atomicAdd(&draw_args[list * 4u + 1u], 1u);
-        out = select(0u, sim.lists.x, list == 1u) + n;
+        out = e.slots.x + atomicAdd(&draw_args[ei * 4u + 1u], 1u);
     }
     let t = f32(p.age) / f32(e.slots.z);
     let r = rnd(e.slots.w, p.id, 6u);
