@@ -44,6 +44,7 @@ use crate::gpu::Gpu;
 use crate::gpu::formats::HDR_FORMAT;
 use crate::gpu::util::{self, layout};
 use crate::scene::emitter::{Blend, Emitter, EmitterShape, MAX_EMITTERS, OnWater, Sprite};
+use crate::water::particle_foam::{FoamParams, ParticleFoam};
 use cpu::{Advance, Clock, Particle, STEP};
 
 pub const SIMULATE_WGSL: &str = include_str!("simulate.wgsl");
@@ -109,10 +110,15 @@ impl EmitterGpu {
                     OnWater::Bounce => 1,
                     OnWater::Ignore => 2,
                 },
-                (e.blend == Blend::Alpha) as u32,
+                foam_counts(e.foam),
             ],
         }
     }
+}
+
+/// The foam counts a particle drowned with `foam` adds to its cell (`spawn.w`).
+pub fn foam_counts(foam: f32) -> u32 {
+    (foam * crate::water::particle_foam::COUNTS_PER_UNIT) as u32
 }
 
 /// Keep in sync with `Sim` in simulate.wgsl.
@@ -123,6 +129,7 @@ pub struct SimUniform {
     pub lists: [u32; 4],
     pub water: [f32; 4],
     pub frame: [f32; 4],
+    pub foam: [f32; 4],
 }
 
 /// One sprite of a draw list (`Instance` in simulate.wgsl; the draw's instance buffer).
@@ -142,6 +149,9 @@ pub struct WaterSurface<'a> {
     /// Patch size L (m) and grid size N of the displacement.
     pub tile: (f32, f32),
     pub sea_level: f32,
+    /// The foam map that drowned particles add to, and the camera's (x, z) its window is
+    /// centred on.
+    pub foam: Option<(&'a ParticleFoam, [f32; 2])>,
 }
 
 /// Where each emitter's slots are: additive emitters first, then the alpha ones, each in
@@ -200,6 +210,8 @@ pub struct Particles {
     spawn_buf: wgpu::Buffer,
     args_buf: wgpu::Buffer,
     flat: wgpu::Texture,
+    /// Stands in for the foam counts without water.
+    no_foam: wgpu::Buffer,
     sized: Option<Sized>,
     clock: Clock,
     readback: readback::AsyncReadback,
@@ -234,6 +246,7 @@ impl Particles {
                 layout::storage(4, cs, false),
                 layout::storage(5, cs, false),
                 layout::texture(6, cs, wgpu::TextureViewDimension::D2, false),
+                layout::storage(7, cs, false),
             ],
         });
         let module = gpu.shader(names::PARTICLES_SIMULATE, SIMULATE_WGSL);
@@ -369,6 +382,7 @@ impl Particles {
                 depth_or_array_layers: 1,
             },
         );
+        let no_foam = util::storage_buffer(gpu, "particles.no_foam", 16);
         let indirect = gpu
             .adapter
             .get_downlevel_capabilities()
@@ -385,6 +399,7 @@ impl Particles {
             spawn_buf,
             args_buf,
             flat,
+            no_foam,
             sized: None,
             clock: Clock::default(),
             readback: readback::AsyncReadback::new(gpu, "particles.live", ARGS_BYTES),
@@ -476,6 +491,13 @@ impl Particles {
         }
         let target = adv.start + adv.steps as u64;
         let frac = (time as f64 - target as f64 * STEP as f64).clamp(0.0, STEP as f64) as f32;
+        // the foam: none from a restart's catching up (a burst of a lifetime's deaths), which
+        // clears the map instead
+        let foam = water.and_then(|w| w.foam);
+        let foam_window = match foam {
+            Some((_, cam)) if !adv.reset => FoamParams::new(cam, 0.0).window,
+            _ => [0.0; 4],
+        };
         let (wat, disp) = match water {
             Some(w) => match w.displacement {
                 Some(t) => ([w.sea_level, w.tile.0, w.tile.1, 1.0], t),
@@ -493,6 +515,7 @@ impl Particles {
             lists: [0, self.indirect as u32, 0, 0],
             water: wat,
             frame: [frac, STEP, 0.0, 0.0],
+            foam: foam_window,
         };
         let q = &gpu.queue;
         q.write_buffer(&self.sim_buf, 0, bytemuck::bytes_of(&u));
@@ -511,6 +534,11 @@ impl Particles {
                 entry(4, sized.instances.as_entire_binding()),
                 entry(5, self.args_buf.as_entire_binding()),
                 entry(6, wgpu::BindingResource::TextureView(&disp_view)),
+                entry(
+                    7,
+                    foam.map_or(&self.no_foam, |(f, _)| &f.counts)
+                        .as_entire_binding(),
+                ),
             ],
         });
         {
@@ -521,6 +549,14 @@ impl Particles {
             pass.set_pipeline(&self.sim_pipeline);
             pass.set_bind_group(0, &bind, &[]);
             pass.dispatch_workgroups(sized.layout.total.div_ceil(64), 1, 1);
+        }
+        if let Some((f, cam)) = foam {
+            let seconds = if adv.reset {
+                f32::INFINITY
+            } else {
+                adv.steps as f32 * STEP
+            };
+            f.record_decay(gpu, encoder, &FoamParams::new(cam, seconds));
         }
         self.readback.copy_from(encoder, &self.args_buf);
         self.may_draw = emitters.iter().any(|e| {
@@ -547,6 +583,7 @@ impl Particles {
             displacement: None,
             tile: (1.0, 1.0),
             sea_level: ctx.scene.sea.level,
+            foam: None,
         }));
         rec.scope(names::PARTICLES_SIMULATE, |enc, stats, _| {
             self.simulate(ctx.gpu, enc, emitters, ctx.input.time, water);
@@ -696,7 +733,8 @@ mod tests {
             counts,
             lists,
             water,
-            frame
+            frame,
+            foam
         });
         if let Err(e) = check_layout(&m, "Sim", rust) {
             panic!("{e}");

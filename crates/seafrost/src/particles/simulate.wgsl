@@ -29,7 +29,7 @@ struct Emitter {
     color0: vec4f,
     color1: vec4f,
     slots: vec4u,           // first slot, capacity, lifetime steps, seed
-    spawn: vec4u,           // spawn index of the first step's first birth (low 32 bits), the same mod capacity, on_water (0 die, 1 bounce, 2 ignore), draw list (0 additive, 1 alpha)
+    spawn: vec4u,           // spawn index of the first step's first birth (low 32 bits), the same mod capacity, on_water (0 die, 1 bounce, 2 ignore), foam counts per drowned particle
 };
 
 // Keep in sync with `SimUniform` in particles/mod.rs.
@@ -38,6 +38,7 @@ struct Sim {
     lists: vec4u,  // unused, compact (1: append to the lists, 0: one instance per slot), unused, unused
     water: vec4f,  // sea level (m), tile size L (m), tile texels N, water (1) or none (0)
     frame: vec4f,  // seconds past the last step (extrapolation), step (s), unused, unused
+    foam: vec4f,   // the foam map's window: centre x, z (m), cell (m), cells per side (0: no foam)
 };
 
 const DEAD: u32 = 0xffffffffu;
@@ -55,6 +56,8 @@ const ROW: u32 = 16u;
 @group(0) @binding(5) var<storage, read_write> draw_args: array<atomic<u32>, 64>;
 // The FFT ocean's displacement [λDx, h, λDz, J] (a 1×1 zero texture with a flat sea).
 @group(0) @binding(6) var displacement: texture_2d<f32>;
+// The water's particle-foam counts (water/particle_foam.rs), toroidal cells around the camera.
+@group(0) @binding(7) var<storage, read_write> foam_counts: array<atomic<u32>>;
 
 fn pcg(v: u32) -> u32 {
     let s = v * 747796405u + 2891336453u;
@@ -102,6 +105,17 @@ fn surface_height(x: f32, z: f32) -> f32 {
     return sim.water.x + wave_height(displacement, vec2f(x, z), sim.water.y, sim.water.z);
 }
 
+// Add `amount` counts of foam at world (x, z) (particle_foam::cell_of).
+fn splat_foam(x: f32, z: f32, amount: u32) {
+    let cell = sim.foam.z;
+    let n = i32(sim.foam.w);
+    let half = 0.5 * sim.foam.w * cell - 2.0 * cell;
+    if (n < 1 || amount == 0u || abs(x - sim.foam.x) >= half || abs(z - sim.foam.y) >= half) { return; }
+    let i = ((i32(floor(x / cell)) % n) + n) % n;
+    let j = ((i32(floor(z / cell)) % n) + n) % n;
+    atomicAdd(&foam_counts[j * n + i], amount);
+}
+
 // One step of h seconds (cpu::step_particle).
 fn step(e: Emitter, p_in: Particle, h: f32) -> Particle {
     var p = p_in;
@@ -116,6 +130,7 @@ fn step(e: Emitter, p_in: Particle, h: f32) -> Particle {
         if (p.pos.y < y) {
             if (on_water == 0u) {
                 p.age = DEAD;
+                splat_foam(p.pos.x, p.pos.z, e.spawn.w);
                 return p;
             }
             p.pos.y = y;

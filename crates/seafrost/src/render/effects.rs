@@ -103,6 +103,10 @@ impl Effects {
                 displacement: i.displacement,
                 tile: i.tile,
                 sea_level: i.sea_level,
+                foam: Some((
+                    &w.water.particle_foam,
+                    [ctx.view.position.x, ctx.view.position.z],
+                )),
             }
         });
         self.particles.record_simulate(ctx, rec, water)

@@ -14,6 +14,7 @@ pub mod desc;
 pub mod float;
 pub mod grid;
 pub mod lens_water;
+pub mod particle_foam;
 pub mod passes;
 pub mod reflection;
 pub mod reflection_pass;
@@ -308,6 +309,8 @@ pub struct Water {
     depth_copy_pipeline: wgpu::RenderPipeline,
     /// Size-dependent: the refraction copies and the bind group that reads them.
     sized: Option<Sized>,
+    /// Foam raised by particles dying in the water (`particle_foam`).
+    pub particle_foam: particle_foam::ParticleFoam,
 }
 
 struct Sized {
@@ -381,6 +384,7 @@ impl Water {
                 layout::texture(7, fs, d2, true),
                 layout::sampler(8, fs, wgpu::SamplerBindingType::Filtering),
                 layout::uniform(9, wgpu::ShaderStages::VERTEX, false),
+                layout::storage(10, fs, true),
             ],
         });
         let module = gpu.shader("water", WGSL);
@@ -572,6 +576,7 @@ impl Water {
             depth_copy_layout,
             depth_copy_pipeline,
             sized: None,
+            particle_foam: particle_foam::ParticleFoam::new(gpu),
         })
     }
 
@@ -819,6 +824,10 @@ impl Water {
                 wgpu::BindGroupEntry {
                     binding: 9,
                     resource: self.sines_uniform.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 10,
+                    resource: self.particle_foam.levels.as_entire_binding(),
                 },
             ],
         });

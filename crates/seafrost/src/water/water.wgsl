@@ -50,9 +50,36 @@ struct Water {
 @group(1) @binding(6) var refraction_depth: texture_2d<u32>;
 @group(1) @binding(7) var reflection_tex: texture_2d<f32>;
 @group(1) @binding(8) var repeat_sampler: sampler;
+// Foam raised by particles dying in the water (water/particle_foam.rs): a header [centre x,
+// centre z, cell (m), n] and n² levels, toroidally addressed.
+@group(1) @binding(10) var<storage, read> particle_foam: array<f32>;
 // The low-spec path: `ocean_sines` (seafrost-ocean's sines.wgsl; the composer registers it with
 // its uniform at group 1, binding 9), and SINES selects it at pipeline creation.
 override SINES: bool = false;
+
+fn foam_level(i: i32, j: i32, n: i32) -> f32 {
+    let ii = ((i % n) + n) % n;
+    let jj = ((j % n) + n) % n;
+    return particle_foam[4 + jj * n + ii];
+}
+
+// The particles' foam at world (x, z): bilinear over the cells' centres, 0 outside the window.
+fn particle_foam_at(p: vec2f) -> f32 {
+    let cell = particle_foam[2];
+    let n = i32(particle_foam[3]);
+    if (n < 1) { return 0.0; }
+    let centre = vec2f(particle_foam[0], particle_foam[1]);
+    let half = 0.5 * f32(n) * cell - 2.0 * cell;
+    let u = p / cell - 0.5;
+    let i0 = floor(u);
+    let f = u - i0;
+    let i = i32(i0.x);
+    let j = i32(i0.y);
+    let a = mix(foam_level(i, j, n), foam_level(i + 1, j, n), f.x);
+    let b = mix(foam_level(i, j + 1, n), foam_level(i + 1, j + 1, n), f.x);
+    let inside = all(abs(p - centre) < vec2f(half));
+    return select(0.0, min(mix(a, b, f.y), 1.0), inside);
+}
 
 fn sample_displacement(p: vec2f) -> vec4f {
     return displacement_bilinear(displacement, p, water.tile.x, water.tile.y);
@@ -360,6 +387,7 @@ fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> @location(0) 
         if (flag(3u)) {
             amount = max(amount, 1.0 - clamp(thickness / max(water.foam.z, 0.01), 0.0, 1.0));
         }
+        amount = max(amount, particle_foam_at(in.world.xz));
         let t = water.fade.z;
         let bump = n.xz * 0.6;
         let f1 = textureSample(foam_tex, repeat_sampler, in.grid * 0.11 + vec2f(0.013, 0.007) * t + bump).r;

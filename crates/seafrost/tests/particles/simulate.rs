@@ -146,6 +146,7 @@ fn gpu_matches_cpu_twin_over_120_steps() {
         displacement: None,
         tile: (1.0, 1.0),
         sea_level: 0.0,
+        foam: None,
     };
     let times: Vec<f32> = (1..=12).map(|i| i as f32 * 10.0 / 120.0).collect();
     let (g, layout, _) = gpu_run(&gpu, &es, &times, Some(flat));
@@ -220,6 +221,7 @@ fn gpu_matches_cpu_twin_on_the_fft_sea() {
         displacement: Some(&tex),
         tile: (32.0, 64.0),
         sea_level: 0.2,
+        foam: None,
     };
     let times: Vec<f32> = (1..=12).map(|i| i as f32 * 10.0 / 120.0).collect();
     let (g, layout, _) = gpu_run(&gpu, &es, &times, Some(sea));
@@ -259,6 +261,7 @@ fn same_state_at_two_seconds_at_24_and_60_fps() {
         displacement: None,
         tile: (1.0, 1.0),
         sea_level: 0.0,
+        foam: None,
     });
     let at = |fps: u32| -> Vec<f32> { (0..=2 * fps).map(|i| i as f32 / fps as f32).collect() };
     let (a, _, _) = gpu_run(&gpu, &es, &at(24), flat);
@@ -316,4 +319,66 @@ fn spawning_is_deterministic_for_a_seed() {
         .filter(|(x, y)| x.alive() && x.pos == y.pos)
         .count();
     assert!(live > 500 && same * 100 < live, "{same} of {live} the same");
+}
+
+/// Particles dying in the water raise foam: the GPU's foam map after five frames (splats by
+/// atomics into the cells, then the decay of each frame) equals the twin's deaths binned into
+/// the same cells (`particle_foam::cell_of`) with the same decay, within 1e-4 per cell (f32
+/// sums in another order). The first frame is a restart and adds none.
+#[test]
+fn drowned_particles_raise_foam() {
+    use seafrost::water::particle_foam::{CELLS, FoamParams, ParticleFoam, cell_of};
+    let gpu = gpu();
+    let mut es = emitters();
+    es[1].foam = 0.75;
+    let foam = ParticleFoam::new(&gpu);
+    let camera = [-2.0f32, 1.0];
+    let sea = Some(WaterSurface {
+        displacement: None,
+        tile: (1.0, 1.0),
+        sea_level: 0.0,
+        foam: Some((&foam, camera)),
+    });
+    let times = [1.0f32, 1.1, 1.2, 1.25, 1.4];
+    let (_, _, _) = gpu_run(&gpu, &es, &times, sea);
+    let n = (CELLS * CELLS) as usize;
+    let got = readback::read_buffer_f32(&gpu, &foam.levels, n + 4).unwrap();
+    // the twin
+    let mut cpu = CpuSystem::new(&es);
+    let mut levels = vec![0.0f32; n];
+    for (f, &t) in times.iter().enumerate() {
+        let before = cpu.drowned.len();
+        let a = cpu.frame(t, &|_, _| Some(0.0));
+        let p = FoamParams::new(
+            camera,
+            if a.reset {
+                f32::INFINITY
+            } else {
+                a.steps as f32 / 120.0
+            },
+        );
+        let mut counts = vec![0u32; n];
+        if f > 0 {
+            for d in &cpu.drowned[before..] {
+                if let Some(c) = cell_of(&p, d[0], d[1]) {
+                    counts[c as usize] += seafrost::particles::foam_counts(d[2]);
+                }
+            }
+        }
+        for (l, c) in levels.iter_mut().zip(&counts) {
+            *l = *l * p.decay[0] + *c as f32 * p.decay[1];
+        }
+    }
+    let total: f32 = levels.iter().sum();
+    let worst = levels
+        .iter()
+        .zip(&got[4..])
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f32, f32::max);
+    let cells = levels.iter().filter(|l| **l > 0.0).count();
+    eprintln!("foam: {cells} cells, total {total:.3}, worst |Δ| {worst:.2e}");
+    assert!(cells > 20 && total > 5.0, "{cells} cells, {total}");
+    assert!(worst < 1e-4, "worst {worst}");
+    assert_eq!(got[3], CELLS as f32);
+    assert_no_gpu_errors(&gpu);
 }
