@@ -166,3 +166,14 @@ fn emitter_limits_are_located() {
     assert!(err.contains("at most 16"), "{err}");
     assert!(err.starts_with("test.toml:"), "{err}");
 }
+
+/// The island's spray and smoke come through `island.toml` unchanged.
+#[test]
+fn island_emitters_are_in_island_toml() {
+    let from_file = seafrost::scene_file::load_scene(&repo_root().join("island.toml"))
+        .unwrap()
+        .scene;
+    let built_in = seafrost::scene_file::island::island().scene;
+    assert_eq!(built_in.emitters.len(), 2);
+    assert_eq!(from_file.emitters, built_in.emitters);
+}

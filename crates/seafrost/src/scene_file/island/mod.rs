@@ -8,7 +8,8 @@
 //! generates, see [`crate::scene::gltf_export`]); a boat house on the beach; palms (foliage) that sway;
 //! bushes; a windmill on the hillside whose sails turn; a boat with a lantern circling off the
 //! pier; and under the water by the pier (`seabed.rs`) reefs with coral, swaying seaweed and
-//! kelp, and a small wreck. The camera flies a 120 s loop in two laps (`lights_camera.rs`):
+//! kelp, and a small wreck; spray thrown up at the pier's end and smoke from the boat house
+//! (`emitters.rs`, particles). The camera flies a 120 s loop in two laps (`lights_camera.rs`):
 //! the first, 40 s, from the sea, along the pier, up past the windmill, over the summit, out
 //! over the cliffs and back; the second dives beside the pier's end, passes the wreck, the
 //! reefs and the pier's posts under the water, comes up on the pier's north side, looks into
@@ -20,6 +21,7 @@
 //! builds scene files. `island.toml` is that description written out
 //! ([`island_toml`]), so loading it gives the same scene; a test keeps the two in step.
 
+mod emitters;
 mod lights_camera;
 mod look;
 mod meshes;
@@ -103,7 +105,7 @@ pub fn island_desc() -> SceneFile {
         objects: all_objects,
         gltf: objects::flags(&pier),
         lights: lights_camera::lights(&lamps),
-        emitters: Vec::new(),
+        emitters: emitters::emitters(&ground, &pier, pier.world(-6.0, 0.0, 9.0)),
         grade: Some(look::grade()),
     }
 }
