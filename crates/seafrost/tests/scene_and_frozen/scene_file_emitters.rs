@@ -177,3 +177,17 @@ fn island_emitters_are_in_island_toml() {
     assert_eq!(built_in.emitters.len(), 2);
     assert_eq!(from_file.emitters, built_in.emitters);
 }
+
+/// The `[[emitters]]` example of scenes/README.md loads.
+#[test]
+fn readme_emitters_example_loads() {
+    let readme = std::fs::read_to_string(repo_root().join("scenes/README.md")).unwrap();
+    let at = readme
+        .find("### `[[emitters]]`")
+        .expect("an [[emitters]] section");
+    let start = at + readme[at..].find("```toml\n").expect("a toml example") + 8;
+    let end = start + readme[start..].find("```").unwrap();
+    let s = parse(&format!("{BASE}{}", &readme[start..end]), Path::new(".")).unwrap();
+    assert_eq!(s.emitters.len(), 1);
+    assert_eq!(s.emitters[0].foam, 0.6);
+}
