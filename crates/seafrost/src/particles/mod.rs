@@ -28,9 +28,8 @@
 //!   [`cpu::soft_fade`]; lit by the sun with its cascaded shadow (`sun_shadow_factor`) and the
 //!   sky's hemisphere ambient, fogged as the scene. Additive emitters are drawn first and
 //!   not sorted (their sum does not depend on order); then the alpha-blended emitters, one
-//!   draw each, back to front by their distance from the camera (sorted on the CPU). Within
-//!   an alpha emitter the particles come in the order the atomics appended them, not sorted
-//!   (see docs/PARTICLES.md, "Sorting").
+//!   draw each, back to front by their distance from the camera (sorted on the CPU), each
+//!   list itself back to front by a bitonic sort on the GPU ([`sort`]).
 //!
 //! **When it runs.** `particles.simulate` is skipped without emitters; `particles.draw` also
 //! when no particle can be alive (none born within a lifetime). The counter `particles_live`
@@ -38,6 +37,7 @@
 
 pub mod cpu;
 mod readback;
+pub mod sort;
 
 use crate::frame::{FrameContext, Recorder, names};
 use crate::gpu::Gpu;
@@ -154,6 +154,13 @@ pub struct WaterSurface<'a> {
     pub foam: Option<(&'a ParticleFoam, [f32; 2])>,
 }
 
+/// The camera the alpha lists are sorted for: its position and unit forward axis.
+#[derive(Clone, Copy, Debug)]
+pub struct SortView {
+    pub position: glam::Vec3,
+    pub forward: glam::Vec3,
+}
+
 /// Where each emitter's slots are: additive emitters first, then the alpha ones, each in
 /// scene order.
 #[derive(Clone, Debug, PartialEq)]
@@ -196,6 +203,8 @@ struct Sized {
     layout: Layout,
     particles: wgpu::Buffer,
     instances: wgpu::Buffer,
+    /// The alpha emitters' lists back to front (same layout as `instances`).
+    sorted: wgpu::Buffer,
 }
 
 /// The particle system's pipelines and buffers.
@@ -220,6 +229,9 @@ pub struct Particles {
     indirect: bool,
     /// Particles may be alive this frame (set by the simulation).
     may_draw: bool,
+    sorter: sort::Sorter,
+    /// The alpha lists were sorted this frame (the alpha draws read `Sized::sorted`).
+    sorted: bool,
 }
 
 /// The indirect draws' arguments at the start of a frame, one per emitter: 6 vertices, no
@@ -405,6 +417,8 @@ impl Particles {
             readback: readback::AsyncReadback::new(gpu, "particles.live", ARGS_BYTES),
             indirect,
             may_draw: false,
+            sorter: sort::Sorter::new(gpu),
+            sorted: false,
         }
     }
 
@@ -421,6 +435,12 @@ impl Particles {
     /// The particle slots (`Particle`s, [`Layout::total`] of them), for tests.
     pub fn particle_buffer(&self) -> Option<&wgpu::Buffer> {
         self.sized.as_ref().map(|s| &s.particles)
+    }
+
+    /// The draw lists (`Instance`s in each emitter's slot range) and the alpha lists sorted,
+    /// for tests.
+    pub fn instance_buffers(&self) -> Option<(&wgpu::Buffer, &wgpu::Buffer)> {
+        self.sized.as_ref().map(|s| (&s.instances, &s.sorted))
     }
 
     /// The live count of the latest frame read back (all emitters), if any yet.
@@ -445,17 +465,24 @@ impl Particles {
                 | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let instances = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("particles.instances"),
-            size: n * std::mem::size_of::<Instance>() as u64,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::VERTEX,
-            mapped_at_creation: false,
-        });
+        let instance_buffer = |label| {
+            gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: sort::instance_bytes(n as u32),
+                usage: wgpu::BufferUsages::STORAGE
+                    | wgpu::BufferUsages::VERTEX
+                    | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            })
+        };
+        let instances = instance_buffer("particles.instances");
+        let sorted = instance_buffer("particles.sorted");
         self.sized = Some(Sized {
             emitters: emitters.to_vec(),
             layout,
             particles,
             instances,
+            sorted,
         });
         self.clock.reset();
         self.readback.clear();
@@ -472,6 +499,7 @@ impl Particles {
         emitters: &[Emitter],
         time: f32,
         water: Option<WaterSurface>,
+        view: Option<SortView>,
     ) -> Advance {
         self.readback.collect();
         self.ensure(gpu, emitters);
@@ -558,6 +586,29 @@ impl Particles {
             };
             f.record_decay(gpu, encoder, &FoamParams::new(cam, seconds));
         }
+        // the alpha lists back to front
+        let segments: Vec<(u32, u32, u32)> = emitters
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| e.blend == Blend::Alpha)
+            .map(|(i, _)| (i as u32, sized.layout.ranges[i].0, sized.layout.ranges[i].1))
+            .collect();
+        self.sorted = false;
+        if let Some(v) = view
+            && !segments.is_empty()
+        {
+            self.sorter.record(
+                gpu,
+                encoder,
+                &segments,
+                &sized.instances,
+                &sized.sorted,
+                &self.args_buf,
+                (v.position, v.forward),
+                self.indirect,
+            );
+            self.sorted = true;
+        }
         self.readback.copy_from(encoder, &self.args_buf);
         self.may_draw = emitters.iter().any(|e| {
             e.spawned_before(target)
@@ -586,7 +637,11 @@ impl Particles {
             foam: None,
         }));
         rec.scope(names::PARTICLES_SIMULATE, |enc, stats, _| {
-            self.simulate(ctx.gpu, enc, emitters, ctx.input.time, water);
+            let view = SortView {
+                position: ctx.view.position,
+                forward: ctx.view.forward,
+            };
+            self.simulate(ctx.gpu, enc, emitters, ctx.input.time, water, Some(view));
             stats.ran(names::PARTICLES_SIMULATE);
             stats.counter(LIVE_COUNTER, self.live().unwrap_or(0) as f64);
         });
@@ -643,7 +698,12 @@ impl Particles {
             });
             let from = first as u64 * stride;
             let to = (first + count) as u64 * stride;
-            pass.set_vertex_buffer(0, sized.instances.slice(from..to));
+            let list = if alpha && self.sorted {
+                &sized.sorted
+            } else {
+                &sized.instances
+            };
+            pass.set_vertex_buffer(0, list.slice(from..to));
             if self.indirect {
                 pass.draw_indirect(&self.args_buf, i as u64 * 16);
             } else {

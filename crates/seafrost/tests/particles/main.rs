@@ -8,3 +8,4 @@ mod common;
 
 mod simulate;
 mod soft;
+mod sort;

@@ -77,7 +77,7 @@ fn gpu_run(
     let mut p = Particles::new(gpu, &l.frame);
     for &t in times {
         let mut enc = gpu.device.create_command_encoder(&Default::default());
-        p.simulate(gpu, &mut enc, es, t, water);
+        p.simulate(gpu, &mut enc, es, t, water, None);
         gpu.queue.submit([enc.finish()]);
         p.after_submit();
     }
@@ -279,7 +279,7 @@ fn same_state_at_two_seconds_at_24_and_60_fps() {
     for _ in 0..50 {
         gpu.wait();
         let mut enc = gpu.device.create_command_encoder(&Default::default());
-        p.simulate(&gpu, &mut enc, &es, 2.0, flat);
+        p.simulate(&gpu, &mut enc, &es, 2.0, flat, None);
         gpu.queue.submit([enc.finish()]);
         p.after_submit();
         gpu.wait();
