@@ -1,7 +1,8 @@
 //! # seafrost
 //!
 //! The real-time effects of Crytek's "Crysis Next-Gen Effects" (GDC 2008) on wgpu: a fully
-//! dynamic HDR renderer, water and underwater, frozen surfaces, and post-effects.
+//! dynamic HDR renderer, water and underwater, frozen surfaces, GPU particles, and
+//! post-effects.
 //!
 //! Layers, bottom up (a module uses only the ones below it; see `docs/ARCHITECTURE.md`):
 //! 1. [`gpu`] (device, formats, helpers), [`shaders`], [`camera`] (projection and culling math),
@@ -9,7 +10,7 @@
 //! 2. [`scene`]: what is drawn;
 //! 3. [`frame`]: what every pass of a frame reads (context, targets, the scene on the GPU);
 //! 4. the effects: [`noise`], [`frozen`], [`sky`], [`skin`], [`shadow`], [`scene_pass`],
-//!    [`water`], [`post`];
+//!    [`water`], [`particles`], [`post`];
 //! 5. [`render`]: the renderer, its prepare step and its schedule;
 //! 6. [`scene_file`]: the scene file format (a scene and its render settings) and the
 //!    embedded default scene.

@@ -427,6 +427,12 @@ impl Particles {
         self.indirect
     }
 
+    /// Draw every slot (dead ones at size 0) instead of the counted lists, as on an adapter
+    /// without `INDIRECT_EXECUTION` (for the tests of that path on adapters that have it).
+    pub fn set_direct_draws(&mut self) {
+        self.indirect = false;
+    }
+
     /// The slots' layout of the current emitters.
     pub fn layout(&self) -> Option<&Layout> {
         self.sized.as_ref().map(|s| &s.layout)

@@ -127,3 +127,73 @@ fn alpha_lists_are_back_to_front() {
         eprintln!("emitter {e}: {live} sprites back to front, keys within {worst:.1e}");
     }
 }
+
+/// Without indirect draws (an adapter without `INDIRECT_EXECUTION`) every slot is an instance,
+/// dead ones of size 0, and the sort still puts the live ones first, back to front: the same
+/// sprites as the counted lists.
+#[test]
+fn direct_draws_list_every_slot() {
+    let gpu = gpu();
+    let es = vec![Emitter {
+        position: [0.0, 1.0, 0.0],
+        shape: EmitterShape::Sphere,
+        extent: [3.0, 0.0, 0.0],
+        rate: 900.0,
+        lifetime: 0.7,
+        blend: Blend::Alpha,
+        on_water: OnWater::Die,
+        seed: 8,
+        ..Default::default()
+    }];
+    let view = SortView {
+        position: Vec3::new(0.0, 3.0, 12.0),
+        forward: Vec3::new(0.0, -0.2, -1.0).normalize(),
+    };
+    let flat = Some(WaterSurface {
+        displacement: None,
+        tile: (1.0, 1.0),
+        sea_level: 0.0,
+        foam: None,
+    });
+    let l = seafrost::frame::FrameLayouts::new(&gpu.device);
+    let run = |direct: bool| {
+        let mut p = Particles::new(&gpu, &l.frame);
+        if direct {
+            p.set_direct_draws();
+        }
+        for t in [1.0f32, 1.05] {
+            let mut enc = gpu.device.create_command_encoder(&Default::default());
+            p.simulate(&gpu, &mut enc, &es, t, flat, Some(view));
+            gpu.queue.submit([enc.finish()]);
+            p.after_submit();
+        }
+        let n = p.layout().unwrap().total as usize;
+        let (inst, sorted) = p.instance_buffers().unwrap();
+        (
+            read_instances(&gpu, inst, n),
+            read_instances(&gpu, sorted, n),
+        )
+    };
+    let (_, counted) = run(false);
+    let (every, sorted) = run(true);
+    let live = |v: &[[f32; 12]]| v.iter().filter(|s| s[3] > 0.0).count();
+    let n = live(&every);
+    assert!(n > 300, "{n} live");
+    // the slots' instances: as many live as the counted list holds, first after the sort
+    assert!(sorted[..n].iter().all(|s| s[3] > 0.0) && sorted[n..].iter().all(|s| s[3] == 0.0));
+    let key = |s: &[f32; 12]| (Vec3::new(s[0], s[1], s[2]) - view.position).dot(view.forward);
+    assert!(sorted[..n].windows(2).all(|w| key(&w[0]) >= key(&w[1])));
+    let bits = |v: &[[f32; 12]]| {
+        let mut b: Vec<[u32; 4]> = v
+            .iter()
+            .map(|s| [s[0], s[1], s[2], s[3]].map(f32::to_bits))
+            .collect();
+        b.sort();
+        b
+    };
+    assert!(
+        bits(&sorted[..n]) == bits(&counted[..n]),
+        "not the counted lists' sprites"
+    );
+    assert_no_gpu_errors(&gpu);
+}
