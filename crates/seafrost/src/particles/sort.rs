@@ -18,7 +18,8 @@ use crate::scene::emitter::MAX_EMITTERS;
 
 pub const WGSL: &str = include_str!("sort.wgsl");
 
-/// Byte stride of the passes' (j, k) table (the dynamic offset's alignment).
+/// Byte stride of the passes' (j, k) table (the dynamic offset's alignment; a read-only
+/// storage buffer, see sort.wgsl).
 const PASS_STRIDE: u64 = 256;
 /// Most passes: P up to 2²¹.
 const MAX_PASSES: usize = 21 * 22 / 2;
@@ -67,7 +68,7 @@ impl Sorter {
         let bl = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("particles.sort"),
             entries: &[
-                layout::uniform(0, cs, true),
+                layout::storage_dynamic(0, cs),
                 layout::storage(1, cs, true),
                 layout::storage(2, cs, false),
                 layout::storage(3, cs, true),
@@ -91,9 +92,8 @@ impl Sorter {
                 cache: None,
             })
         };
-        // the table of every pass of the largest sort; a smaller P uses its first passes' ...
-        // no: the passes of P are those of 2P's first log₂P stages, so one table (of the
-        // largest P) serves every P by its first `passes(p).len()` rows
+        // the table of every pass of the largest sort: the passes of P are the first rows of
+        // any larger P's (the stages k = 2 … P), so one table serves every P
         let all = passes(1 << 21);
         debug_assert_eq!(all.len(), MAX_PASSES);
         let mut table = vec![0u8; MAX_PASSES * PASS_STRIDE as usize];
@@ -104,7 +104,7 @@ impl Sorter {
         let passes = d.create_buffer(&wgpu::BufferDescriptor {
             label: Some("particles.sort.passes"),
             size: table.len() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
         gpu.queue.write_buffer(&passes, 0, &table);

@@ -28,7 +28,9 @@ struct Pass {
     jk: vec4u, // j (compare distance), k (size of the sorted runs being merged)
 };
 
-@group(0) @binding(0) var<uniform> pass_: Pass;
+// Read-only storage, not uniform: lavapipe would compile a shader per (j, k) it inlined
+// (docs/RELIABILITY.md, "lavapipe's uniform inlining").
+@group(0) @binding(0) var<storage, read> pass_: Pass;
 @group(0) @binding(1) var<storage, read> info: SortInfo;
 @group(0) @binding(2) var<storage, read_write> entries: array<Entry>;
 @group(0) @binding(3) var<storage, read> instances: array<Instance>;
