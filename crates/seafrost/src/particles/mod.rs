@@ -507,6 +507,8 @@ impl Particles {
         water: Option<WaterSurface>,
         view: Option<SortView>,
     ) -> Advance {
+        // (a scene's emitters are validated: at most MAX_EMITTERS)
+        let emitters = &emitters[..emitters.len().min(MAX_EMITTERS)];
         self.readback.collect();
         self.ensure(gpu, emitters);
         let warm = cpu::warm_steps(emitters).min(MAX_STEPS_PER_FRAME);
@@ -631,7 +633,8 @@ impl Particles {
         water: Option<WaterSurface>,
     ) -> bool {
         let emitters = &ctx.scene.emitters;
-        if emitters.is_empty() {
+        // (`Renderer::new` validated the scene; one changed since is not drawn, never a panic)
+        if emitters.is_empty() || crate::scene::emitter::validate(emitters).is_err() {
             self.sized = None;
             self.may_draw = false;
             return false;

@@ -141,3 +141,48 @@ impl Emitter {
         (c.min(MAX_PARTICLES as f64) as u32).saturating_add(2)
     }
 }
+
+/// Check a scene's emitters: each within its ranges, at most [`MAX_EMITTERS`] of them and
+/// [`MAX_PARTICLES`] slots in all (the scene file reports the same at the line).
+pub fn validate(emitters: &[Emitter]) -> Result<(), String> {
+    if emitters.len() > MAX_EMITTERS {
+        return Err(format!(
+            "{} emitters; a scene has at most {MAX_EMITTERS}",
+            emitters.len()
+        ));
+    }
+    let mut total = 0u64;
+    for (i, e) in emitters.iter().enumerate() {
+        crate::schema::check_at(e, &format!("emitters.{i}"))?;
+        total += e.capacity() as u64;
+    }
+    if total > MAX_PARTICLES as u64 {
+        return Err(format!(
+            "the emitters need {total} particles; a scene may have at most {MAX_PARTICLES}"
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn validate_catches_what_the_gpu_cannot_hold() {
+        assert!(validate(&vec![Emitter::default(); 3]).is_ok());
+        let many = vec![Emitter::default(); MAX_EMITTERS + 1];
+        assert!(validate(&many).unwrap_err().contains("at most 16"));
+        let big = Emitter {
+            rate: 1e6,
+            lifetime: 15.0,
+            ..Default::default()
+        };
+        assert!(validate(&[big]).unwrap_err().contains("at most"));
+        let bad = Emitter {
+            drag: -1.0,
+            ..Default::default()
+        };
+        assert!(validate(&[bad]).unwrap_err().starts_with("emitters.0.drag"));
+    }
+}

@@ -562,6 +562,7 @@ impl Scene {
                 )));
             }
         }
+        emitter::validate(&self.emitters).map_err(SceneError::Invalid)?;
         Ok(())
     }
 
