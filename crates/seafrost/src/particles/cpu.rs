@@ -410,7 +410,7 @@ mod tests {
         assert_ne!(spawn(&e, 5).vel, spawn(&other, 5).vel);
         assert_ne!(spawn(&e, 5).vel, spawn(&e, 6).vel);
         // two systems run the same frames to the same state
-        let mut a = CpuSystem::new(&[e.clone()]);
+        let mut a = CpuSystem::new(std::slice::from_ref(&e));
         let mut b = CpuSystem::new(&[e]);
         for i in 0..30 {
             a.frame(i as f32 / 30.0, &flat);
@@ -465,7 +465,7 @@ mod tests {
                 on_water: OnWater::Ignore,
                 ..fountain()
             };
-            let mut s = CpuSystem::new(&[e.clone()]);
+            let mut s = CpuSystem::new(std::slice::from_ref(&e));
             let cap = e.capacity();
             let mut born = 0u64;
             for n in 0..600u64 {
@@ -487,7 +487,7 @@ mod tests {
     fn frame_rate_independent() {
         let e = fountain();
         let run = |fps: u32| {
-            let mut s = CpuSystem::new(&[e.clone()]);
+            let mut s = CpuSystem::new(std::slice::from_ref(&e));
             for i in 0..=2 * fps {
                 s.frame(i as f32 / fps as f32, &flat);
             }
@@ -498,7 +498,7 @@ mod tests {
         for fps in [30, 60, 144] {
             assert_eq!(run(fps), at24, "{fps} fps");
         }
-        let mut jump = CpuSystem::new(&[e.clone()]);
+        let mut jump = CpuSystem::new(std::slice::from_ref(&e));
         let a = jump.frame(2.0, &flat);
         assert!(a.reset && a.start > 0);
         assert_eq!(jump.particles, at24);
