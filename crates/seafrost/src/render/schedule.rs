@@ -44,6 +44,7 @@ pub const FRAME: &[Node] = &[
     node(names::SKY_LUT, &[], &[SkyLut], |e, _, c, r| e.sky.record_lut(c, r)),
     node(names::SHADOW_SUN, &[Skinned], &[ShadowMaps], |e, _, c, r| e.shadows.record_sun(c, r)),
     node(names::SHADOW_POINTS, &[Skinned], &[ShadowMaps], |e, _, c, r| e.shadows.record_points(c, r)),
+    node(names::PARTICLES_SIMULATE, &[], &[], |e, _, c, r| e.record_particles_simulate(c, r)),
     node(names::PREPASS, &[Skinned], &[Depth, Normal, Id, Velocity], |e, _, c, r| e.scene.record_prepass(c, r)),
     node(names::OPAQUE, &[Depth, ShadowMaps, SkyLut], &[Hdr], |e, _, c, r| e.scene.record_opaque(c, r)),
     node(names::SKY, &[Depth, SkyLut], &[Hdr], |e, _, c, r| e.sky.record(c, r)),
@@ -55,6 +56,7 @@ pub const FRAME: &[Node] = &[
         |e, _, c, r| e.water.as_ref().is_some_and(|w| w.record_surface(c, r))),
     node(names::WATER_VISIBILITY, &[Depth, WaterCopies], &[WaterCopies],
         |e, _, c, r| e.water.as_mut().is_some_and(|w| w.record_visibility(c, r))),
+    node(names::PARTICLES_DRAW, &[Hdr, Depth, ShadowMaps, SkyLut], &[Hdr], |e, _, c, r| e.particles.record_draw(c, r)),
     node(names::UNDERWATER, &[Hdr, Depth], &[Hdr], |e, s, c, r| e.record_underwater(c, r, &s.underwater)),
     node(names::TRANSPARENT, &[Depth, ShadowMaps, SkyLut], &[Hdr], |e, _, c, r| {
         let side = if e.water.is_some() { Side::Near } else { Side::All };
