@@ -10,7 +10,7 @@ use glam::Vec3;
 pub(super) fn emitters(ground: &Ground, pier: &PierFrame, house: Vec3) -> Vec<EmitterDesc> {
     let out = pier.dir * 0.6;
     let spray = Emitter {
-        position: cm3(pier.world(pier.length + 0.3, 0.05, 0.0)),
+        position: cm3(pier.world(pier.length + 0.3, 0.8, 0.0)),
         shape: EmitterShape::Disc,
         extent: [1.4, 0.0, 0.0],
         rate: 260.0,
