@@ -465,6 +465,7 @@ mod tests {
             enabled: false,
             model: WaveModel::Sines,
             sine_count: 17,
+            time_scale: 0.5,
             ocean: OceanParams {
                 size: 32,
                 patch: 50.0,
