@@ -232,6 +232,10 @@ pub fn run(a: &BenchArgs) -> CliResult {
             "cpu_ms": cpu_json,
             "passes": passes_json,
             "counters": counters,
+            "counters_per_frame": counters
+                .iter()
+                .map(|(k, v)| (k.clone(), v / frames.max(1) as f64))
+                .collect::<BTreeMap<_, _>>(),
             "schedule": seafrost::render::schedule::FRAME.iter().map(|n| n.name).collect::<Vec<_>>(),
             "skipped_frames": skipped,
         });
@@ -301,8 +305,14 @@ pub fn run(a: &BenchArgs) -> CliResult {
         for (k, v) in cpu.iter_mut() {
             outln!(out, "cpu {:<24} {} ms", k, f(median(v)));
         }
+        // Totals over the measured frames, and per frame (a live count such as
+        // `particles_live` is read per frame; a sum over frames would mislead).
         for (k, v) in &counters {
-            outln!(out, "counter {k}: {v}");
+            let per = v / frames.max(1) as f64;
+            outln!(
+                out,
+                "counter {k}: {per} per frame ({v} over {frames} frames)"
+            );
         }
         let never: Vec<&str> = skipped
             .iter()

@@ -196,6 +196,14 @@ fn bench_json_has_the_documented_shape() {
     }
     // 9 lights in the courtyard: when all are visible, 3 passes.
     assert!(v["counters"]["light_passes"].as_f64().unwrap() >= 3.0);
+    // Per frame: the totals over the measured frames divided by their number.
+    let frames = v["frames"].as_f64().expect("frames");
+    for (k, total) in v["counters"].as_object().expect("counters") {
+        let per = v["counters_per_frame"][k]
+            .as_f64()
+            .expect("a per-frame counter");
+        assert!((per * frames - total.as_f64().unwrap()).abs() < 1e-6, "{k}");
+    }
 }
 
 #[test]
