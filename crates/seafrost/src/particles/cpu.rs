@@ -64,7 +64,7 @@ pub fn rnd(seed: u32, k: u32, c: u32) -> f32 {
 }
 
 /// A direction, uniform on the sphere, from two uniforms.
-fn sphere_dir(u: f32, v: f32) -> [f32; 3] {
+pub fn sphere_dir(u: f32, v: f32) -> [f32; 3] {
     let z = 2.0 * u - 1.0;
     let r = (1.0 - z * z).max(0.0).sqrt();
     let phi = std::f32::consts::TAU * v;

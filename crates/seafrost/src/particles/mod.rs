@@ -38,6 +38,7 @@
 pub mod cpu;
 mod readback;
 pub mod sort;
+pub mod spray;
 
 use crate::frame::{FrameContext, Recorder, names};
 use crate::gpu::Gpu;
@@ -54,6 +55,8 @@ pub const DRAW_WGSL: &str = include_str!("draw.wgsl");
 pub const MAX_STEPS_PER_FRAME: u32 = 2048;
 /// Name of the live-particle counter in `FrameStats::counters`.
 pub const LIVE_COUNTER: &str = "particles_live";
+/// Name of the counter of this frame's spray bursts ([`spray`]).
+pub const SPRAY_BURSTS_COUNTER: &str = "spray_bursts";
 
 /// Keep in sync with `Emitter` in simulate.wgsl.
 #[repr(C)]
@@ -232,6 +235,12 @@ pub struct Particles {
     sorter: sort::Sorter,
     /// The alpha lists were sorted this frame (the alpha draws read `Sized::sorted`).
     sorted: bool,
+    /// The bursts of the fed emitters ([`spray`]), by emitter index, for the next frame.
+    feeds: Vec<Option<Vec<crate::water::spray::Burst>>>,
+    /// Per fed emitter: particles born since the last reset, and the last step with a birth.
+    fed: Vec<(u64, Option<u64>)>,
+    /// This frame's bursts of every fed emitter ([`spray::BurstGpu`], [`spray::MAX_BURSTS`]).
+    burst_buf: wgpu::Buffer,
 }
 
 /// The indirect draws' arguments at the start of a frame, one per emitter: 6 vertices, no
@@ -259,6 +268,7 @@ impl Particles {
                 layout::storage(5, cs, false),
                 layout::texture(6, cs, wgpu::TextureViewDimension::D2, false),
                 layout::storage(7, cs, false),
+                layout::storage(8, cs, true),
             ],
         });
         let module = gpu.shader(names::PARTICLES_SIMULATE, SIMULATE_WGSL);
@@ -395,6 +405,11 @@ impl Particles {
             },
         );
         let no_foam = util::storage_buffer(gpu, "particles.no_foam", 16);
+        let burst_buf = util::storage_buffer(
+            gpu,
+            "particles.bursts",
+            spray::MAX_BURSTS * std::mem::size_of::<spray::BurstGpu>(),
+        );
         let indirect = gpu
             .adapter
             .get_downlevel_capabilities()
@@ -419,7 +434,21 @@ impl Particles {
             may_draw: false,
             sorter: sort::Sorter::new(gpu),
             sorted: false,
+            feeds: Vec::new(),
+            fed: Vec::new(),
+            burst_buf,
         }
+    }
+
+    /// Feed emitter `i` of the next [`Particles::simulate`] from bursts instead of its rate
+    /// and shape ([`spray`]); `None` entries stay scene emitters. Taken by that frame.
+    pub fn set_feeds(&mut self, feeds: Vec<Option<Vec<crate::water::spray::Burst>>>) {
+        self.feeds = feeds;
+    }
+
+    /// Particles born so far by fed emitter `i` (since the last restart; 0 for others).
+    pub fn fed_born(&self, i: usize) -> u64 {
+        self.fed.get(i).map_or(0, |f| f.0)
     }
 
     /// Whether the draws are indirect (from the atomic counts).
@@ -492,6 +521,7 @@ impl Particles {
         });
         self.clock.reset();
         self.readback.clear();
+        self.fed = vec![(0, None); emitters.len()];
     }
 
     /// Bring the particles of `emitters` to scene time `time` and write the draw lists
@@ -518,12 +548,43 @@ impl Particles {
         let rows = adv.steps as usize + 1;
         let mut table = vec![0u32; rows * MAX_EMITTERS];
         let mut gpu_emitters = [EmitterGpu::default(); MAX_EMITTERS];
+        let feeds = std::mem::take(&mut self.feeds);
+        let mut bursts: Vec<spray::BurstGpu> = Vec::new();
         for (i, e) in emitters.iter().enumerate() {
+            gpu_emitters[i] = EmitterGpu::new(e, sized.layout.ranges[i].0, adv.start);
+            if let Some(Some(list)) = feeds.get(i) {
+                // a fed emitter: this frame's bursts, after its cumulative count
+                let fed = &mut self.fed[i];
+                if adv.reset {
+                    *fed = (0, None);
+                }
+                let cap = e.capacity();
+                let first = bursts.len();
+                let (packed, total) = spray::pack(list, cap, spray::MAX_BURSTS - first);
+                let total = if adv.steps == 0 { 0 } else { total };
+                bursts.extend(packed);
+                for (j, n) in spray::births_table(total, adv.steps, adv.reset)
+                    .into_iter()
+                    .enumerate()
+                {
+                    table[j * MAX_EMITTERS + i] = n;
+                }
+                let g = &mut gpu_emitters[i];
+                g.position[3] = spray::SHAPE_BURSTS;
+                g.extent[0] = first as f32;
+                g.extent[1] = (bursts.len() - first) as f32;
+                g.spawn[0] = fed.0 as u32;
+                g.spawn[1] = (fed.0 % cap as u64) as u32;
+                fed.0 += total as u64;
+                if total > 0 {
+                    fed.1 = Some(adv.start + adv.steps as u64);
+                }
+                continue;
+            }
             let s0 = e.spawned_before(adv.start);
             for j in 0..rows {
                 table[j * MAX_EMITTERS + i] = (e.spawned_before(adv.start + j as u64) - s0) as u32;
             }
-            gpu_emitters[i] = EmitterGpu::new(e, sized.layout.ranges[i].0, adv.start);
         }
         let target = adv.start + adv.steps as u64;
         let frac = (time as f64 - target as f64 * STEP as f64).clamp(0.0, STEP as f64) as f32;
@@ -558,6 +619,9 @@ impl Particles {
         q.write_buffer(&self.emitter_buf, 0, bytemuck::cast_slice(&gpu_emitters));
         q.write_buffer(&self.spawn_buf, 0, bytemuck::cast_slice(&table));
         q.write_buffer(&self.args_buf, 0, bytemuck::cast_slice(&ARGS_CLEAR));
+        if !bursts.is_empty() {
+            q.write_buffer(&self.burst_buf, 0, bytemuck::cast_slice(&bursts));
+        }
         let disp_view = disp.create_view(&Default::default());
         let bind = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some(names::PARTICLES_SIMULATE),
@@ -575,6 +639,7 @@ impl Particles {
                     foam.map_or(&self.no_foam, |(f, _)| &f.counts)
                         .as_entire_binding(),
                 ),
+                entry(8, self.burst_buf.as_entire_binding()),
             ],
         });
         {
@@ -618,25 +683,45 @@ impl Particles {
             self.sorted = true;
         }
         self.readback.copy_from(encoder, &self.args_buf);
-        self.may_draw = emitters.iter().any(|e| {
-            e.spawned_before(target)
-                > e.spawned_before(target.saturating_sub(e.lifetime_steps() as u64))
+        let fed = &self.fed;
+        self.may_draw = emitters.iter().enumerate().any(|(i, e)| {
+            let life = e.lifetime_steps() as u64;
+            if feeds.get(i).is_some_and(|f| f.is_some()) {
+                return fed[i].1.is_some_and(|last| last + life >= target);
+            }
+            e.spawned_before(target) > e.spawned_before(target.saturating_sub(life))
         });
         adv
     }
 
-    /// `particles.simulate`: false (nothing recorded) without emitters.
+    /// `particles.simulate`: false (nothing recorded) without emitters. `spray`: the
+    /// renderer's spray emitters ([`spray`]) and each one's bursts this frame, after the
+    /// scene's emitters (left out when they would pass [`MAX_EMITTERS`]).
     pub fn record_simulate(
         &mut self,
         ctx: &FrameContext,
         rec: &mut Recorder,
         water: Option<WaterSurface>,
+        spray: Option<(&[Emitter], Vec<Vec<crate::water::spray::Burst>>)>,
     ) -> bool {
-        let emitters = &ctx.scene.emitters;
+        let scene = &ctx.scene.emitters;
+        let mut all = scene.clone();
+        let mut bursts = 0;
+        if let Some((es, feeds)) = spray
+            && scene.len() + es.len() <= MAX_EMITTERS
+        {
+            all.extend_from_slice(es);
+            bursts = feeds.iter().map(Vec::len).sum::<usize>();
+            let mut f: Vec<Option<Vec<_>>> = vec![None; scene.len()];
+            f.extend(feeds.into_iter().map(Some));
+            self.set_feeds(f);
+        }
+        let emitters = &all;
         // (`Renderer::new` validated the scene; one changed since is not drawn, never a panic)
         if emitters.is_empty() || crate::scene::emitter::validate(emitters).is_err() {
             self.sized = None;
             self.may_draw = false;
+            self.feeds.clear();
             return false;
         }
         let water = water.or(ctx.scene.sea.enabled.then_some(WaterSurface {
@@ -653,6 +738,7 @@ impl Particles {
             self.simulate(ctx.gpu, enc, emitters, ctx.input.time, water, Some(view));
             stats.ran(names::PARTICLES_SIMULATE);
             stats.counter(LIVE_COUNTER, self.live().unwrap_or(0) as f64);
+            stats.counter(SPRAY_BURSTS_COUNTER, bursts as f64);
         });
         true
     }

@@ -20,8 +20,8 @@ struct Instance {
 
 // Keep in sync with `EmitterGpu` in particles/mod.rs.
 struct Emitter {
-    position: vec4f,        // xyz, shape (0 point, 1 sphere, 2 box, 3 disc)
-    extent: vec4f,          // xyz, velocity spread (m/s)
+    position: vec4f,        // xyz, shape (0 point, 1 sphere, 2 box, 3 disc, 4 fed by bursts)
+    extent: vec4f,          // xyz, velocity spread (m/s); fed: first burst, bursts, ball radius (m)
     velocity: vec4f,        // xyz, drag (1/s)
     gravity: vec4f,         // xyz, restitution
     wind: vec4f,            // xyz, lit
@@ -30,6 +30,13 @@ struct Emitter {
     color1: vec4f,
     slots: vec4u,           // first slot, capacity, lifetime steps, seed
     spawn: vec4u,           // spawn index of the first step's first birth (low 32 bits), the same mod capacity, on_water (0 die, 1 bounce, 2 ignore), foam counts per drowned particle
+};
+
+// A fed emitter's burst (particles/spray.rs `BurstGpu`).
+struct Burst {
+    position: vec4f, // xyz, velocity spread (m/s)
+    velocity: vec4f, // xyz (m/s), unused
+    range: vec4u,    // the frame's first birth that is this burst's, count, unused, unused
 };
 
 // Keep in sync with `SimUniform` in particles/mod.rs.
@@ -58,6 +65,11 @@ const ROW: u32 = 16u;
 @group(0) @binding(6) var displacement: texture_2d<f32>;
 // The water's particle-foam counts (water/particle_foam.rs), toroidal cells around the camera.
 @group(0) @binding(7) var<storage, read_write> foam_counts: array<atomic<u32>>;
+// This frame's bursts of the fed emitters (each emitter's range: extent.x, extent.y).
+@group(0) @binding(8) var<storage, read> bursts: array<Burst>;
+
+// Binary-search steps over a fed emitter's bursts (spray::SEARCH_STEPS).
+const SEARCH_STEPS: u32 = 13u;
 
 fn pcg(v: u32) -> u32 {
     let s = v * 747796405u + 2891336453u;
@@ -77,7 +89,33 @@ fn sphere_dir(u: f32, v: f32) -> vec3f {
     return vec3f(r * cos(phi), z, r * sin(phi));
 }
 
-fn spawn(e: Emitter, k: u32) -> Particle {
+// Particle k, birth r of this frame, of a fed emitter (spray::spawn_burst): the burst whose
+// running sum holds r, by a fixed-length search (no early exit), then a ball around it.
+fn spawn_burst(e: Emitter, k: u32, r: u32) -> Particle {
+    let seed = e.slots.w;
+    var lo = u32(e.extent.x);
+    var hi = lo + u32(e.extent.y);
+    for (var it = 0u; it < SEARCH_STEPS; it = it + 1u) {
+        if (hi - lo > 1u) {
+            let mid = (lo + hi) / 2u;
+            if (bursts[mid].range.x <= r) { lo = mid; } else { hi = mid; }
+        }
+    }
+    let b = bursts[lo];
+    let d = sphere_dir(rnd(seed, k, 1u), rnd(seed, k, 2u));
+    let rad = e.extent.z * pow(rnd(seed, k, 0u), 1.0 / 3.0);
+    let v = sphere_dir(rnd(seed, k, 4u), rnd(seed, k, 5u));
+    let sp = b.position.w * pow(rnd(seed, k, 3u), 1.0 / 3.0);
+    var p: Particle;
+    p.pos = b.position.xyz + d * rad;
+    p.age = 0u;
+    p.vel = b.velocity.xyz + v * sp;
+    p.id = k;
+    return p;
+}
+
+fn spawn(e: Emitter, k: u32, r: u32) -> Particle {
+    if (u32(e.position.w) == 4u) { return spawn_burst(e, k, r); }
     let seed = e.slots.w;
     let shape = u32(e.position.w);
     let x = e.extent.xyz;
@@ -164,7 +202,7 @@ fn simulate(@builtin(global_invocation_id) gid: vec3u) {
         let r1 = spawn_table[(j + 1u) * ROW + ei];
         if (r1 > q) {
             let r = q + cap * ((r1 - 1u - q) / cap);
-            if (r >= r0) { p = spawn(e, e.spawn.x + r); }
+            if (r >= r0) { p = spawn(e, e.spawn.x + r, r); }
         }
         p = step(e, p, h);
     }

@@ -37,6 +37,8 @@ pub struct Effects {
     pub god_rays: crate::water::underwater::god_rays::GodRays,
     /// `particles.simulate` and `particles.draw`: the scene's emitters.
     pub particles: crate::particles::Particles,
+    /// The spray and splashes fed to the particle system (`super::spray`).
+    pub spray: super::spray::SprayState,
     /// Sums of `--motion-reference` sub-frames (created on first use).
     pub reference: Option<Accumulator>,
     /// This frame's look (the scene's looks at the sun's hour, or the settings' override);
@@ -111,7 +113,13 @@ impl Effects {
                 )),
             }
         });
-        self.particles.record_simulate(ctx, rec, water)
+        let spray = (!self.spray.emitters.is_empty()).then(|| {
+            (
+                &self.spray.emitters[..],
+                std::mem::take(&mut self.spray.bursts),
+            )
+        });
+        self.particles.record_simulate(ctx, rec, water, spray)
     }
 
     /// `post.grade` with this frame's look.

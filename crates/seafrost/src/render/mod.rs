@@ -10,6 +10,7 @@ pub mod prepare;
 pub mod renderer;
 pub mod schedule;
 pub mod settings;
+pub mod spray;
 pub mod supersample;
 
 pub use renderer::{FrameInput, RenderError, Renderer};

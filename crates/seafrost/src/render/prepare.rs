@@ -89,7 +89,7 @@ pub fn object_worlds(
 
 /// Objects at `t` and `t − dt` (floating ones on the water first, so that their children — a
 /// boat's cabin, its lantern — follow): object uniforms, bounds, motion and frost. Returns the
-/// states and the world matrices at `t`.
+/// states and the world matrices at `t` and `t − dt`.
 pub fn objects(
     gpu: &Gpu,
     scene: &Scene,
@@ -98,7 +98,7 @@ pub fn objects(
     v: &View,
     (t, tp): (f32, f32),
     frost: &crate::frozen::FrostSettings,
-) -> (Vec<DrawState>, Vec<Mat4>) {
+) -> (Vec<DrawState>, Vec<Mat4>, Vec<Mat4>) {
     let (worlds, prev_worlds) = {
         let now = water.map(|w| w.water.surface_now());
         let before = water.map(|w| w.water.surface_prev());
@@ -170,7 +170,7 @@ pub fn objects(
         });
     }
     g.objects.upload(gpu, g.drawables.len());
-    (states, worlds)
+    (states, worlds, prev_worlds)
 }
 
 /// The sun's cascades over the view, written to the shadow views 0..4.
@@ -476,7 +476,28 @@ pub fn frame<'a>(
         );
     }
     let water = effects.water.as_ref();
-    let (mut draws, worlds) = objects(gpu, scene, g, water, &view, (t, t - dt), &s.frost);
+    let (mut draws, worlds, prev_worlds) =
+        objects(gpu, scene, g, water, &view, (t, t - dt), &s.frost);
+    {
+        let surfaces = water.map(|w| (w.water.surface_now(), w.water.surface_prev()));
+        let o = &s.water.ocean;
+        effects.spray.prepare(&super::spray::SprayInputs {
+            scene,
+            settings: &s.spray,
+            wind: (
+                o.wind_speed as f32,
+                [o.wind_dir[0] as f32, o.wind_dir[1] as f32],
+            ),
+            water: surfaces
+                .as_ref()
+                .map(|(a, b)| (a as &dyn seafrost_ocean::WaterSurface, b as _)),
+            worlds: &worlds,
+            prev_worlds: &prev_worlds,
+            camera: view.position,
+            frame: frames,
+            dt,
+        });
+    }
     let cascades = cascades(g, &view, &sun, &s.shadows);
     let (lights, shadow_slots, light_batches) =
         lights(gpu, scene, g, &view, t, &worlds, &s.shadows);

@@ -154,6 +154,7 @@ impl Renderer {
             underwater: crate::water::underwater::pass::UnderwaterPass::new(gpu, &l.frame),
             god_rays: crate::water::underwater::god_rays::GodRays::new(gpu, &l.frame),
             particles: crate::particles::Particles::new(gpu, &l.frame),
+            spray: Default::default(),
             reference: None,
             look: None,
             keep_ldr: false,
@@ -269,6 +270,16 @@ impl Renderer {
     /// without water).
     pub fn water_surface(&self) -> Option<crate::water::WaterNow<'_>> {
         self.effects.water.as_ref().map(|w| w.water.surface_now())
+    }
+
+    /// The particle system (its live count and the spray's births, for tests).
+    pub fn particles(&self) -> &crate::particles::Particles {
+        &self.effects.particles
+    }
+
+    /// The spray of the last frame: its emitters (after the scene's) and bursts.
+    pub fn spray(&self) -> &crate::render::spray::SprayState {
+        &self.effects.spray
     }
 
     pub fn hdr(&self) -> &wgpu::Texture {

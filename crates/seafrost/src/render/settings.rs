@@ -103,6 +103,8 @@ render_settings! {
         /// Underwater: the medium, the waterline, god rays and the lens
         /// (`crate::water::underwater`).
         underwater: crate::water::underwater::UnderwaterSettings,
+        /// Spray and splashes from the water (`crate::water::spray`, `crate::particles::spray`).
+        spray: crate::water::spray::SpraySettings,
     }
 }
 
@@ -188,7 +190,7 @@ mod tests {
         }
         let mut v = Keys(Vec::new());
         RenderSettings::default().panels(&mut v);
-        assert_eq!(v.0.len(), 11, "{:?}", v.0);
+        assert_eq!(v.0.len(), 12, "{:?}", v.0);
     }
 
     /// Every settings struct: keys once, a label and a range each, defaults in range.
@@ -208,6 +210,7 @@ mod tests {
         schema_is_sound::<crate::post::fxaa::AntialiasingSettings>();
         schema_is_sound::<crate::post::taa::TaaSettings>();
         schema_is_sound::<crate::water::underwater::UnderwaterSettings>();
+        schema_is_sound::<crate::water::spray::SpraySettings>();
         RenderSettings::default().validate().unwrap();
     }
 

@@ -48,49 +48,54 @@ pub struct Burst {
     pub count: u32,
 }
 
-/// The spray's settings (`[render.spray]`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SpraySettings {
-    /// Crest spray on.
-    pub crests: bool,
-    /// Compression below which a crest breaks (J), as the wave foam's `foam_jacobian`.
-    pub crest_jacobian: f32,
-    /// Wind below which no spray leaves the crests, m/s.
-    pub crest_wind: f32,
-    /// Crest spray particles per sample at full strength.
-    pub crest_count: f32,
-    /// Spacing of the crest samples, m.
-    pub crest_spacing: f32,
-    /// Radius around the camera where crests are sampled, m.
-    pub crest_radius: f32,
-    /// Splashes at hulls and on entry on.
-    pub splashes: bool,
-    /// Relative vertical speed below which a hull point throws nothing, m/s.
-    pub impact_speed: f32,
-    /// Splash particles per m/s above `impact_speed`.
-    pub splash_count: f32,
-    /// Surf spray on.
-    pub surf: bool,
-    /// Rise speed of the water at a shore point above which it throws surf, m/s.
-    pub surf_speed: f32,
+crate::settings_struct! {
+    /// The spray's settings (`[render.spray]`): the spray and splashes the renderer feeds to
+    /// its internal spray emitters (`crate::particles::spray`) when the scene has water.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct SpraySettings in "spray" {
+        /// Spray and splashes at all (with water in the scene).
+        pub enabled: bool = true => "enabled";
+        /// Crest spray on.
+        pub crests: bool = true => "crest spray";
+        /// Compression below which a crest breaks (J), as the wave foam's `foam_jacobian`.
+        pub crest_jacobian: f32 = 0.35 => "crest Jacobian", range(-1.0, 1.0);
+        /// Wind below which no spray leaves the crests, m/s.
+        pub crest_wind: f32 = 6.0 => "crest wind (m/s)", range(0.1, 60.0);
+        /// Crest spray particles per sample at full strength (per 1/30 s).
+        pub crest_count: f32 = 12.0 => "crest count", range(0.0, 1000.0);
+        /// Spacing of the crest samples, m.
+        pub crest_spacing: f32 = 4.0 => "crest spacing (m)", range(0.5, 100.0);
+        /// Radius around the camera where crests are sampled, m.
+        pub crest_radius: f32 = 80.0 => "crest radius (m)", range(1.0, 1000.0);
+        /// Splashes at hulls and on entry on.
+        pub splashes: bool = true => "splashes";
+        /// Relative vertical speed below which a hull point throws nothing, m/s.
+        pub impact_speed: f32 = 0.6 => "impact speed (m/s)", range(0.0, 50.0);
+        /// Splash particles per m/s above `impact_speed` (per 1/30 s).
+        pub splash_count: f32 = 60.0 => "splash count", range(0.0, 10000.0);
+        /// Surf spray on.
+        pub surf: bool = true => "surf";
+        /// Rise speed of the water at a shore point above which it throws surf, m/s.
+        pub surf_speed: f32 = 0.4 => "surf speed (m/s)", range(0.0, 50.0);
+    }
 }
 
-impl Default for SpraySettings {
-    fn default() -> Self {
-        SpraySettings {
-            crests: true,
-            crest_jacobian: 0.35,
-            crest_wind: 6.0,
-            crest_count: 12.0,
-            crest_spacing: 4.0,
-            crest_radius: 80.0,
-            splashes: true,
-            impact_speed: 0.6,
-            splash_count: 60.0,
-            surf: true,
-            surf_speed: 0.4,
-        }
-    }
+impl crate::schema::Panel for SpraySettings {
+    const TITLE: &'static str = "Spray";
+    const ROWS: &'static [crate::schema::Row] = {
+        use crate::schema::Row;
+        &[
+            Row::Keys(&["enabled", "crests", "splashes", "surf"]),
+            Row::Keys(&[
+                "crest_jacobian",
+                "crest_wind",
+                "crest_count",
+                "crest_spacing",
+                "crest_radius",
+            ]),
+            Row::Keys(&["impact_speed", "splash_count", "surf_speed"]),
+        ]
+    };
 }
 
 /// A hash in [0, 1) of three integers (PCG-style mixing).

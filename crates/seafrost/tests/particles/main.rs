@@ -9,3 +9,4 @@ mod common;
 mod simulate;
 mod soft;
 mod sort;
+mod spray;

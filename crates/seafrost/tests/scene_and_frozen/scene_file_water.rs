@@ -496,3 +496,51 @@ fn underwater_table_arrives_and_its_errors_are_located() {
         &["unknown field", "distorsion"],
     );
 }
+
+const SPRAY: &str = r#"
+[render.spray]
+crests = false
+impact_speed = 1.5
+splash_count = 30.0
+surf_speed = 0.8
+"#;
+
+/// `[render.spray]` (issue 13 part 3): the values arrive, `enabled` defaults to true, and a
+/// bad value is named with its line, its field and its range.
+#[test]
+fn spray_table_arrives_and_its_errors_are_located() {
+    let r = &parse_loaded(&format!("{BASE}{SPRAY}"), Path::new("."))
+        .unwrap()
+        .settings;
+    let s = &r.spray;
+    assert!(s.enabled && !s.crests && s.splashes && s.surf);
+    assert_eq!(s.impact_speed, 1.5);
+    assert_eq!(s.splash_count, 30.0);
+    assert_eq!(s.surf_speed, 0.8);
+    let with = |from: &str, to: &str| format!("{BASE}{SPRAY}").replacen(from, to, 1);
+    let d = Path::new(".");
+    expect_error(
+        &with("impact_speed = 1.5", "impact_speed = -1.0"),
+        d,
+        "impact_speed = -1.0",
+        &["spray.impact_speed", "out of range"],
+    );
+    expect_error(
+        &with("splash_count = 30.0", "splash_count = 1e9"),
+        d,
+        "splash_count = 1e9",
+        &["spray.splash_count", "out of range"],
+    );
+    expect_error(
+        &with("crests = false", "crests = 3"),
+        d,
+        "crests = 3",
+        &["crests"],
+    );
+    expect_error(
+        &with("surf_speed = 0.8", "surf_sped = 0.8"),
+        d,
+        "surf_sped = 0.8",
+        &["unknown field", "surf_sped"],
+    );
+}
