@@ -535,7 +535,7 @@ fn spray_table_arrives_and_its_errors_are_located() {
         &with("crests = false", "crests = 3"),
         d,
         "crests = 3",
-        &["crests"],
+        &["expected a boolean"],
     );
     expect_error(
         &with("surf_speed = 0.8", "surf_sped = 0.8"),
