@@ -113,12 +113,8 @@ impl Effects {
                 )),
             }
         });
-        let spray = (!self.spray.emitters.is_empty()).then(|| {
-            (
-                &self.spray.emitters[..],
-                std::mem::take(&mut self.spray.bursts),
-            )
-        });
+        let spray = (!self.spray.emitters.is_empty())
+            .then(|| (&self.spray.emitters[..], self.spray.bursts.clone()));
         self.particles.record_simulate(ctx, rec, water, spray)
     }
 

@@ -265,7 +265,6 @@ impl Renderer {
         self.targets.current(Slot::Output).expect("a pair").0
     }
 
-    /// The HDR scene colour of the last frame (linear, before exposure).
     /// The water surface of the last frame, as physics samples it and as it was drawn (None
     /// without water).
     pub fn water_surface(&self) -> Option<crate::water::WaterNow<'_>> {
@@ -282,6 +281,7 @@ impl Renderer {
         &self.effects.spray
     }
 
+    /// The HDR scene colour of the last frame (linear, before exposure).
     pub fn hdr(&self) -> &wgpu::Texture {
         self.targets.current(Slot::Hdr).expect("a pair").0
     }

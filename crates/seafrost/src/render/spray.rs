@@ -3,7 +3,8 @@
 //! system (`crate::particles::spray`) when `[render.spray] enabled` and the scene has a sea.
 //!
 //! What raises them: crest spray around the camera in the ocean's wind; hull splashes at
-//! every floating object's waterline (the island's boat throws them at its bow); entry
+//! every floating object's waterline, and bow spray where its bow cuts through the water
+//! (the island's boat throws it); entry
 //! splashes where an animated object's lowest vertex crosses the surface downward; surf at
 //! the points where static geometry crosses the sea plane (found once per renderer). The
 //! water is the water pass's CPU ocean at t and t − dt (`Water::surface_now`/`surface_prev`),
@@ -127,6 +128,8 @@ impl SprayState {
         }
         let hull = ws::hull_points(i.scene, i.worlds, i.prev_worlds);
         all.extend(ws::hull_bursts(now, before, &hull, s, i.dt));
+        let bows: Vec<HullPoint> = hull.iter().step_by(ws::POINTS_PER_HULL).copied().collect();
+        all.extend(ws::bow_bursts(now, &bows, s, i.dt));
         for p in lowest_points(i.scene, i.worlds, i.prev_worlds) {
             all.extend(ws::entry_bursts(now, before, p, s, i.dt));
         }

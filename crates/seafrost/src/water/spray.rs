@@ -16,6 +16,12 @@
 //!   frame of the point's pose and the CPU ocean's height at t and t − dt. A point that drives
 //!   down into the water faster than `impact_speed` throws a splash whose count grows with
 //!   the excess speed and whose spray rises at a fraction of it.
+//! - **Bows cutting the water** ([`bow_bursts`]): a floating object's bow point moving
+//!   horizontally through the water (its velocity less the surface's) faster than
+//!   `bow_speed` throws spray to both sides, rising with the excess. A boat floating on the
+//!   waves' best-fit plane follows them, so its relative vertical speed seldom passes
+//!   `impact_speed` (none in 3 s of the island's boat); its own way through the water is
+//!   what throws a moving boat's bow spray.
 //! - **Objects entering the water** ([`entry_bursts`]): an object whose lowest point was above
 //!   the surface a frame ago and is below it now, moving down, splashes a ring.
 //! - **Surf** ([`surf_bursts`]): fixed points along the shore (the beach's waterline, rocks in
@@ -73,6 +79,11 @@ crate::settings_struct! {
         pub impact_speed: f32 = 0.6 => "impact speed (m/s)", range(0.0, 50.0);
         /// Splash particles per m/s above `impact_speed` (per 1/30 s).
         pub splash_count: f32 = 60.0 => "splash count", range(0.0, 10000.0);
+        /// Horizontal speed of a hull's bow through the water above which it throws a bow
+        /// wave's spray, m/s.
+        pub bow_speed: f32 = 1.5 => "bow speed (m/s)", range(0.0, 50.0);
+        /// Bow spray particles per m/s above `bow_speed` (per 1/30 s).
+        pub bow_count: f32 = 20.0 => "bow count", range(0.0, 10000.0);
         /// Surf spray on.
         pub surf: bool = true => "surf";
         /// Rise speed of the water at a shore point above which it throws surf, m/s.
@@ -93,7 +104,8 @@ impl crate::schema::Panel for SpraySettings {
                 "crest_spacing",
                 "crest_radius",
             ]),
-            Row::Keys(&["impact_speed", "splash_count", "surf_speed"]),
+            Row::Keys(&["impact_speed", "splash_count", "bow_speed", "bow_count"]),
+            Row::Keys(&["surf_speed"]),
         ]
     };
 }
@@ -220,6 +232,53 @@ pub fn hull_bursts(
             spread: 0.5 + 0.3 * excess,
             count,
         });
+    }
+    out
+}
+
+/// Points [`hull_points`] gives per floating object (the bow first).
+pub const POINTS_PER_HULL: usize = 6;
+
+/// Bow spray: for each bow point (now, a frame ago) moving horizontally through the water
+/// faster than `s.bow_speed`, two bursts thrown forward, out to each side and up.
+pub fn bow_bursts(
+    now: &dyn WaterSurface,
+    bows: &[HullPoint],
+    s: &SpraySettings,
+    dt: f32,
+) -> Vec<Burst> {
+    if !s.splashes {
+        return vec![];
+    }
+    let mut out = vec![];
+    for p in bows {
+        let smp = now.sample(p.now.x, p.now.z);
+        let water = smp.velocity.map(Vec3::from).unwrap_or(Vec3::ZERO);
+        let v = (p.now - p.before) / dt.max(1e-4) - water;
+        let v = Vec3::new(v.x, 0.0, v.z);
+        let speed = v.length();
+        let excess = speed - s.bow_speed;
+        if !(excess > 0.0) {
+            continue;
+        }
+        let count = (s.bow_count * excess * dt * 30.0).round() as u32;
+        if count == 0 {
+            continue;
+        }
+        let fwd = v / speed;
+        let side = Vec3::new(-fwd.z, 0.0, fwd.x);
+        let h = Vec3::new(p.now.x, smp.position[1], p.now.z);
+        for sign in [-1.0f32, 1.0] {
+            out.push(Burst {
+                kind: BurstKind::Hull,
+                position: h + side * sign * 0.3,
+                velocity: fwd * (0.5 * speed)
+                    + side * sign * (0.35 * speed)
+                    + Vec3::Y * (0.8 + 0.4 * excess),
+                spread: 0.3 + 0.15 * excess,
+                count: count.div_ceil(2),
+            });
+        }
     }
     out
 }
@@ -413,6 +472,35 @@ mod tests {
         for w in counts.windows(2) {
             assert!(w[1] > w[0], "{counts:?}");
         }
+    }
+
+    #[test]
+    fn bow_spray_rises_with_the_bow_speed_through_the_water() {
+        let s = SpraySettings::default();
+        let sea = Flat { h: 0.0, j: 1.0 };
+        let dt = 1.0 / 30.0;
+        let at = |v: f32| HullPoint {
+            now: Vec3::new(v * dt, 0.0, 0.0),
+            before: Vec3::ZERO,
+        };
+        let total = |v: f32| -> u32 {
+            bow_bursts(&sea, &[at(v)], &s, dt)
+                .iter()
+                .map(|b| b.count)
+                .sum()
+        };
+        assert_eq!(total(0.0), 0);
+        assert_eq!(total(s.bow_speed * 0.9), 0);
+        let counts: Vec<u32> = [2.5, 4.0, 8.0].map(total).to_vec();
+        assert!(
+            counts[0] > 0 && counts[0] < counts[1] && counts[1] < counts[2],
+            "{counts:?}"
+        );
+        // thrown to both sides of the way, forward and up
+        let b = bow_bursts(&sea, &[at(4.0)], &s, dt);
+        assert_eq!(b.len(), 2);
+        assert!(b[0].velocity.z * b[1].velocity.z < 0.0 && b[0].velocity.x > 0.0);
+        assert!(b.iter().all(|b| b.velocity.y > 0.0));
     }
 
     #[test]

@@ -176,3 +176,73 @@ fn splash_counts_rise_with_impact_speed() {
         assert!(w[1].0 > w[0].0 && w[1].1 > w[0].1, "{runs:?}");
     }
 }
+
+/// The island's boat throws spray at its bow: over 3 s of its circuit (30 fps, from 4 s),
+/// its bow cuts the water faster than `bow_speed` (hull bursts) on most frames, the
+/// splash emitter is born particles, and at the end live splash particles (read back from the
+/// GPU) lie within 4 m (horizontally) of the bow, more than 10 m from any surf point.
+#[test]
+fn the_island_boat_throws_spray_at_its_bow() {
+    let gpu = gpu();
+    let seafrost::scene_file::Loaded { scene, settings } = seafrost::scene_file::island::island();
+    let boat = scene
+        .objects
+        .iter()
+        .position(|o| o.name == "boat")
+        .expect("the island has its boat");
+    let mut r = Renderer::new(&gpu, &scene, (64, 36), settings).unwrap();
+    let (start, frames) = (4.0, 90);
+    let mut hull_frames = 0;
+    let mut near_bow = 0;
+    let mut last_t = start;
+    for i in 0..frames {
+        let input = FrameInput::from_scene(&scene, start, i, 30.0, false);
+        r.render(&gpu, &scene, &input).unwrap();
+        last_t = input.time;
+        if r.spray()
+            .bursts
+            .first()
+            .is_some_and(|b| b.iter().any(|b| b.kind == BurstKind::Hull))
+        {
+            hull_frames += 1;
+        }
+    }
+    assert_no_gpu_errors(&gpu);
+    let splash = scene.emitters.len();
+    let born = r.particles().fed_born(splash);
+    let surface = r.water_surface().expect("the island has water");
+    let worlds = seafrost::render::prepare::object_worlds(
+        &scene,
+        last_t,
+        Some(&surface as &dyn seafrost_ocean::WaterSurface),
+    );
+    let f = scene.objects[boat].floating.as_ref().unwrap();
+    let bow = worlds[boat].transform_point3(Vec3::new(f.half_extents[0], f.draft, 0.0));
+    // nothing else throws spray there: the nearest surf point is far
+    let shore = seafrost::water::spray::shore_points(&scene, scene.sea.level, 3.0);
+    let nearest = shore
+        .iter()
+        .map(|p| (*p - bow).length())
+        .fold(f32::INFINITY, f32::min);
+    assert!(nearest > 10.0, "a shore point {nearest} m from the bow");
+    let (first, cap) = r.particles().layout().unwrap().ranges[splash];
+    let all = read_particles(&gpu, r.particles());
+    let mut live = 0;
+    for p in &all[first as usize..(first + cap) as usize] {
+        if p.alive() {
+            live += 1;
+            let d = Vec3::from(p.pos) - bow;
+            if d.x.hypot(d.z) < 4.0 {
+                near_bow += 1;
+            }
+        }
+    }
+    eprintln!(
+        "island: {hull_frames} of {frames} frames with hull splashes, {born} born, {live} live, {near_bow} within 4 m of the bow at {bow}"
+    );
+    assert!(
+        hull_frames > 0 && born > 0,
+        "{hull_frames} frames, {born} born"
+    );
+    assert!(near_bow > 0, "{near_bow} near the bow of {live} live");
+}
