@@ -107,11 +107,13 @@ pub fn mist_emitter(wind: [f32; 2]) -> Emitter {
     }
 }
 
-/// Which spray emitter a burst feeds: 0 splash (hulls, entries, surf), 1 mist (crests).
+/// Which spray emitter a burst feeds: 0 splash (hulls, entries), 1 mist (crests and surf:
+/// the surf's spray reads as a white haze along the shore, which the splash's drops, a few
+/// centimetres across, do not give at the tens of metres the shore is seen from).
 pub fn feed_of(kind: BurstKind) -> usize {
     match kind {
-        BurstKind::Crest => 1,
-        BurstKind::Hull | BurstKind::Entry | BurstKind::Surf => 0,
+        BurstKind::Crest | BurstKind::Surf => 1,
+        BurstKind::Hull | BurstKind::Entry => 0,
     }
 }
 
