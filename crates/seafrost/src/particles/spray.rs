@@ -31,7 +31,7 @@ use super::cpu::{self, Particle, STEP};
 /// Most bursts of all fed emitters in one frame (the rest are dropped).
 pub const MAX_BURSTS: usize = 4096;
 /// Slots of each spray emitter.
-pub const SPRAY_CAPACITY: u32 = 16384;
+pub const SPRAY_CAPACITY: u32 = 8192;
 /// Binary-search steps over a fed emitter's bursts (`ceil(log2(MAX_BURSTS)) + 1`).
 pub const SEARCH_STEPS: u32 = 13;
 /// `position.w` of a fed emitter on the GPU (the shapes are 0 to 3).
