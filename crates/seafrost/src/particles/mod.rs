@@ -31,6 +31,10 @@
 //!   draw each, back to front by their distance from the camera (sorted on the CPU), each
 //!   list itself back to front by a bitonic sort on the GPU ([`sort`]).
 //!
+//! * **Spray** ([`spray`]): emitters fed by a per-frame list of bursts instead of a rate and a
+//!   shape (the renderer's spray and splashes, `crate::render::spray`); their birth counter is
+//!   kept here across frames ([`Particles::set_feeds`]).
+//!
 //! **When it runs.** `particles.simulate` is skipped without emitters; `particles.draw` also
 //! when no particle can be alive (none born within a lifetime). The counter `particles_live`
 //! is the GPU's count, read back without stalling (a frame or two late).

@@ -55,9 +55,9 @@ pub fn lowest_points(scene: &Scene, worlds: &[Mat4], prev: &[Mat4]) -> Vec<HullP
     let mut out = vec![];
     for (i, o) in scene.objects.iter().enumerate() {
         let animated = !matches!(o.animation, crate::scene::Animation::None)
-            || o.parent.is_some_and(|p| {
-                !matches!(scene.objects[p].animation, crate::scene::Animation::None)
-            });
+            || o.parent
+                .and_then(|p| scene.objects.get(p))
+                .is_some_and(|p| !matches!(p.animation, crate::scene::Animation::None));
         if !animated || o.floating.is_some() || o.skin.is_some() {
             continue;
         }
