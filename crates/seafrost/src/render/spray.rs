@@ -102,7 +102,7 @@ impl SprayState {
     pub fn prepare(&mut self, i: &SprayInputs) -> bool {
         let s = i.settings;
         self.bursts.clear();
-        if !s.enabled || !i.scene.sea.enabled || !(i.dt > 0.0) {
+        if !s.enabled || !i.scene.sea.enabled || i.dt.is_nan() || i.dt <= 0.0 {
             self.emitters.clear();
             return false;
         }

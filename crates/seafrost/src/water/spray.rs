@@ -258,7 +258,7 @@ pub fn bow_bursts(
         let v = Vec3::new(v.x, 0.0, v.z);
         let speed = v.length();
         let excess = speed - s.bow_speed;
-        if !(excess > 0.0) {
+        if excess.is_nan() || excess <= 0.0 {
             continue;
         }
         let count = (s.bow_count * excess * dt * 30.0).round() as u32;
