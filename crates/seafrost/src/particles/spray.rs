@@ -250,3 +250,66 @@ impl FedCpu {
         self.particles.iter().filter(|p| p.alive()).count()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    fn burst(count: u32) -> Burst {
+        Burst {
+            kind: BurstKind::Hull,
+            position: Vec3::new(0.0, 1.0, 0.0),
+            velocity: Vec3::ZERO,
+            spread: 0.1,
+            count,
+        }
+    }
+
+    /// Births spread evenly over a frame's steps, all in the last step after a restart, none
+    /// without a step; a frame never births more than the capacity.
+    #[test]
+    fn births_table_and_the_capacity() {
+        assert_eq!(births_table(10, 4, false), vec![0, 2, 5, 7, 10]);
+        assert_eq!(births_table(10, 4, true), vec![0, 0, 0, 0, 10]);
+        assert_eq!(births_table(10, 0, false), vec![0]);
+        let (packed, total) = pack(&[burst(5000), burst(5000)], 8192, MAX_BURSTS);
+        assert_eq!(total, 8192);
+        assert_eq!(packed[1].range, [5000, 3192, 0, 0]);
+        for r in [0, 4999, 5000, 8191] {
+            assert_eq!(burst_of(&packed, r), (r >= 5000) as usize);
+        }
+    }
+
+    /// More births within a lifetime than slots: the newest take the slots of the oldest, which
+    /// were still alive (the stated behaviour), and no birth is lost.
+    #[test]
+    fn the_oldest_live_spray_is_overwritten() {
+        let e = Emitter {
+            gravity: [0.0; 3],
+            on_water: OnWater::Ignore,
+            ..splash_emitter()
+        };
+        let cap = e.capacity();
+        assert_eq!(cap, SPRAY_CAPACITY);
+        let mut s = FedCpu::new(&e);
+        s.frame(1.0, &[burst(6000)], &|_, _| None);
+        s.frame(1.0 + 1.0 / 30.0, &[burst(6000)], &|_, _| None);
+        assert_eq!(s.born, 12000);
+        assert_eq!(s.live(), cap as usize);
+        // slots 0..3808 now hold births 8192..12000; the rest still the first frame's
+        let ids: Vec<u32> = s.particles.iter().map(|p| p.id).collect();
+        assert!(
+            ids[..3808]
+                .iter()
+                .enumerate()
+                .all(|(i, &k)| k == 8192 + i as u32)
+        );
+        assert!(
+            ids[3808..6000]
+                .iter()
+                .enumerate()
+                .all(|(i, &k)| k == 3808 + i as u32)
+        );
+    }
+}

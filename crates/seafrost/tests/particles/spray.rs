@@ -43,8 +43,9 @@ fn bursts(i: u32) -> Vec<Burst> {
         .collect()
 }
 
-/// The GPU spawns from bursts as the twin does: over 40 frames at 30 fps (2, 4 or 5 steps
-/// each) after a first frame that restarts the clock at 1 s, with frames of no bursts, every
+/// The GPU spawns from bursts as the twin does: over 40 frames at 30 fps (4 steps each) after
+/// a first frame that restarts the clock at 1 s, with frames of no bursts and a jump back to
+/// 0.5 s at frame 25 (a restart: slots cleared, the counter from 0), every
 /// slot holds the same particle (age and spawn index), position and velocity within 0.1 mm
 /// and 0.1 mm/s (the tolerance of the scene emitters' twin test: f32 rounding and the GPU's
 /// sin, cos, pow), and the births counted are the bursts' sums.
@@ -63,13 +64,17 @@ fn gpu_spawns_from_bursts_as_the_cpu_twin() {
     };
     let mut expect = 0u64;
     for i in 0..40u32 {
-        let t = 1.0 + i as f32 / 30.0;
-        let b = bursts(i);
-        if i > 0 {
-            expect += b.iter().map(|b| b.count as u64).sum::<u64>();
+        // a jump back in time at frame 25 restarts the clock and the birth counter
+        let t = if i < 25 {
+            1.0 + i as f32 / 30.0
         } else {
-            expect = b.iter().map(|b| b.count as u64).sum();
+            0.5 + (i - 25) as f32 / 30.0
+        };
+        let b = bursts(i);
+        if i == 0 || i == 25 {
+            expect = 0;
         }
+        expect += b.iter().map(|b| b.count as u64).sum::<u64>();
         p.set_feeds(vec![Some(b.clone())]);
         let mut enc = gpu.device.create_command_encoder(&Default::default());
         p.simulate(
