@@ -700,7 +700,8 @@ impl Particles {
 
     /// `particles.simulate`: false (nothing recorded) without emitters. `spray`: the
     /// renderer's spray emitters ([`spray`]) and each one's bursts this frame, after the
-    /// scene's emitters (left out when they would pass [`MAX_EMITTERS`]).
+    /// scene's emitters (left out when they would pass [`MAX_EMITTERS`] or
+    /// [`crate::scene::emitter::MAX_PARTICLES`]).
     pub fn record_simulate(
         &mut self,
         ctx: &FrameContext,
@@ -715,10 +716,15 @@ impl Particles {
             && scene.len() + es.len() <= MAX_EMITTERS
         {
             all.extend_from_slice(es);
-            bursts = feeds.iter().map(Vec::len).sum::<usize>();
-            let mut f: Vec<Option<Vec<_>>> = vec![None; scene.len()];
-            f.extend(feeds.into_iter().map(Some));
-            self.set_feeds(f);
+            // (a scene near MAX_PARTICLES keeps its own emitters and goes without spray)
+            if crate::scene::emitter::validate(&all).is_ok() {
+                bursts = feeds.iter().map(Vec::len).sum::<usize>();
+                let mut f: Vec<Option<Vec<_>>> = vec![None; scene.len()];
+                f.extend(feeds.into_iter().map(Some));
+                self.set_feeds(f);
+            } else {
+                all.truncate(scene.len());
+            }
         }
         let emitters = &all;
         // (`Renderer::new` validated the scene; one changed since is not drawn, never a panic)
