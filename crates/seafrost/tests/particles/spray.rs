@@ -200,10 +200,21 @@ fn the_island_boat_throws_spray_at_its_bow() {
     let mut hull_frames = 0;
     let mut near_bow = 0;
     let mut last_t = start;
+    // particles asked for by kind: crest, hull (and bow), entry, surf
+    let mut kinds = [0u32; 4];
     for i in 0..frames {
         let input = FrameInput::from_scene(&scene, start, i, 30.0, false);
         r.render(&gpu, &scene, &input).unwrap();
         last_t = input.time;
+        for b in r.spray().bursts.iter().flatten() {
+            let k = match b.kind {
+                BurstKind::Crest => 0,
+                BurstKind::Hull => 1,
+                BurstKind::Entry => 2,
+                BurstKind::Surf => 3,
+            };
+            kinds[k] += b.count;
+        }
         if r.spray()
             .bursts
             .first()
@@ -243,11 +254,87 @@ fn the_island_boat_throws_spray_at_its_bow() {
         }
     }
     eprintln!(
-        "island: {hull_frames} of {frames} frames with hull splashes, {born} born, {live} live, {near_bow} within 4 m of the bow at {bow}"
+        "island: {hull_frames} of {frames} frames with hull splashes, {born} born, {live} live, {near_bow} within 4 m of the bow at {bow}; asked for by kind (crest, hull, entry, surf) {kinds:?}"
     );
     assert!(
         hull_frames > 0 && born > 0,
         "{hull_frames} frames, {born} born"
     );
     assert!(near_bow > 0, "{near_bow} near the bow of {live} live");
+}
+
+/// Crest spray in a gale: over the FFT sea at 20 m/s wind (choppiness 1.6), crests break
+/// around the camera (J below `crest_jacobian`, here 0.6), the mist emitter is born
+/// particles, and they drift downwind (their mean velocity along the wind is positive). With
+/// the default 0.35 the island's 9 m/s sea breaks nowhere in 3 s (the island test's tally).
+#[test]
+fn crests_throw_spray_downwind_in_a_gale() {
+    let gpu = gpu();
+    let mut s = Scene {
+        name: "gale".into(),
+        ..Default::default()
+    };
+    s.sea.enabled = true;
+    s.camera = Camera {
+        fov_y_deg: 60.0,
+        near: 0.1,
+        far: 2000.0,
+        fps: 30.0,
+        path: CameraPath::fixed(Vec3::new(0.0, 8.0, 0.0), Vec3::new(30.0, 0.0, 0.0)),
+    };
+    let mut settings = RenderSettings::default();
+    settings.water.ocean.wind_speed = 20.0;
+    settings.water.ocean.wind_dir = [1.0, 0.0];
+    settings.water.ocean.choppiness = 1.6;
+    // The CPU ocean's 64² grid over 96 m reaches J = 0.42 at least in this gale (measured
+    // below), so the default 0.35 (the wave foam's) never breaks here: crests break below 0.6.
+    settings.spray.crest_jacobian = 0.6;
+    let mut r = Renderer::new(&gpu, &s, (64, 36), settings).unwrap();
+    let mut crests = 0u32;
+    for i in 0..30 {
+        let input = FrameInput::from_scene(&s, 2.0, i, 30.0, true);
+        r.render(&gpu, &s, &input).unwrap();
+        crests += r
+            .spray()
+            .bursts
+            .iter()
+            .flatten()
+            .filter(|b| b.kind == BurstKind::Crest)
+            .map(|b| b.count)
+            .sum::<u32>();
+    }
+    assert_no_gpu_errors(&gpu);
+    let mut jmin = f32::INFINITY;
+    {
+        use seafrost_ocean::WaterSurface as _;
+        let w = r.water_surface().unwrap();
+        for i in 0..80 {
+            for j in 0..80 {
+                jmin = jmin.min(
+                    w.sample(i as f32 * 2.0 - 80.0, j as f32 * 2.0 - 80.0)
+                        .jacobian,
+                );
+            }
+        }
+    }
+    eprintln!("gale: min J {jmin}");
+    assert!(jmin < 0.6, "min J {jmin}");
+    let mist = s.emitters.len() + 1;
+    let born = r.particles().fed_born(mist);
+    let (first, cap) = r.particles().layout().unwrap().ranges[mist];
+    let all = read_particles(&gpu, r.particles());
+    let live: Vec<&Particle> = all[first as usize..(first + cap) as usize]
+        .iter()
+        .filter(|p| p.alive())
+        .collect();
+    let downwind = live.iter().map(|p| p.vel[0]).sum::<f32>() / live.len().max(1) as f32;
+    eprintln!(
+        "gale: {crests} crest particles asked for, {born} born, {} live, mean downwind speed {downwind:.2} m/s",
+        live.len()
+    );
+    assert!(
+        crests > 0 && born > 0 && !live.is_empty(),
+        "{crests} asked, {born} born"
+    );
+    assert!(downwind > 0.5, "{downwind} m/s downwind");
 }
