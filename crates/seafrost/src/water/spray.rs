@@ -88,6 +88,10 @@ crate::settings_struct! {
         pub surf: bool = true => "surf";
         /// Rise speed of the water at a shore point above which it throws surf, m/s.
         pub surf_speed: f32 = 0.4 => "surf speed (m/s)", range(0.0, 50.0);
+        /// Surf particles per shore point per m/s above `surf_speed` (per 1/30 s). The
+        /// island's 288 points at `splash_count / 2` asked for 23 000 a second, past the mist
+        /// emitter's 8 192 slots; 4 keeps its live spray within them.
+        pub surf_count: f32 = 4.0 => "surf count", range(0.0, 10000.0);
     }
 }
 
@@ -105,7 +109,7 @@ impl crate::schema::Panel for SpraySettings {
                 "crest_radius",
             ]),
             Row::Keys(&["impact_speed", "splash_count", "bow_speed", "bow_count"]),
-            Row::Keys(&["surf_speed"]),
+            Row::Keys(&["surf_speed", "surf_count"]),
         ]
     };
 }
@@ -330,7 +334,7 @@ pub fn surf_bursts(
         if excess <= 0.0 {
             continue;
         }
-        let count = (s.splash_count * 0.5 * excess * dt * 30.0).round() as u32;
+        let count = (s.surf_count * excess * dt * 30.0).round() as u32;
         if count == 0 {
             continue;
         }
