@@ -16,6 +16,12 @@
 //!   frame of the point's pose and the CPU ocean's height at t and t − dt. A point that drives
 //!   down into the water faster than `impact_speed` throws a splash whose count grows with
 //!   the excess speed and whose spray rises at a fraction of it.
+//! - **Bows cutting the water** ([`bow_bursts`]): a floating object's bow point moving
+//!   horizontally through the water (its velocity less the surface's) faster than
+//!   `bow_speed` throws spray to both sides, rising with the excess. A boat floating on the
+//!   waves' best-fit plane follows them, so its relative vertical speed seldom passes
+//!   `impact_speed` (none in 3 s of the island's boat); its own way through the water is
+//!   what throws a moving boat's bow spray.
 //! - **Objects entering the water** ([`entry_bursts`]): an object whose lowest point was above
 //!   the surface a frame ago and is below it now, moving down, splashes a ring.
 //! - **Surf** ([`surf_bursts`]): fixed points along the shore (the beach's waterline, rocks in
@@ -48,49 +54,64 @@ pub struct Burst {
     pub count: u32,
 }
 
-/// The spray's settings (`[render.spray]`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SpraySettings {
-    /// Crest spray on.
-    pub crests: bool,
-    /// Compression below which a crest breaks (J), as the wave foam's `foam_jacobian`.
-    pub crest_jacobian: f32,
-    /// Wind below which no spray leaves the crests, m/s.
-    pub crest_wind: f32,
-    /// Crest spray particles per sample at full strength.
-    pub crest_count: f32,
-    /// Spacing of the crest samples, m.
-    pub crest_spacing: f32,
-    /// Radius around the camera where crests are sampled, m.
-    pub crest_radius: f32,
-    /// Splashes at hulls and on entry on.
-    pub splashes: bool,
-    /// Relative vertical speed below which a hull point throws nothing, m/s.
-    pub impact_speed: f32,
-    /// Splash particles per m/s above `impact_speed`.
-    pub splash_count: f32,
-    /// Surf spray on.
-    pub surf: bool,
-    /// Rise speed of the water at a shore point above which it throws surf, m/s.
-    pub surf_speed: f32,
+crate::settings_struct! {
+    /// The spray's settings (`[render.spray]`): the spray and splashes the renderer feeds to
+    /// its internal spray emitters (`crate::particles::spray`) when the scene has water.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct SpraySettings in "spray" {
+        /// Spray and splashes at all (with water in the scene).
+        pub enabled: bool = true => "enabled";
+        /// Crest spray on.
+        pub crests: bool = true => "crest spray";
+        /// Compression below which a crest breaks (J), as the wave foam's `foam_jacobian`.
+        pub crest_jacobian: f32 = 0.35 => "crest Jacobian", range(-1.0, 1.0);
+        /// Wind below which no spray leaves the crests, m/s.
+        pub crest_wind: f32 = 6.0 => "crest wind (m/s)", range(0.1, 60.0);
+        /// Crest spray particles per sample at full strength (per 1/30 s).
+        pub crest_count: f32 = 12.0 => "crest count", range(0.0, 1000.0);
+        /// Spacing of the crest samples, m.
+        pub crest_spacing: f32 = 4.0 => "crest spacing (m)", range(0.5, 100.0);
+        /// Radius around the camera where crests are sampled, m.
+        pub crest_radius: f32 = 80.0 => "crest radius (m)", range(1.0, 1000.0);
+        /// Splashes at hulls and on entry on.
+        pub splashes: bool = true => "splashes";
+        /// Relative vertical speed below which a hull point throws nothing, m/s.
+        pub impact_speed: f32 = 0.6 => "impact speed (m/s)", range(0.0, 50.0);
+        /// Splash particles per m/s above `impact_speed` (per 1/30 s).
+        pub splash_count: f32 = 60.0 => "splash count", range(0.0, 10000.0);
+        /// Horizontal speed of a hull's bow through the water above which it throws a bow
+        /// wave's spray, m/s.
+        pub bow_speed: f32 = 1.5 => "bow speed (m/s)", range(0.0, 50.0);
+        /// Bow spray particles per m/s above `bow_speed` (per 1/30 s).
+        pub bow_count: f32 = 20.0 => "bow count", range(0.0, 10000.0);
+        /// Surf spray on.
+        pub surf: bool = true => "surf";
+        /// Rise speed of the water at a shore point above which it throws surf, m/s.
+        pub surf_speed: f32 = 0.4 => "surf speed (m/s)", range(0.0, 50.0);
+        /// Surf particles per shore point per m/s above `surf_speed` (per 1/30 s). The
+        /// island's 288 points at `splash_count / 2` asked for 23 000 a second, past the mist
+        /// emitter's 8 192 slots; 4 keeps its live spray within them.
+        pub surf_count: f32 = 4.0 => "surf count", range(0.0, 10000.0);
+    }
 }
 
-impl Default for SpraySettings {
-    fn default() -> Self {
-        SpraySettings {
-            crests: true,
-            crest_jacobian: 0.35,
-            crest_wind: 6.0,
-            crest_count: 12.0,
-            crest_spacing: 4.0,
-            crest_radius: 80.0,
-            splashes: true,
-            impact_speed: 0.6,
-            splash_count: 60.0,
-            surf: true,
-            surf_speed: 0.4,
-        }
-    }
+impl crate::schema::Panel for SpraySettings {
+    const TITLE: &'static str = "Spray";
+    const ROWS: &'static [crate::schema::Row] = {
+        use crate::schema::Row;
+        &[
+            Row::Keys(&["enabled", "crests", "splashes", "surf"]),
+            Row::Keys(&[
+                "crest_jacobian",
+                "crest_wind",
+                "crest_count",
+                "crest_spacing",
+                "crest_radius",
+            ]),
+            Row::Keys(&["impact_speed", "splash_count", "bow_speed", "bow_count"]),
+            Row::Keys(&["surf_speed", "surf_count"]),
+        ]
+    };
 }
 
 /// A hash in [0, 1) of three integers (PCG-style mixing).
@@ -219,6 +240,53 @@ pub fn hull_bursts(
     out
 }
 
+/// Points [`hull_points`] gives per floating object (the bow first).
+pub const POINTS_PER_HULL: usize = 6;
+
+/// Bow spray: for each bow point (now, a frame ago) moving horizontally through the water
+/// faster than `s.bow_speed`, two bursts thrown forward, out to each side and up.
+pub fn bow_bursts(
+    now: &dyn WaterSurface,
+    bows: &[HullPoint],
+    s: &SpraySettings,
+    dt: f32,
+) -> Vec<Burst> {
+    if !s.splashes {
+        return vec![];
+    }
+    let mut out = vec![];
+    for p in bows {
+        let smp = now.sample(p.now.x, p.now.z);
+        let water = smp.velocity.map(Vec3::from).unwrap_or(Vec3::ZERO);
+        let v = (p.now - p.before) / dt.max(1e-4) - water;
+        let v = Vec3::new(v.x, 0.0, v.z);
+        let speed = v.length();
+        let excess = speed - s.bow_speed;
+        if excess.is_nan() || excess <= 0.0 {
+            continue;
+        }
+        let count = (s.bow_count * excess * dt * 30.0).round() as u32;
+        if count == 0 {
+            continue;
+        }
+        let fwd = v / speed;
+        let side = Vec3::new(-fwd.z, 0.0, fwd.x);
+        let h = Vec3::new(p.now.x, smp.position[1], p.now.z);
+        for sign in [-1.0f32, 1.0] {
+            out.push(Burst {
+                kind: BurstKind::Hull,
+                position: h + side * sign * 0.3,
+                velocity: fwd * (0.5 * speed)
+                    + side * sign * (0.35 * speed)
+                    + Vec3::Y * (0.8 + 0.4 * excess),
+                spread: 0.3 + 0.15 * excess,
+                count: count.div_ceil(2),
+            });
+        }
+    }
+    out
+}
+
 /// A splash ring where an object's lowest point (`now`, and `before` one frame ago) went
 /// from above the water to below it, moving down.
 pub fn entry_bursts(
@@ -266,7 +334,7 @@ pub fn surf_bursts(
         if excess <= 0.0 {
             continue;
         }
-        let count = (s.splash_count * 0.5 * excess * dt * 30.0).round() as u32;
+        let count = (s.surf_count * excess * dt * 30.0).round() as u32;
         if count == 0 {
             continue;
         }
@@ -408,6 +476,35 @@ mod tests {
         for w in counts.windows(2) {
             assert!(w[1] > w[0], "{counts:?}");
         }
+    }
+
+    #[test]
+    fn bow_spray_rises_with_the_bow_speed_through_the_water() {
+        let s = SpraySettings::default();
+        let sea = Flat { h: 0.0, j: 1.0 };
+        let dt = 1.0 / 30.0;
+        let at = |v: f32| HullPoint {
+            now: Vec3::new(v * dt, 0.0, 0.0),
+            before: Vec3::ZERO,
+        };
+        let total = |v: f32| -> u32 {
+            bow_bursts(&sea, &[at(v)], &s, dt)
+                .iter()
+                .map(|b| b.count)
+                .sum()
+        };
+        assert_eq!(total(0.0), 0);
+        assert_eq!(total(s.bow_speed * 0.9), 0);
+        let counts: Vec<u32> = [2.5, 4.0, 8.0].map(total).to_vec();
+        assert!(
+            counts[0] > 0 && counts[0] < counts[1] && counts[1] < counts[2],
+            "{counts:?}"
+        );
+        // thrown to both sides of the way, forward and up
+        let b = bow_bursts(&sea, &[at(4.0)], &s, dt);
+        assert_eq!(b.len(), 2);
+        assert!(b[0].velocity.z * b[1].velocity.z < 0.0 && b[0].velocity.x > 0.0);
+        assert!(b.iter().all(|b| b.velocity.y > 0.0));
     }
 
     #[test]
