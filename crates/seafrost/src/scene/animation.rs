@@ -226,6 +226,42 @@ pub fn skin_matrices(skin: &Skin, t: f32) -> Vec<Mat4> {
         .collect()
 }
 
+/// Approximate STEP interpolation with linear keys: hold each value until 1 ms before the
+/// next key.
+pub(crate) fn step_keys(
+    times: Vec<f32>,
+    values: super::ChannelValues,
+) -> (Vec<f32>, super::ChannelValues) {
+    fn dup<T: Copy>(times: &[f32], v: &[T]) -> (Vec<f32>, Vec<T>) {
+        let mut t2 = vec![];
+        let mut v2 = vec![];
+        for i in 0..times.len() {
+            t2.push(times[i]);
+            v2.push(v[i]);
+            if i + 1 < times.len() {
+                let hold = (times[i + 1] - 1e-3).max(times[i]);
+                t2.push(hold);
+                v2.push(v[i]);
+            }
+        }
+        (t2, v2)
+    }
+    match values {
+        super::ChannelValues::Translation(v) => {
+            let (t, v) = dup(&times, &v);
+            (t, super::ChannelValues::Translation(v))
+        }
+        super::ChannelValues::Rotation(v) => {
+            let (t, v) = dup(&times, &v);
+            (t, super::ChannelValues::Rotation(v))
+        }
+        super::ChannelValues::Scale(v) => {
+            let (t, v) = dup(&times, &v);
+            (t, super::ChannelValues::Scale(v))
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

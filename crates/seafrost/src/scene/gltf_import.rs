@@ -954,7 +954,7 @@ impl Importer<'_> {
                 ReadOutputs::MorphTargetWeights(_) => continue,
             };
             let (times, values) = if interp == Interpolation::Step {
-                step_keys(times, values)
+                super::animation::step_keys(times, values)
             } else {
                 (times, values)
             };
@@ -966,38 +966,5 @@ impl Importer<'_> {
             });
         }
         Ok(out)
-    }
-}
-
-/// Approximate STEP interpolation with linear keys: hold each value until 1 ms before the
-/// next key.
-fn step_keys(times: Vec<f32>, values: ChannelValues) -> (Vec<f32>, ChannelValues) {
-    fn dup<T: Copy>(times: &[f32], v: &[T]) -> (Vec<f32>, Vec<T>) {
-        let mut t2 = vec![];
-        let mut v2 = vec![];
-        for i in 0..times.len() {
-            t2.push(times[i]);
-            v2.push(v[i]);
-            if i + 1 < times.len() {
-                let hold = (times[i + 1] - 1e-3).max(times[i]);
-                t2.push(hold);
-                v2.push(v[i]);
-            }
-        }
-        (t2, v2)
-    }
-    match values {
-        ChannelValues::Translation(v) => {
-            let (t, v) = dup(&times, &v);
-            (t, ChannelValues::Translation(v))
-        }
-        ChannelValues::Rotation(v) => {
-            let (t, v) = dup(&times, &v);
-            (t, ChannelValues::Rotation(v))
-        }
-        ChannelValues::Scale(v) => {
-            let (t, v) = dup(&times, &v);
-            (t, ChannelValues::Scale(v))
-        }
     }
 }
