@@ -156,9 +156,28 @@ pub struct WaterSurface<'a> {
     /// Patch size L (m) and grid size N of the displacement.
     pub tile: (f32, f32),
     pub sea_level: f32,
+    /// World y that no point of the surface reaches (a flat sea: `sea_level`; an FFT sea:
+    /// [`ceiling`] of its displacement). A particle above it skips the surface query: the
+    /// query could only say "above".
+    pub ceiling: f32,
     /// The foam map that drowned particles add to, and the camera's (x, z) its window is
     /// centred on.
     pub foam: Option<(&'a ParticleFoam, [f32; 2])>,
+}
+
+/// [`WaterSurface::ceiling`] of an FFT sea at `sea_level` with displacement texels
+/// `[λDx, h, λDz, J]`: the highest h (the surface's height anywhere is a bilinear blend of
+/// texels' h) plus a millimetre for the blend's rounding.
+pub fn ceiling(sea_level: f32, displacement: &[[f32; 4]]) -> f32 {
+    let top = displacement
+        .iter()
+        .map(|t| t[1])
+        .fold(f32::NEG_INFINITY, f32::max);
+    if top.is_finite() {
+        sea_level + top + 1e-3
+    } else {
+        f32::INFINITY
+    }
 }
 
 /// The camera the alpha lists are sorted for: its position and unit forward axis.
@@ -615,7 +634,7 @@ impl Particles {
             ],
             lists: [0, self.indirect as u32, 0, 0],
             water: wat,
-            frame: [frac, STEP, 0.0, 0.0],
+            frame: [frac, STEP, water.map_or(f32::INFINITY, |w| w.ceiling), 0.0],
             foam: foam_window,
         };
         let q = &gpu.queue;
@@ -738,6 +757,7 @@ impl Particles {
             displacement: None,
             tile: (1.0, 1.0),
             sea_level: ctx.scene.sea.level,
+            ceiling: ctx.scene.sea.level,
             foam: None,
         }));
         rec.scope(names::PARTICLES_SIMULATE, |enc, stats, _| {

@@ -44,7 +44,7 @@ struct Sim {
     counts: vec4u, // steps this frame, emitters, reset (1: clear every slot first), total slots
     lists: vec4u,  // unused, compact (1: append to the lists, 0: one instance per slot), unused, unused
     water: vec4f,  // sea level (m), tile size L (m), tile texels N, water (1) or none (0)
-    frame: vec4f,  // seconds past the last step (extrapolation), step (s), unused, unused
+    frame: vec4f,  // seconds past the last step (extrapolation), step (s), ceiling (world y no point of the water reaches), unused
     foam: vec4f,   // the foam map's window: centre x, z (m), cell (m), cells per side (0: no foam)
 };
 
@@ -163,7 +163,9 @@ fn step(e: Emitter, p_in: Particle, h: f32) -> Particle {
     p.pos = p.pos + p.vel * h;
     p.age = p.age + 1u;
     let on_water = e.spawn.z;
-    if (on_water != 2u && sim.water.w > 0.5) {
+    // Above the ceiling (the highest texel of the displacement, plus a margin) the surface
+    // cannot be higher than the particle: the same answer without the 9 bilinear lookups.
+    if (on_water != 2u && sim.water.w > 0.5 && p.pos.y < sim.frame.z) {
         let y = surface_height(p.pos.x, p.pos.z);
         if (p.pos.y < y) {
             if (on_water == 0u) {
@@ -197,14 +199,19 @@ fn simulate(@builtin(global_invocation_id) gid: vec3u) {
     // The births r (relative to the frame's first) that land in this slot: r ≡ q (mod cap).
     let q = (slot + cap - e.spawn.y) % cap;
     let h = sim.frame.y;
-    for (var j = 0u; j < sim.counts.x; j = j + 1u) {
-        let r0 = spawn_table[j * ROW + ei];
-        let r1 = spawn_table[(j + 1u) * ROW + ei];
-        if (r1 > q) {
-            let r = q + cap * ((r1 - 1u - q) / cap);
-            if (r >= r0) { p = spawn(e, e.spawn.x + r, r); }
+    // A dead slot that no birth of this frame reaches (its first would be birth q) has
+    // nothing to step: most of a spray emitter's slots, most frames.
+    let births = spawn_table[sim.counts.x * ROW + ei];
+    if (p.age != DEAD || q < births) {
+        for (var j = 0u; j < sim.counts.x; j = j + 1u) {
+            let r0 = spawn_table[j * ROW + ei];
+            let r1 = spawn_table[(j + 1u) * ROW + ei];
+            if (r1 > q) {
+                let r = q + cap * ((r1 - 1u - q) / cap);
+                if (r >= r0) { p = spawn(e, e.spawn.x + r, r); }
+            }
+            p = step(e, p, h);
         }
-        p = step(e, p, h);
     }
     particles[i] = p;
 

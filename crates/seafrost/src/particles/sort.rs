@@ -10,6 +10,19 @@
 //! offset into a table of all passes written once. Keys are the view distance along the
 //! camera's axis (what the soft fade compares); entries past a list's count key −1 and sort
 //! last, where the indirect draw's count ends before them.
+//!
+//! **The size follows the live counts.** With compacted lists (indirect draws) a list's
+//! entries are its first `count` slots, so the network need only be as large as the longest
+//! list this frame, not the capacity (a spray emitter has 8192 slots and, on the island, a
+//! few hundred to two thousand live drops). The counts are on the GPU (the simulation's
+//! atomics, earlier in the same command buffer), so one invocation (`sort_size.wgsl`) picks
+//! P from them and writes the passes' indirect dispatches: the first `log₂P (log₂P + 1) / 2`
+//! bitonic passes get `segments · P / 2` invocations, the remaining passes of the layout's
+//! size none. For P = 2048 instead of 8192 and four lists that is 66 passes of 4096 pairs
+//! instead of 91 of 16 384. The entries sit at `segment · P + i` for this frame's P, and the
+//! gather writes each list's first P sorted sprites, which hold its whole count. Without
+//! indirect execution the lists are not compacted, live sprites sit anywhere in the slots,
+//! and P is the capacities' (written by the CPU, the passes dispatched directly).
 
 use super::Instance;
 use crate::gpu::Gpu;
@@ -17,12 +30,16 @@ use crate::gpu::util::layout;
 use crate::scene::emitter::MAX_EMITTERS;
 
 pub const WGSL: &str = include_str!("sort.wgsl");
+pub const SIZE_WGSL: &str = include_str!("sort_size.wgsl");
 
 /// Byte stride of the passes' (j, k) table (the dynamic offset's alignment; a read-only
 /// storage buffer, see sort.wgsl).
 const PASS_STRIDE: u64 = 256;
 /// Most passes: P up to 2²¹.
 const MAX_PASSES: usize = 21 * 22 / 2;
+/// u32 words of the dispatch buffer: P, the keys' and gather's dispatch, then one dispatch
+/// (x, y, z, unused) per bitonic pass (sort_size.wgsl).
+const DISPATCH_WORDS: usize = 8 + 4 * MAX_PASSES;
 
 /// Keep in sync with `SortInfo` in sort.wgsl.
 #[repr(C)]
@@ -55,8 +72,12 @@ pub struct Sorter {
     bitonic: wgpu::ComputePipeline,
     gather: wgpu::ComputePipeline,
     layout: wgpu::BindGroupLayout,
+    size: wgpu::ComputePipeline,
+    size_layout: wgpu::BindGroupLayout,
     passes: wgpu::Buffer,
     info: wgpu::Buffer,
+    /// This frame's P and the passes' indirect dispatches (`sort_size.wgsl`).
+    dispatch: wgpu::Buffer,
     /// (segments, P) the entries are sized for, and the entries.
     entries: Option<((u32, u32), wgpu::Buffer)>,
 }
@@ -74,7 +95,38 @@ impl Sorter {
                 layout::storage(3, cs, true),
                 layout::storage(4, cs, false),
                 layout::storage(5, cs, true),
+                layout::storage(6, cs, true),
             ],
+        });
+        let size_layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("particles.sort.size"),
+            entries: &[
+                layout::storage(0, cs, true),
+                layout::storage(1, cs, true),
+                layout::storage(2, cs, false),
+            ],
+        });
+        let size_pl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("particles.sort.size"),
+            bind_group_layouts: &[Some(&size_layout)],
+            immediate_size: 0,
+        });
+        let size_module = gpu.shader("particles.sort.size", SIZE_WGSL);
+        let size = d.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("particles.sort.size"),
+            layout: Some(&size_pl),
+            module: &size_module,
+            entry_point: Some("size"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        let dispatch = d.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("particles.sort.dispatch"),
+            size: (DISPATCH_WORDS * 4) as u64,
+            usage: wgpu::BufferUsages::STORAGE
+                | wgpu::BufferUsages::INDIRECT
+                | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
         });
         let pl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("particles.sort"),
@@ -118,8 +170,11 @@ impl Sorter {
             bitonic: pipeline("bitonic"),
             gather: pipeline("gather"),
             layout: bl,
+            size,
+            size_layout,
             passes,
             info,
+            dispatch,
             entries: None,
         }
     }
@@ -145,6 +200,7 @@ impl Sorter {
         }
         let cap = segments.iter().map(|s| s.2).max().unwrap_or(1).max(2);
         let p = cap.next_power_of_two();
+        let rows = passes(p).len();
         let n = segments.len() as u32;
         if self
             .entries
@@ -162,7 +218,7 @@ impl Sorter {
         let mut info = SortInfo {
             camera: view.0.extend(0.0).to_array(),
             forward: view.1.extend(0.0).to_array(),
-            counts: [n, p, compact as u32, 0],
+            counts: [n, p, compact as u32, rows as u32],
             ..Default::default()
         };
         for (i, s) in segments.iter().enumerate() {
@@ -170,6 +226,11 @@ impl Sorter {
         }
         gpu.queue
             .write_buffer(&self.info, 0, bytemuck::bytes_of(&info));
+        if !compact {
+            // every slot is listed: the layout's P, dispatched directly
+            gpu.queue
+                .write_buffer(&self.dispatch, 0, bytemuck::cast_slice(&[p, 0, 0, 0]));
+        }
         let entries = &self.entries.as_ref().expect("made above").1;
         let bind = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("particles.sort"),
@@ -183,26 +244,12 @@ impl Sorter {
                         size: std::num::NonZeroU64::new(16),
                     }),
                 },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: self.info.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: entries.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: instances.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 4,
-                    resource: sorted.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 5,
-                    resource: draw_args.as_entire_binding(),
-                },
+                entry(1, &self.info),
+                entry(2, entries),
+                entry(3, instances),
+                entry(4, sorted),
+                entry(5, draw_args),
+                entry(6, &self.dispatch),
             ],
         });
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
@@ -210,17 +257,46 @@ impl Sorter {
             timestamp_writes: None,
         });
         let all = (n * p).div_ceil(64);
+        let pairs = (n * p / 2).div_ceil(64);
+        if compact {
+            let size_bind = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("particles.sort.size"),
+                layout: &self.size_layout,
+                entries: &[
+                    entry(0, &self.info),
+                    entry(1, draw_args),
+                    entry(2, &self.dispatch),
+                ],
+            });
+            pass.set_pipeline(&self.size);
+            pass.set_bind_group(0, &size_bind, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
+        }
+        let dispatch = |pass: &mut wgpu::ComputePass<'_>, word: usize, direct: u32| {
+            if compact {
+                pass.dispatch_workgroups_indirect(&self.dispatch, word as u64 * 4);
+            } else {
+                pass.dispatch_workgroups(direct, 1, 1);
+            }
+        };
         pass.set_pipeline(&self.keys);
         pass.set_bind_group(0, &bind, &[0]);
-        pass.dispatch_workgroups(all, 1, 1);
+        dispatch(&mut pass, 4, all);
         pass.set_pipeline(&self.bitonic);
-        for row in 0..passes(p).len() {
+        for row in 0..rows {
             pass.set_bind_group(0, &bind, &[(row as u64 * PASS_STRIDE) as u32]);
-            pass.dispatch_workgroups((n * p / 2).div_ceil(64), 1, 1);
+            dispatch(&mut pass, 8 + 4 * row, pairs);
         }
         pass.set_pipeline(&self.gather);
         pass.set_bind_group(0, &bind, &[0]);
-        pass.dispatch_workgroups(all, 1, 1);
+        dispatch(&mut pass, 4, all);
+    }
+}
+
+fn entry(binding: u32, b: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: b.as_entire_binding(),
     }
 }
 
@@ -236,15 +312,17 @@ mod tests {
     #[test]
     fn info_matches_wgsl() {
         use crate::shaders::{check_layout, compose_module, rust_layout};
-        let m = compose_module("particles.sort", WGSL).unwrap();
-        let rust = rust_layout!(SortInfo {
-            camera,
-            forward,
-            counts,
-            segments
-        });
-        if let Err(e) = check_layout(&m, "SortInfo", rust) {
-            panic!("{e}");
+        for (name, src) in [("particles.sort", WGSL), ("particles.sort.size", SIZE_WGSL)] {
+            let m = compose_module(name, src).unwrap();
+            let rust = rust_layout!(SortInfo {
+                camera,
+                forward,
+                counts,
+                segments
+            });
+            if let Err(e) = check_layout(&m, "SortInfo", rust) {
+                panic!("{name}: {e}");
+            }
         }
     }
 

@@ -1,7 +1,9 @@
 // The alpha-blended emitters' particles, back to front: a bitonic sort (Batcher 1968) of each
 // alpha emitter's draw list by view distance, every list padded to the same power of two P
 // and sorted as one segment of P entries (a compare distance below P never leaves its
-// segment). Three entry points: `keys` (the keys of the lists, -1 past their counts),
+// segment). P is this frame's (sort_size.wgsl: from the lists' counts with compacted lists,
+// else the capacities'), read from `dispatch[0]`. Three entry points: `keys` (the keys of
+// the lists, -1 past their counts),
 // `bitonic` (one compare-and-swap pass, its (j, k) from the dynamic-offset uniform), `gather`
 // (the sorted instances, for the draw). Set up by particles/sort.rs.
 
@@ -20,7 +22,7 @@ struct Entry {
 struct SortInfo {
     camera: vec4f,   // xyz
     forward: vec4f,  // xyz, unit
-    counts: vec4u,   // segments, P (entries per segment), compact (1: counts from the draw args), unused
+    counts: vec4u,   // segments, P of the layout (this frame's is `dispatch[0]`), compact (1: counts from the draw args), bitonic passes of the layout's P
     segments: array<vec4u, 16>, // emitter index, first slot, capacity, unused
 };
 
@@ -36,6 +38,8 @@ struct Pass {
 @group(0) @binding(3) var<storage, read> instances: array<Instance>;
 @group(0) @binding(4) var<storage, read_write> sorted: array<Instance>;
 @group(0) @binding(5) var<storage, read> draw_args: array<u32, 64>;
+// [0]: this frame's P (entries per segment); then the sort's indirect dispatches.
+@group(0) @binding(6) var<storage, read> dispatch: array<u32>;
 
 fn count_of(s: u32) -> u32 {
     let seg = info.segments[s];
@@ -44,7 +48,7 @@ fn count_of(s: u32) -> u32 {
 
 @compute @workgroup_size(64)
 fn keys(@builtin(global_invocation_id) gid: vec3u) {
-    let p = info.counts.y;
+    let p = dispatch[0];
     let t = gid.x;
     if (t >= info.counts.x * p) { return; }
     let s = t / p;
@@ -66,7 +70,8 @@ fn keys(@builtin(global_invocation_id) gid: vec3u) {
 @compute @workgroup_size(64)
 fn bitonic(@builtin(global_invocation_id) gid: vec3u) {
     let t = gid.x;
-    if (t >= info.counts.x * info.counts.y / 2u) { return; }
+    let p = dispatch[0];
+    if (t >= info.counts.x * p / 2u) { return; }
     let j = pass_.jk.x;
     let k = pass_.jk.y;
     let i = (t / j) * 2u * j + (t % j);
@@ -75,7 +80,7 @@ fn bitonic(@builtin(global_invocation_id) gid: vec3u) {
     let b = entries[l];
     // runs with (i & k) == 0 (within the segment) go down, the others up; the last merge
     // (k = P) is all down
-    let down = ((i & (info.counts.y - 1u)) & k) == 0u;
+    let down = ((i & (p - 1u)) & k) == 0u;
     let swap = select(a.key > b.key, a.key < b.key, down);
     if (swap) {
         entries[i] = b;
@@ -85,7 +90,7 @@ fn bitonic(@builtin(global_invocation_id) gid: vec3u) {
 
 @compute @workgroup_size(64)
 fn gather(@builtin(global_invocation_id) gid: vec3u) {
-    let p = info.counts.y;
+    let p = dispatch[0];
     let t = gid.x;
     if (t >= info.counts.x * p) { return; }
     let s = t / p;

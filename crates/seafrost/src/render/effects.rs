@@ -103,10 +103,17 @@ impl Effects {
         let level = ctx.scene.sea.level;
         let water = self.water.as_ref().map(|w| {
             let i = w.water.underwater_inputs(level);
+            let ceiling = match (i.displacement, w.water.surface_now()) {
+                (Some(_), crate::water::WaterNow::Fft(f)) => {
+                    crate::particles::ceiling(i.sea_level, f.displacement_j())
+                }
+                _ => i.sea_level,
+            };
             crate::particles::WaterSurface {
                 displacement: i.displacement,
                 tile: i.tile,
                 sea_level: i.sea_level,
+                ceiling,
                 foam: Some((
                     &w.water.particle_foam,
                     [ctx.view.position.x, ctx.view.position.z],

@@ -146,6 +146,7 @@ fn gpu_matches_cpu_twin_over_120_steps() {
         displacement: None,
         tile: (1.0, 1.0),
         sea_level: 0.0,
+        ceiling: 0.0,
         foam: None,
     };
     let times: Vec<f32> = (1..=12).map(|i| i as f32 * 10.0 / 120.0).collect();
@@ -221,6 +222,7 @@ fn gpu_matches_cpu_twin_on_the_fft_sea() {
         displacement: Some(&tex),
         tile: (32.0, 64.0),
         sea_level: 0.2,
+        ceiling: seafrost::particles::ceiling(0.2, frame.displacement_j()),
         foam: None,
     };
     let times: Vec<f32> = (1..=12).map(|i| i as f32 * 10.0 / 120.0).collect();
@@ -261,6 +263,7 @@ fn same_state_at_two_seconds_at_24_and_60_fps() {
         displacement: None,
         tile: (1.0, 1.0),
         sea_level: 0.0,
+        ceiling: 0.0,
         foam: None,
     });
     let at = |fps: u32| -> Vec<f32> { (0..=2 * fps).map(|i| i as f32 / fps as f32).collect() };
@@ -337,6 +340,7 @@ fn drowned_particles_raise_foam() {
         displacement: None,
         tile: (1.0, 1.0),
         sea_level: 0.0,
+        ceiling: 0.0,
         foam: Some((&foam, camera)),
     });
     let times = [1.0f32, 1.1, 1.2, 1.25, 1.4];

@@ -63,6 +63,7 @@ fn alpha_lists_are_back_to_front() {
         displacement: None,
         tile: (1.0, 1.0),
         sea_level: 0.0,
+        ceiling: 0.0,
         foam: None,
     });
     let l = seafrost::frame::FrameLayouts::new(&gpu.device);
@@ -153,6 +154,7 @@ fn direct_draws_list_every_slot() {
         displacement: None,
         tile: (1.0, 1.0),
         sea_level: 0.0,
+        ceiling: 0.0,
         foam: None,
     });
     let l = seafrost::frame::FrameLayouts::new(&gpu.device);

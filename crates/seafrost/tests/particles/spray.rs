@@ -60,7 +60,12 @@ fn gpu_spawns_from_bursts_as_the_cpu_twin() {
         displacement: None,
         tile: (1.0, 1.0),
         sea_level: 0.0,
+        ceiling: 0.0,
         foam: None,
+    };
+    let view = seafrost::particles::SortView {
+        position: Vec3::new(1.0, 3.0, 14.0),
+        forward: Vec3::new(0.0, -0.2, -1.0).normalize(),
     };
     let mut expect = 0u64;
     for i in 0..40u32 {
@@ -83,7 +88,7 @@ fn gpu_spawns_from_bursts_as_the_cpu_twin() {
             std::slice::from_ref(&e),
             t,
             Some(flat),
-            None,
+            Some(view),
         );
         gpu.queue.submit([enc.finish()]);
         p.after_submit();
@@ -113,6 +118,32 @@ fn gpu_spawns_from_bursts_as_the_cpu_twin() {
     assert!(live > 200, "{live} live");
     assert_eq!(differ, 0);
     assert!(dp < 1e-4 && dv < 1e-4, "|Δx| {dp}, |Δv| {dv}");
+    // The sort, sized by the births within a lifetime (far below the 8192 slots): the
+    // first `live` sorted sprites are the live ones, back to front.
+    if p.indirect() {
+        let (inst, sorted) = p.instance_buffers().unwrap();
+        let words = |b| readback::read_buffer_f32(&gpu, b, live * 12).unwrap();
+        let key = |w: &[f32]| (Vec3::new(w[0], w[1], w[2]) - view.position).dot(view.forward);
+        let (u, s) = (words(inst), words(sorted));
+        let keys: Vec<f32> = s.chunks_exact(12).map(key).collect();
+        assert!(keys.windows(2).all(|w| w[0] >= w[1]), "not back to front");
+        let bits = |v: &[f32]| {
+            let mut b: Vec<[u32; 4]> = v
+                .chunks_exact(12)
+                .map(|c| [c[0], c[1], c[2], c[3]].map(f32::to_bits))
+                .collect();
+            b.sort();
+            b
+        };
+        assert!(
+            bits(&u) == bits(&s),
+            "the sorted list is not the live sprites"
+        );
+        assert!(
+            s.chunks_exact(12).all(|c| c[3] > 0.0),
+            "a dead sprite in the list"
+        );
+    }
     // the particles are where their bursts were: within a flight of 1.5 s of one
     for c in cpu.particles.iter().filter(|c| c.alive()) {
         assert!(c.pos[1] > -0.01 && c.pos[0].abs() < 20.0, "{c:?}");
