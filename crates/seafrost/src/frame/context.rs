@@ -82,6 +82,8 @@ pub struct SunLight {
 /// Per-frame CPU state of a drawable.
 #[derive(Clone, Copy, Debug)]
 pub struct DrawState {
+    /// Its world matrix this frame.
+    pub model: Mat4,
     pub center: Vec3,
     pub radius: f32,
     /// Its transform or bones changed since the previous frame (object motion blur draws it).

@@ -160,6 +160,7 @@ pub fn objects(
         );
         let (center, radius) = camera::transform_sphere(model, mesh.center, mesh.radius);
         states.push(DrawState {
+            model,
             center,
             radius,
             moving: motion.0,

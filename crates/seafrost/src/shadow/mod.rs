@@ -65,7 +65,25 @@ pub struct Shadows {
     /// Array views, for frame group 0.
     pub sun_view: wgpu::TextureView,
     pub point_view: wgpu::TextureView,
+    /// What each point-shadow layer holds ([`FaceKey`]); None: unknown, draw it.
+    point_cache: Vec<Option<FaceKey>>,
 }
+
+/// What a cube face of a point shadow was drawn from: the light (position and radius, as
+/// bits: the face matrices follow from them) and every caster drawn, with its world matrix.
+/// A face whose key is the same as the one it holds would be drawn to the same depths, so it
+/// is kept instead (static lights over still casters: every frame of a paused viewer, and
+/// most faces of a playing one). Skinned casters are never cached (their vertices come from
+/// this frame's skinning).
+#[derive(Clone, Debug, PartialEq)]
+struct FaceKey {
+    light: [u32; 4],
+    casters: Vec<(usize, [u32; 16])>,
+}
+
+/// Counters of `shadow.points`: cube faces drawn this frame, and kept from an earlier one.
+pub const POINT_FACES_DRAWN: &str = "shadow_point_faces_drawn";
+pub const POINT_FACES_KEPT: &str = "shadow_point_faces_kept";
 
 impl Shadows {
     /// Shadow maps of `cascade_resolution`² (4 layers) and `point_resolution`² (6 per light).
@@ -162,6 +180,7 @@ impl Shadows {
             pipeline,
             masked,
             sun_layers,
+            point_cache: vec![None; point_layers.len()],
             point_layers,
             sun_view,
             point_view,
@@ -296,37 +315,67 @@ impl Shadows {
     }
 
     /// `shadow.points`: six faces per shadow slot, drawing the casters within the light's
-    /// radius and the face's frustum.
-    pub fn record_points(&self, ctx: &FrameContext, rec: &mut Recorder) -> bool {
+    /// radius and the face's frustum; a face whose light and casters are those it was last
+    /// drawn with is kept ([`FaceKey`]).
+    pub fn record_points(&mut self, ctx: &FrameContext, rec: &mut Recorder) -> bool {
         if ctx.shadow_slots.is_empty() {
             return false;
         }
         let g = ctx.gpu_scene;
-        rec.scope(names::SHADOW_POINTS, |enc, stats, _| {
-            for (slot, (li, faces)) in ctx.shadow_slots.iter().enumerate() {
-                let light = ctx.lights[*li];
-                for (f, m) in faces.iter().enumerate() {
-                    let layer = slot * 6 + f;
-                    let fr = Frustum::from_matrix(*m);
-                    let mut pass =
-                        Self::depth_pass(enc, names::SHADOW_POINTS, &self.point_layers[layer]);
-                    let offset = UniformArray::offset(4 + layer);
-                    pass.set_bind_group(0, &g.shadow_view_bind, &[offset]);
-                    for (di, st) in ctx.draws.iter().enumerate() {
-                        let dr = &g.drawables[di];
-                        if !dr.cast_shadows || dr.first_person {
-                            continue;
-                        }
-                        if st.center.distance(light.pos) > st.radius + light.radius
-                            || !fr.intersects_sphere(st.center, st.radius)
-                        {
-                            continue;
-                        }
-                        self.draw_caster(&mut pass, g, di, stats, names::SHADOW_POINTS);
-                    }
-                    stats.ran(names::SHADOW_POINTS);
+        // each face's casters and key, then the faces to draw
+        let mut todo: Vec<(usize, Vec<usize>)> = Vec::new();
+        let mut kept = 0;
+        for (slot, (li, faces)) in ctx.shadow_slots.iter().enumerate() {
+            let light = ctx.lights[*li];
+            for (f, m) in faces.iter().enumerate() {
+                let layer = slot * 6 + f;
+                let fr = Frustum::from_matrix(*m);
+                let casters: Vec<usize> = ctx
+                    .draws
+                    .iter()
+                    .enumerate()
+                    .filter(|(di, st)| {
+                        let dr = &g.drawables[*di];
+                        dr.cast_shadows
+                            && !dr.first_person
+                            && st.center.distance(light.pos) <= st.radius + light.radius
+                            && fr.intersects_sphere(st.center, st.radius)
+                    })
+                    .map(|(di, _)| di)
+                    .collect();
+                let key = casters
+                    .iter()
+                    .all(|&di| g.drawables[di].skinned.is_none())
+                    .then(|| FaceKey {
+                        light: [light.pos.x, light.pos.y, light.pos.z, light.radius]
+                            .map(f32::to_bits),
+                        casters: casters
+                            .iter()
+                            .map(|&di| (di, ctx.draws[di].model.to_cols_array().map(f32::to_bits)))
+                            .collect(),
+                    });
+                if key.is_some() && self.point_cache[layer] == key {
+                    kept += 1;
+                    continue;
                 }
+                self.point_cache[layer] = key;
+                todo.push((layer, casters));
             }
+        }
+        let this = &*self;
+        rec.scope(names::SHADOW_POINTS, |enc, stats, _| {
+            for (layer, casters) in &todo {
+                let mut pass =
+                    Self::depth_pass(enc, names::SHADOW_POINTS, &this.point_layers[*layer]);
+                let offset = UniformArray::offset(4 + layer);
+                pass.set_bind_group(0, &g.shadow_view_bind, &[offset]);
+                for &di in casters {
+                    this.draw_caster(&mut pass, g, di, stats, names::SHADOW_POINTS);
+                }
+                stats.ran(names::SHADOW_POINTS);
+            }
+            stats.counter(POINT_FACES_DRAWN, todo.len() as f64);
+            stats.counter(POINT_FACES_KEPT, kept as f64);
         });
         true
     }

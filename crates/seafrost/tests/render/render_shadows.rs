@@ -392,3 +392,76 @@ fn point_light_shadow_matches_analytic_prediction() {
         &gpu, "point", &scene, &r, &hdr, &casters, &to_light, &radiance, &texel,
     );
 }
+
+/// Point-shadow faces whose light and casters are those they were drawn with are kept, not
+/// drawn again (`shadow::FaceKey`), and the picture is the one drawing them gives: a second
+/// frame of a still scene keeps all six faces and is bit-identical to the first; moving one
+/// box redraws only the faces that see it and renders, bit for bit, what a fresh renderer
+/// renders for the moved scene.
+#[test]
+fn point_shadow_faces_are_kept_while_nothing_moves() {
+    use seafrost::render::FrameInput;
+    use seafrost::shadow::{POINT_FACES_DRAWN, POINT_FACES_KEPT};
+    let gpu = common::gpu();
+    let (mut scene, _) = scene_with_boxes(&[
+        (Vec3::new(0.0, 0.6, 0.0), Vec3::new(0.6, 0.6, 0.4)),
+        (Vec3::new(-2.5, 0.4, 2.0), Vec3::new(0.4, 0.4, 0.4)),
+    ]);
+    scene.sun = Sun {
+        time_of_day: 0.0,
+        ..Default::default()
+    };
+    scene.point_lights.push(PointLight {
+        name: "lamp".into(),
+        position: Vec3::new(1.6, 2.2, -0.8),
+        color: [1.0, 0.9, 0.8],
+        intensity: 30.0,
+        radius: 14.0,
+        cast_shadows: true,
+        ..Default::default()
+    });
+    scene.camera = Camera {
+        fov_y_deg: 60.0,
+        near: 0.1,
+        far: 200.0,
+        fps: 30.0,
+        path: CameraPath::fixed(Vec3::new(2.0, 9.0, 6.0), Vec3::new(-1.0, 0.0, 0.5)),
+    };
+    let size = (common::W, common::H);
+    let input = FrameInput::from_scene(&scene, 0.0, 0, 30.0, false);
+    let mut r = Renderer::new(&gpu, &scene, size, settings()).unwrap();
+    let faces = |r: &Renderer| {
+        let c = |n: &str| r.stats.counters.iter().find(|c| c.0 == n).map(|c| c.1);
+        (c(POINT_FACES_DRAWN), c(POINT_FACES_KEPT))
+    };
+    r.render(&gpu, &scene, &input).unwrap();
+    assert_eq!(faces(&r), (Some(6.0), Some(0.0)));
+    let first = common::read_output_rgb8(&gpu, &r);
+    r.render(&gpu, &scene, &input).unwrap();
+    assert_eq!(
+        faces(&r),
+        (Some(0.0), Some(6.0)),
+        "a still frame keeps every face"
+    );
+    assert!(
+        common::read_output_rgb8(&gpu, &r) == first,
+        "kept faces changed the picture"
+    );
+
+    // move the first box (not animated: its pose now and a frame ago are the same, so only
+    // the comparison with what the faces hold can see it)
+    scene.objects[1].transform = Transform::from_translation(Vec3::new(0.5, 0.6, 0.3));
+    r.render(&gpu, &scene, &input).unwrap();
+    let (drawn, kept) = faces(&r);
+    let (drawn, kept) = (drawn.unwrap(), kept.unwrap());
+    eprintln!("after moving a box: {drawn} faces drawn, {kept} kept");
+    assert!(drawn >= 1.0 && kept >= 1.0 && drawn + kept == 6.0);
+    let moved = common::read_output_rgb8(&gpu, &r);
+    assert!(moved != first, "the moved box's shadow did not move");
+    let fresh = common::render_scene(&gpu, &scene, settings(), 0.0, size);
+    assert!(
+        common::read_output_rgb8(&gpu, &fresh) == moved,
+        "kept faces differ from drawing them all"
+    );
+    common::assert_no_gpu_errors(&gpu);
+}
