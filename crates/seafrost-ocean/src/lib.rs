@@ -121,6 +121,7 @@ mod params;
 pub mod physics;
 pub mod rigid;
 mod rng;
+pub mod shore;
 mod sim;
 mod sines;
 mod spectrum;
