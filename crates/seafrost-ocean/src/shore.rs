@@ -176,7 +176,11 @@ pub struct ShoreWaves {
     pub k: Vec<f32>,
     /// Breaking fraction of each cell ([`ShoreSample::breaking`]).
     pub breaking: Vec<f32>,
+    /// Depth of each cell, metres (the bathymetry's).
+    pub depth: Vec<f32>,
     choppiness: f32,
+    /// [`ShoreWaves::texels`], made once.
+    texels: (Vec<[f32; 4]>, Vec<[f32; 4]>),
 }
 
 /// Shallowest depth the swell is computed in, metres: shallower cells count as land.
@@ -299,7 +303,9 @@ impl ShoreWaves {
             direction: vec![[0.0; 2]; n],
             k: k.iter().map(|&v| v as f32).collect(),
             breaking: vec![0.0; n],
+            depth: bathy.depth.clone(),
             choppiness: swell.choppiness,
+            texels: (Vec::new(), Vec::new()),
         };
         let cg0 = 0.5 * omega / k0;
         for j in 0..nz {
@@ -329,6 +335,7 @@ impl ShoreWaves {
                 };
             }
         }
+        out.texels = out.texels();
         Ok(out)
     }
 
@@ -358,72 +365,85 @@ impl ShoreWaves {
         }
     }
 
-    /// The surface at world (x, z) and time `t` (bilinear in the cells' fields; outside the
-    /// grid or on land, still water).
+    /// The field as two RGBA32F textures of `nx` × `nz` texels (row by row), what a shader
+    /// samples bilinearly: `[Re A, Im A, λ, depth]` with the complex amplitude `A = a e^{iφ}`
+    /// (0 on land) and the cell's choppiness λ (below the fold), and
+    /// `[direction x, direction z, k, breaking]`. Interpolating A, not φ, needs no unwrapping
+    /// and fades the waves into the land's zeros.
+    pub fn texels(&self) -> (Vec<[f32; 4]>, Vec<[f32; 4]>) {
+        let n = self.nx * self.nz;
+        let mut t0 = Vec::with_capacity(n);
+        let mut t1 = Vec::with_capacity(n);
+        for c in 0..n {
+            let a = self.amplitude[c] as f64;
+            let (re, im) = if self.phase[c].is_finite() {
+                (a * libm::cos(self.phase[c]), a * libm::sin(self.phase[c]))
+            } else {
+                (0.0, 0.0)
+            };
+            let ak = a * self.k[c] as f64;
+            let lambda = if ak > 0.0 {
+                (self.choppiness as f64).min(0.9 / ak)
+            } else {
+                0.0
+            };
+            t0.push([re as f32, im as f32, lambda as f32, self.depth[c]]);
+            let d = self.direction[c];
+            t1.push([d[0], d[1], self.k[c], self.breaking[c]]);
+        }
+        (t0, t1)
+    }
+
+    /// The surface at world (x, z) and time `t`: the [`ShoreWaves::texels`] sampled
+    /// bilinearly (clamped to the grid's edge cells; still water outside the grid), then
+    /// `h = Re(A e^{−iωt})`, a horizontal displacement `−λ Im(A e^{−iωt})` along the direction
+    /// and the slope `−k Im(A e^{−iωt})` along it — the shader's arithmetic.
     pub fn sample(&self, x: f32, z: f32, t: f64) -> ShoreSample {
-        let still = ShoreSample {
-            height: 0.0,
-            displacement: [0.0; 2],
-            slope: [0.0; 2],
-            breaking: 0.0,
-            wavenumber: 0.0,
-        };
         let fx = (x - self.origin[0]) / self.dx;
         let fz = (z - self.origin[1]) / self.dx;
         if !(fx >= 0.0 && fz >= 0.0) || fx > (self.nx - 1) as f32 || fz > (self.nz - 1) as f32 {
-            return still;
+            return ShoreSample {
+                height: 0.0,
+                displacement: [0.0; 2],
+                slope: [0.0; 2],
+                breaking: 0.0,
+                wavenumber: 0.0,
+            };
         }
         let (i0, j0) = (
             (fx as usize).min(self.nx - 2),
             (fz as usize).min(self.nz - 2),
         );
-        let (u, v) = ((fx - i0 as f32) as f64, (fz - j0 as f32) as f64);
-        let cells = [
-            (j0 * self.nx + i0, (1.0 - u) * (1.0 - v)),
-            (j0 * self.nx + i0 + 1, u * (1.0 - v)),
-            (j0 * self.nx + self.nx + i0, (1.0 - u) * v),
-            (j0 * self.nx + self.nx + i0 + 1, u * v),
+        let (u, v) = (fx - i0 as f32, fz - j0 as f32);
+        let c = j0 * self.nx + i0;
+        let corners = [
+            (c, (1.0 - u) * (1.0 - v)),
+            (c + 1, u * (1.0 - v)),
+            (c + self.nx, (1.0 - u) * v),
+            (c + self.nx + 1, u * v),
         ];
-        // land corners take no weight; a point with none wet is still water
-        let wsum: f64 = cells
-            .iter()
-            .filter(|(c, _)| self.phase[*c].is_finite())
-            .map(|(_, w)| w)
-            .sum();
-        if wsum <= 1e-9 {
-            return still;
-        }
-        let mut phi = 0.0;
-        let (mut a, mut br, mut k) = (0.0f64, 0.0f64, 0.0f64);
-        let mut dir = [0.0f64; 2];
-        for &(c, w) in &cells {
-            if !self.phase[c].is_finite() {
-                continue;
+        let (t0, t1) = (&self.texels.0, &self.texels.1);
+        let mut a = [0.0f32; 4];
+        let mut b = [0.0f32; 4];
+        for &(c, w) in &corners {
+            for q in 0..4 {
+                a[q] += w * t0[c][q];
+                b[q] += w * t1[c][q];
             }
-            let w = w / wsum;
-            phi += w * self.phase[c];
-            a += w * self.amplitude[c] as f64;
-            br += w * self.breaking[c] as f64;
-            k += w * self.k[c] as f64;
-            dir[0] += w * self.direction[c][0] as f64;
-            dir[1] += w * self.direction[c][1] as f64;
         }
-        let dl = dir[0].hypot(dir[1]).max(1e-9);
-        let dir = [dir[0] / dl, dir[1] / dl];
-        let arg = phi - self.omega * t;
-        let (s, c) = (libm::sin(arg), libm::cos(arg));
-        // Tessendorf's λ, clamped below the fold (λ a k < 1)
-        let q = if a * k > 0.0 {
-            (self.choppiness as f64).min(0.9 / (a * k))
-        } else {
-            0.0
-        };
+        let wt = (self.omega * t).rem_euclid(std::f64::consts::TAU);
+        let (sw, cw) = (libm::sin(wt) as f32, libm::cos(wt) as f32);
+        // A e^{−iωt} = (re cos ωt + im sin ωt) + i (im cos ωt − re sin ωt)
+        let re = a[0] * cw + a[1] * sw;
+        let im = a[1] * cw - a[0] * sw;
+        let dl = (b[0] * b[0] + b[1] * b[1]).sqrt().max(1e-6);
+        let dir = [b[0] / dl, b[1] / dl];
         ShoreSample {
-            height: (a * c) as f32,
-            displacement: [(-q * a * s * dir[0]) as f32, (-q * a * s * dir[1]) as f32],
-            slope: [(-a * k * s * dir[0]) as f32, (-a * k * s * dir[1]) as f32],
-            breaking: br as f32,
-            wavenumber: k as f32,
+            height: re,
+            displacement: [-a[2] * im * dir[0], -a[2] * im * dir[1]],
+            slope: [-b[2] * im * dir[0], -b[2] * im * dir[1]],
+            breaking: b[3],
+            wavenumber: b[2],
         }
     }
 }
@@ -624,7 +644,7 @@ mod tests {
         assert!((w.amplitude[shallow] as f64 - 0.5 * BREAKER_INDEX * 0.5).abs() < 1e-3);
         assert!(w.breaking[shallow] > 0.3, "{}", w.breaking[shallow]);
         // on land: still water
-        let s = w.sample(450.0, 4.0, 3.0);
+        let s = w.sample(450.0, 2.0, 3.0);
         assert_eq!(s.height, 0.0);
     }
 
