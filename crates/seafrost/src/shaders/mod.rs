@@ -21,6 +21,8 @@
 //!   moving pattern, for `water.caustics` and `water.god_rays`;
 //! * `seafrost::waterline` (`water/underwater/waterline.wgsl`): the animated surface's height
 //!   above a point, from the displacement texture, as physics has it;
+//! * `seafrost::shore` (`water/shore/shore.wgsl`): the shore waves from their two textures,
+//!   as `seafrost_ocean::shore::ShoreWaves::sample` has them on the CPU;
 //! * `seafrost_ocean::sines`: seafrost-ocean's sum of sines, its uniform at the water pass's
 //!   group 1, binding 9.
 //!
@@ -70,6 +72,10 @@ pub const MODULES: &[(&str, &str)] = &[
     (
         "water/underwater/waterline.wgsl",
         include_str!("../water/underwater/waterline.wgsl"),
+    ),
+    (
+        "water/shore/shore.wgsl",
+        include_str!("../water/shore/shore.wgsl"),
     ),
 ];
 

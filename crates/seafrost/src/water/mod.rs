@@ -18,6 +18,7 @@ pub mod particle_foam;
 pub mod passes;
 pub mod reflection;
 pub mod reflection_pass;
+pub mod shore;
 pub mod spray;
 pub mod textures;
 pub mod underwater;

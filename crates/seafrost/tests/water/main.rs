@@ -12,5 +12,6 @@ mod underwater_images;
 mod water_clock;
 mod water_reflection;
 mod water_refraction;
+mod water_shore;
 mod water_sines;
 mod water_surface;

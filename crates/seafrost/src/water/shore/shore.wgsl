@@ -1,0 +1,65 @@
+// The shore waves (water/shore): the swell of seafrost-ocean's `shore` over the terrain, read
+// from its two RGBA32F textures with the manual bilinear filter of `ShoreWaves::sample` (the
+// CPU twin; keep the two in step).
+//   t0: [Re A, Im A, λ, depth], A = a e^{iφ} the complex amplitude (0 on land)
+//   t1: [direction x, direction z, k, breaking]
+//   grid: [origin x, origin z, cell (m), 1 (0: no field)]; the cells are the textures' texels
+//   phase: [cos ωt, sin ωt, fft_depth (m), foam]
+#define_import_path seafrost::shore
+
+struct ShoreWave {
+    // height above the sea level (m), horizontal displacement (x, z)
+    height: f32,
+    displacement: vec2f,
+    // ∂h/∂x, ∂h/∂z
+    slope: vec2f,
+    // 0 (not breaking) ..= 1
+    breaking: f32,
+    // the water's depth there (m); a large value outside the field
+    depth: f32,
+};
+
+fn shore_wave(t0: texture_2d<f32>, t1: texture_2d<f32>, grid: vec4f, phase: vec4f, p: vec2f) -> ShoreWave {
+    var o: ShoreWave;
+    o.height = 0.0;
+    o.displacement = vec2f(0.0);
+    o.slope = vec2f(0.0);
+    o.breaking = 0.0;
+    o.depth = 1e6;
+    let n = vec2i(textureDimensions(t0));
+    let f = (p - grid.xy) / max(grid.z, 1e-6);
+    let inside = grid.w > 0.5 && all(n > vec2i(1)) && all(f >= vec2f(0.0)) && all(f <= vec2f(n - vec2i(1)));
+    if (!inside) { return o; }
+    let i0 = min(vec2i(floor(f)), n - vec2i(2));
+    let uv = f - vec2f(i0);
+    let a00 = textureLoad(t0, i0, 0);
+    let a10 = textureLoad(t0, i0 + vec2i(1, 0), 0);
+    let a01 = textureLoad(t0, i0 + vec2i(0, 1), 0);
+    let a11 = textureLoad(t0, i0 + vec2i(1, 1), 0);
+    let b00 = textureLoad(t1, i0, 0);
+    let b10 = textureLoad(t1, i0 + vec2i(1, 0), 0);
+    let b01 = textureLoad(t1, i0 + vec2i(0, 1), 0);
+    let b11 = textureLoad(t1, i0 + vec2i(1, 1), 0);
+    let w00 = (1.0 - uv.x) * (1.0 - uv.y);
+    let w10 = uv.x * (1.0 - uv.y);
+    let w01 = (1.0 - uv.x) * uv.y;
+    let w11 = uv.x * uv.y;
+    let a = a00 * w00 + a10 * w10 + a01 * w01 + a11 * w11;
+    let b = b00 * w00 + b10 * w10 + b01 * w01 + b11 * w11;
+    // A e^{−iωt}
+    let re = a.x * phase.x + a.y * phase.y;
+    let im = a.y * phase.x - a.x * phase.y;
+    let dir = b.xy / max(length(b.xy), 1e-6);
+    o.height = re;
+    o.displacement = -a.z * im * dir;
+    o.slope = -b.z * im * dir;
+    o.breaking = b.w;
+    o.depth = a.w;
+    return o;
+}
+
+// How much of the FFT ocean's displacement stays at depth `depth` (m): none at the waterline,
+// all from `fft_depth` down.
+fn shore_fft_fade(depth: f32, fft_depth: f32) -> f32 {
+    return smoothstep(0.0, max(fft_depth, 1e-3), depth);
+}

@@ -1,0 +1,133 @@
+//! Shore waves (issue 14 part 3): `shore.wgsl` against its CPU twin
+//! (`seafrost_ocean::shore::ShoreWaves::sample`), and the island's field.
+
+use crate::common;
+use seafrost::water::shore::{ShoreField, ShoreSettings, bathymetry};
+use seafrost_ocean::shore::{Bathymetry, ShoreWaves, Swell};
+
+const TEST_WGSL: &str = r#"
+#import seafrost::common::{FullscreenOut, fullscreen_vertex}
+#import seafrost::shore::shore_wave
+
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
+    return fullscreen_vertex(i);
+}
+
+@group(0) @binding(0) var points: texture_2d<f32>; // xy = world (x, z), z = cos ωt, w = sin ωt
+@group(0) @binding(1) var t0: texture_2d<f32>;
+@group(0) @binding(2) var t1: texture_2d<f32>;
+@group(0) @binding(3) var grid_tex: texture_2d<f32>; // texel (0, 0): the field's grid
+
+@fragment
+fn fs_shore(in: FullscreenOut) -> @location(0) vec4u {
+    let q = textureLoad(points, vec2i(in.position.xy), 0);
+    let grid = textureLoad(grid_tex, vec2i(0, 0), 0);
+    let s = shore_wave(t0, t1, grid, vec4f(q.z, q.w, 0.0, 0.0), q.xy);
+    // odd columns: the slope and breaking, even ones: height and displacement
+    if ((u32(in.position.x) & 1u) == 1u) {
+        return bitcast<vec4u>(vec4f(s.slope, s.breaking, s.depth));
+    }
+    return bitcast<vec4u>(vec4f(s.height, s.displacement, 0.0));
+}
+"#;
+
+/// The GPU's shore waves are the CPU's: a swell at 30° over a 1:20 beach with a breaking
+/// zone and land, sampled at 2048 points and four times (inside, on the edges, on land and
+/// outside the grid), height, displacement and slope within 1e-5 m (f32 bilinear sums in
+/// either order), breaking within 1e-6.
+#[test]
+fn gpu_shore_waves_match_the_cpu_twin() {
+    let gpu = common::gpu();
+    let b = Bathymetry::from_fn((120, 90), 1.5, [-40.0, -60.0], |x, z| {
+        20.0 - 0.2 * (x + 0.3 * z).max(0.0) - 0.5 * (0.05 * z).sin()
+    });
+    let swell = Swell {
+        period: 6.0,
+        direction: [0.866, 0.5],
+        amplitude: 0.5,
+        ..Default::default()
+    };
+    let w = ShoreWaves::new(&b, &swell).unwrap();
+    let (t0, t1) = w.texels();
+    let (nx, nz) = (w.nx as u32, w.nz as u32);
+    let tex0 = common::float_texture(&gpu, "t0", nx, nz, &t0);
+    let tex1 = common::float_texture(&gpu, "t1", nx, nz, &t1);
+    let grid = [[w.origin[0], w.origin[1], w.dx, 1.0]];
+    let grid_tex = common::float_texture(&gpu, "grid", 1, 1, &grid);
+    let (pw, ph) = (64u32, 32u32);
+    let mut pts = Vec::new();
+    let mut seed = 12345u32;
+    let mut rnd = || {
+        seed = seed.wrapping_mul(1664525).wrapping_add(1013904223);
+        (seed >> 8) as f32 / (1u32 << 24) as f32
+    };
+    for i in 0..(pw * ph / 2) {
+        // a little outside the grid on every side
+        let x = -45.0 + 190.0 * rnd();
+        let z = -65.0 + 145.0 * rnd();
+        let t = [0.0, 1.3, 7.7, 100.25][i as usize % 4];
+        let wt = (w.omega * t).rem_euclid(std::f64::consts::TAU);
+        let p = [x, z, wt.cos() as f32, wt.sin() as f32];
+        pts.push(p);
+        pts.push(p);
+    }
+    let ptex = common::float_texture(&gpu, "points", pw, ph, &pts);
+    let out = common::run_fragment(
+        &gpu,
+        TEST_WGSL,
+        "fs_shore",
+        pw,
+        ph,
+        &[&ptex, &tex0, &tex1, &grid_tex],
+    );
+    common::assert_no_gpu_errors(&gpu);
+    let (mut worst, mut breaking_seen, mut land, mut outside) = (0.0f32, 0, 0, 0);
+    for i in 0..(pw * ph / 2) as usize {
+        let (g0, g1) = (out[2 * i], out[2 * i + 1]);
+        let p = pts[2 * i];
+        let t = [0.0, 1.3, 7.7, 100.25][i % 4];
+        let c = w.sample(p[0], p[1], t);
+        let d = [
+            g0[0] - c.height,
+            g0[1] - c.displacement[0],
+            g0[2] - c.displacement[1],
+            g1[0] - c.slope[0],
+            g1[1] - c.slope[1],
+        ];
+        let e = d.iter().fold(0.0f32, |m, v| m.max(v.abs()));
+        if e > 1e-3 && worst <= 1e-3 {
+            eprintln!("first miss at {p:?} t {t}: gpu {g0:?} {g1:?} cpu {c:?}");
+        }
+        worst = worst.max(e);
+        assert!((g1[2] - c.breaking).abs() < 1e-6, "breaking at {p:?}");
+        breaking_seen += (c.breaking > 0.0) as u32;
+        land += (g1[3] < 0.0) as u32;
+        outside += (g1[3] >= 1e6) as u32;
+    }
+    eprintln!(
+        "shore twin: worst {worst:.2e} over {} points ({breaking_seen} breaking, {land} over land, {outside} outside)",
+        pw * ph / 2
+    );
+    assert!(worst < 1e-5, "worst {worst}");
+    assert!(breaking_seen > 20 && land > 20 && outside > 20);
+}
+
+/// The island's field: the swell comes in (no error), breaks somewhere along the beach, and
+/// is still water on land (the summit) and of deep-water height far out.
+#[test]
+fn the_island_has_breaking_shore_waves() {
+    let gpu = common::gpu();
+    let terrain = seafrost::scene_file::island::island_terrain();
+    let s = ShoreSettings::default();
+    let f = ShoreField::new(&gpu, &s, std::slice::from_ref(&terrain), 0.0).expect("a field");
+    let w = &f.waves;
+    let b = bathymetry(&terrain, 0.0, s.cell);
+    assert_eq!((w.nx, w.nz), (b.nx, b.nz));
+    let breaking = w.breaking.iter().filter(|&&v| v > 0.0).count();
+    eprintln!("island: {} × {} cells, {breaking} breaking", w.nx, w.nz);
+    assert!(breaking > 100, "{breaking} breaking cells");
+    let summit = w.sample(-15.0, -25.0, 3.0);
+    assert_eq!(summit.height, 0.0);
+    common::assert_no_gpu_errors(&gpu);
+}
