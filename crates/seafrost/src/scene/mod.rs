@@ -487,6 +487,9 @@ pub struct Scene {
     pub sun: Sun,
     pub camera: Camera,
     pub sea: Sea,
+    /// The procedural terrains the scene's meshes were made from: their height functions
+    /// are the sea floor the shore waves feel (`crate::water::shore`).
+    pub terrains: Vec<terrain::TerrainParams>,
     /// Particle emitters (`crate::particles` simulates and draws them).
     pub emitters: Vec<Emitter>,
 }

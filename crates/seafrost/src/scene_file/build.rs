@@ -221,6 +221,7 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
             mesh_names.add(&m.name.clone(), s.meshes.len(), &p)?;
             s.meshes.push(m);
         }
+        s.terrains.push(tp.clone());
     }
 
     for (i, m) in f.meshes.iter().enumerate() {
