@@ -65,25 +65,48 @@ pub struct Shadows {
     /// Array views, for frame group 0.
     pub sun_view: wgpu::TextureView,
     pub point_view: wgpu::TextureView,
-    /// What each point-shadow layer holds ([`FaceKey`]); None: unknown, draw it.
-    point_cache: Vec<Option<FaceKey>>,
+    /// What each point-shadow layer holds ([`LayerKey`]); None: unknown, draw it.
+    point_cache: Vec<Option<LayerKey>>,
+    /// What each cascade holds.
+    sun_cache: Vec<Option<LayerKey>>,
 }
 
-/// What a cube face of a point shadow was drawn from: the light (position and radius, as
-/// bits: the face matrices follow from them) and every caster drawn, with its world matrix.
-/// A face whose key is the same as the one it holds would be drawn to the same depths, so it
-/// is kept instead (static lights over still casters: every frame of a paused viewer, and
-/// most faces of a playing one). Skinned casters are never cached (their vertices come from
-/// this frame's skinning).
+/// What a shadow layer was drawn from: what places it (a cube face's light position and
+/// radius, as bits: the face matrices follow from them; a cascade's light matrix) and every
+/// caster drawn, with its world matrix. A layer whose key is the same as the one it holds
+/// would be drawn to the same depths, so it is kept instead (static lights over still
+/// casters: every frame of a paused viewer, and most point-light faces of a playing one).
+/// Skinned casters are never cached (their vertices come from this frame's skinning).
 #[derive(Clone, Debug, PartialEq)]
-struct FaceKey {
-    light: [u32; 4],
+struct LayerKey {
+    /// What places the layer: a cube face's light (position, radius), a cascade's matrix.
+    view: Vec<u32>,
     casters: Vec<(usize, [u32; 16])>,
+}
+
+impl LayerKey {
+    /// The key of a layer placed by `view` drawing `casters`; None (always draw) with a
+    /// skinned caster.
+    fn new(ctx: &FrameContext, casters: &[usize], view: Vec<u32>) -> Option<LayerKey> {
+        let g = ctx.gpu_scene;
+        casters
+            .iter()
+            .all(|&di| g.drawables[di].skinned.is_none())
+            .then(|| LayerKey {
+                view,
+                casters: casters
+                    .iter()
+                    .map(|&di| (di, ctx.draws[di].model.to_cols_array().map(f32::to_bits)))
+                    .collect(),
+            })
+    }
 }
 
 /// Counters of `shadow.points`: cube faces drawn this frame, and kept from an earlier one.
 pub const POINT_FACES_DRAWN: &str = "shadow_point_faces_drawn";
 pub const POINT_FACES_KEPT: &str = "shadow_point_faces_kept";
+/// Counter of `shadow.sun`: cascades kept from an earlier frame.
+pub const SUN_CASCADES_KEPT: &str = "shadow_sun_cascades_kept";
 
 impl Shadows {
     /// Shadow maps of `cascade_resolution`² (4 layers) and `point_resolution`² (6 per light).
@@ -112,7 +135,7 @@ impl Shadows {
                     | wgpu::TextureUsages::TEXTURE_BINDING,
                 view_formats: &[],
             });
-            let layer_views = (0..layers)
+            let layer_views: Vec<wgpu::TextureView> = (0..layers)
                 .map(|l| {
                     t.create_view(&wgpu::TextureViewDescriptor {
                         dimension: Some(wgpu::TextureViewDimension::D2),
@@ -179,6 +202,7 @@ impl Shadows {
         Shadows {
             pipeline,
             masked,
+            sun_cache: vec![None; sun_layers.len()],
             sun_layers,
             point_cache: vec![None; point_layers.len()],
             point_layers,
@@ -281,42 +305,63 @@ impl Shadows {
     }
 
     /// `shadow.sun`: each cascade, drawing the casters inside its light-space box (extended
-    /// toward the sun). Skipped when the sun is down.
-    pub fn record_sun(&self, ctx: &FrameContext, rec: &mut Recorder) -> bool {
+    /// toward the sun); a cascade whose box and casters are those it holds is kept (a paused
+    /// scene while a setting moves). Skipped when the sun is down.
+    pub fn record_sun(&mut self, ctx: &FrameContext, rec: &mut Recorder) -> bool {
         if !ctx.sun.up {
             return false;
         }
         let g = ctx.gpu_scene;
-        rec.scope(names::SHADOW_SUN, |enc, stats, _| {
-            for (ci, c) in ctx.cascades.iter().enumerate() {
-                let mut pass = Self::depth_pass(enc, names::SHADOW_SUN, &self.sun_layers[ci]);
-                pass.set_bind_group(0, &g.shadow_view_bind, &[UniformArray::offset(ci)]);
-                for (di, st) in ctx.draws.iter().enumerate() {
-                    let dr = &g.drawables[di];
+        let mut todo: Vec<(usize, Vec<usize>)> = Vec::new();
+        let mut kept = 0;
+        for (ci, c) in ctx.cascades.iter().enumerate() {
+            let casters: Vec<usize> = ctx
+                .draws
+                .iter()
+                .enumerate()
+                .filter(|(di, st)| {
+                    let dr = &g.drawables[*di];
                     if !dr.cast_shadows || dr.first_person {
-                        continue;
+                        return false;
                     }
                     let p = c.light_view.transform_point3(st.center);
                     let box_c = (c.view_proj * st.center.extend(1.0)).truncate();
                     let r_ndc = st.radius / c.half;
                     if box_c.x.abs() > 1.0 + r_ndc || box_c.y.abs() > 1.0 + r_ndc {
-                        continue;
+                        return false;
                     }
                     let depth = -p.z;
-                    if depth + st.radius < c.depth_range.0 || depth - st.radius > c.depth_range.1 {
-                        continue;
-                    }
-                    self.draw_caster(&mut pass, g, di, stats, names::SHADOW_SUN);
+                    !(depth + st.radius < c.depth_range.0 || depth - st.radius > c.depth_range.1)
+                })
+                .map(|(di, _)| di)
+                .collect();
+            let m = c.view_proj.to_cols_array().map(f32::to_bits);
+            let key = LayerKey::new(ctx, &casters, m.to_vec());
+            if key.is_some() && self.sun_cache[ci] == key {
+                kept += 1;
+                continue;
+            }
+            self.sun_cache[ci] = key;
+            todo.push((ci, casters));
+        }
+        let this = &*self;
+        rec.scope(names::SHADOW_SUN, |enc, stats, _| {
+            for (ci, casters) in &todo {
+                let mut pass = Self::depth_pass(enc, names::SHADOW_SUN, &this.sun_layers[*ci]);
+                pass.set_bind_group(0, &g.shadow_view_bind, &[UniformArray::offset(*ci)]);
+                for &di in casters {
+                    this.draw_caster(&mut pass, g, di, stats, names::SHADOW_SUN);
                 }
                 stats.ran(names::SHADOW_SUN);
             }
+            stats.counter(SUN_CASCADES_KEPT, kept as f64);
         });
         true
     }
 
     /// `shadow.points`: six faces per shadow slot, drawing the casters within the light's
     /// radius and the face's frustum; a face whose light and casters are those it was last
-    /// drawn with is kept ([`FaceKey`]).
+    /// drawn with is kept ([`LayerKey`]).
     pub fn record_points(&mut self, ctx: &FrameContext, rec: &mut Recorder) -> bool {
         if ctx.shadow_slots.is_empty() {
             return false;
@@ -343,17 +388,8 @@ impl Shadows {
                     })
                     .map(|(di, _)| di)
                     .collect();
-                let key = casters
-                    .iter()
-                    .all(|&di| g.drawables[di].skinned.is_none())
-                    .then(|| FaceKey {
-                        light: [light.pos.x, light.pos.y, light.pos.z, light.radius]
-                            .map(f32::to_bits),
-                        casters: casters
-                            .iter()
-                            .map(|&di| (di, ctx.draws[di].model.to_cols_array().map(f32::to_bits)))
-                            .collect(),
-                    });
+                let light_bits = [light.pos.x, light.pos.y, light.pos.z, light.radius];
+                let key = LayerKey::new(ctx, &casters, light_bits.map(f32::to_bits).to_vec());
                 if key.is_some() && self.point_cache[layer] == key {
                     kept += 1;
                     continue;

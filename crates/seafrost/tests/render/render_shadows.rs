@@ -465,3 +465,65 @@ fn point_shadow_faces_are_kept_while_nothing_moves() {
     );
     common::assert_no_gpu_errors(&gpu);
 }
+
+/// The sun's cascades are kept the same way: a second frame of a still scene keeps every
+/// cascade and is bit-identical; moving the standing box redraws the cascades it is in and
+/// renders what a fresh renderer renders for the moved scene.
+#[test]
+fn sun_cascades_are_kept_while_nothing_moves() {
+    use seafrost::render::FrameInput;
+    use seafrost::shadow::SUN_CASCADES_KEPT;
+    let gpu = common::gpu();
+    let (mut scene, _) = scene_with_boxes(&[
+        (Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.5, 1.0, 0.5)),
+        (Vec3::new(-3.0, 1.4, 2.5), Vec3::new(0.9, 0.1, 0.7)),
+    ]);
+    scene.sun = Sun {
+        time_of_day: 14.0,
+        ..Default::default()
+    };
+    scene.camera = Camera {
+        fov_y_deg: 55.0,
+        near: 0.1,
+        far: 200.0,
+        fps: 30.0,
+        path: CameraPath::fixed(Vec3::new(2.0, 5.5, 6.5), Vec3::new(-1.8, 0.0, 1.4)),
+    };
+    let size = (common::W, common::H);
+    let input = FrameInput::from_scene(&scene, 0.0, 0, 30.0, false);
+    let mut r = Renderer::new(&gpu, &scene, size, settings()).unwrap();
+    let kept = |r: &Renderer| {
+        r.stats
+            .counters
+            .iter()
+            .find(|c| c.0 == SUN_CASCADES_KEPT)
+            .map(|c| c.1)
+    };
+    let cascades = r.settings.shadows.cascades as f64;
+    r.render(&gpu, &scene, &input).unwrap();
+    assert_eq!(kept(&r), Some(0.0));
+    let first = common::read_output_rgb8(&gpu, &r);
+    r.render(&gpu, &scene, &input).unwrap();
+    assert_eq!(
+        kept(&r),
+        Some(cascades),
+        "a still frame keeps every cascade"
+    );
+    assert!(
+        common::read_output_rgb8(&gpu, &r) == first,
+        "kept cascades changed the picture"
+    );
+    scene.objects[1].transform = Transform::from_translation(Vec3::new(0.6, 1.0, 0.4));
+    r.render(&gpu, &scene, &input).unwrap();
+    let k = kept(&r).unwrap();
+    eprintln!("after moving the box: {k} of {cascades} cascades kept");
+    assert!(k < cascades);
+    let moved = common::read_output_rgb8(&gpu, &r);
+    assert!(moved != first, "the moved box's shadow did not move");
+    let fresh = common::render_scene(&gpu, &scene, settings(), 0.0, size);
+    assert!(
+        common::read_output_rgb8(&gpu, &fresh) == moved,
+        "kept cascades differ from drawing them all"
+    );
+    common::assert_no_gpu_errors(&gpu);
+}
