@@ -9,6 +9,15 @@
 //! submerged fraction f, so a body in the air falls freely. The inertia is the solid box's,
 //! `I = m/3 · (b² + c², a² + c², a² + b²)` for half sizes (a, b, c), rotated into the world.
 //!
+//! Centre of mass: [`FloatingBody::centre_of_mass`] may sit off the box's centre (ballast, a
+//! keel, a heavy engine), and then decides which way up the body floats: the buoyancy acts at
+//! the centroid of the submerged volume and the weight at the centre of mass, so the torque
+//! about the centre of mass is `(c_B − c_G) × (0, ρgV, 0)` and a box whose centre of mass is
+//! low enough (below its metacentre, Biran & López-Pulido, *Ship Hydrostatics and Stability*,
+//! ch. 2) rights itself from upside down. The inertia stays the solid box's, taken about the
+//! centre of mass (an approximation: it sets how fast the body turns, not where it comes to
+//! rest).
+//!
 //! Integration: semi-implicit (symplectic) Euler at a fixed step [`FloatingBody::step_s`],
 //! velocities first, then positions with the new velocities, the orientation by
 //! `q ← normalize(q + ½ h ω q)`. [`FloatingBody::advance_to`] runs whole steps up to a time
@@ -50,7 +59,8 @@ impl Default for Drag {
 /// The moving state of a body.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BodyState {
-    /// Centre of mass (the box's centre), world metres.
+    /// Centre of mass (the box's centre plus [`FloatingBody::centre_of_mass`] turned into the
+    /// world), world metres.
     pub position: [f64; 3],
     /// Orientation quaternion [x, y, z, w], unit.
     pub rotation: [f64; 4],
@@ -68,6 +78,9 @@ pub struct FloatingBody {
     /// kg, > 0.
     pub mass: f32,
     pub drag: Drag,
+    /// Where the centre of mass sits relative to the box's centre, along the box's axes,
+    /// metres (default 0: a uniform box). It must lie inside the box.
+    pub centre_of_mass: [f32; 3],
     pub state: BodyState,
     /// The simulated time of `state`, seconds.
     pub time: f64,
@@ -151,6 +164,7 @@ impl FloatingBody {
             half_extents,
             mass,
             drag: Drag::default(),
+            centre_of_mass: [0.0; 3],
             state: BodyState {
                 position,
                 rotation: rotation.map(|c| c / n),
@@ -160,6 +174,31 @@ impl FloatingBody {
             time: 0.0,
             step_s,
         })
+    }
+
+    /// World position of the box's centre (the centre of mass less its offset).
+    pub fn box_centre(&self) -> [f64; 3] {
+        let o = rotate(self.state.rotation, self.centre_of_mass.map(|c| c as f64));
+        let p = self.state.position;
+        [p[0] - o[0], p[1] - o[1], p[2] - o[2]]
+    }
+
+    /// Set [`FloatingBody::centre_of_mass`], keeping the box where it is (the state's
+    /// position moves to the new centre of mass). Errors if it is not inside the box.
+    pub fn set_centre_of_mass(&mut self, offset: [f32; 3]) -> Result<(), OceanError> {
+        for (o, h) in offset.iter().zip(self.half_extents) {
+            check_field(
+                "body.centre_of_mass",
+                *o as f64,
+                o.is_finite() && o.abs() < h,
+                "must lie inside the box",
+            )?;
+        }
+        let centre = self.box_centre();
+        self.centre_of_mass = offset;
+        let o = rotate(self.state.rotation, offset.map(|c| c as f64));
+        self.state.position = [centre[0] + o[0], centre[1] + o[1], centre[2] + o[2]];
+        Ok(())
     }
 
     /// Principal moments of inertia (kg·m²) about the local axes.
@@ -182,15 +221,28 @@ impl FloatingBody {
         let h = self.step_s;
         let s = self.state;
         let q = s.rotation;
+        let centre = self.box_centre();
         let body = Body {
             shape: Shape::Box {
                 half_extents: self.half_extents,
                 rotation: q.map(|c| c as f32),
             },
-            center: s.position.map(|c| c as f32),
+            center: centre.map(|c| c as f32),
             mass: self.mass,
         };
         let b = water.buoyancy(&body, params)?;
+        // The torque of the buoyancy about the centre of mass: (c_B − c_G) × (0, ρgV, 0).
+        let fb = params.water_density as f64 * params.gravity as f64 * b.submerged_volume as f64;
+        let arm = [
+            b.center_of_buoyancy[0] as f64 - s.position[0],
+            b.center_of_buoyancy[1] as f64 - s.position[1],
+            b.center_of_buoyancy[2] as f64 - s.position[2],
+        ];
+        let torque = if b.submerged_volume > 0.0 {
+            [-arm[2] * fb, 0.0, arm[0] * fb]
+        } else {
+            [0.0; 3]
+        };
         let [hx, hy, hz] = self.half_extents.map(|v| v as f64);
         let volume = 8.0 * hx * hy * hz;
         let frac = (b.submerged_volume as f64 / volume).clamp(0.0, 1.0);
@@ -216,7 +268,7 @@ impl FloatingBody {
         // Torque, into the body frame, divided by the principal moments, back to the world;
         // rotational drag −f c_r I ω in the body frame too.
         let inertia = self.inertia();
-        let tau_body = rotate(conj(q), b.torque.map(|c| c as f64));
+        let tau_body = rotate(conj(q), torque);
         let w_body = rotate(conj(q), s.angular_velocity);
         let cr = frac * d.angular as f64;
         let alpha_body = [
@@ -423,6 +475,64 @@ mod tests {
         b.advance_to(30.0, &sea, &p).unwrap();
         let up = rotate(b.state.rotation, [0.0, 1.0, 0.0]);
         assert!(up[1] > 0.9995, "still tilted: up = {up:?}");
+    }
+
+    /// A narrow box, 2 m × 1 m × 0.6 m, 300 kg (it floats 0.244 m deep): its metacentre in
+    /// roll is `KB + B²/(12 d) = 0.122 + 0.123 = 0.245 m` above its bottom, so it floats
+    /// upright only if its centre of mass is lower than that, 0.255 m below its centre or
+    /// more. `com_y` is the offset of the centre of mass; released `tilt_deg` about its long
+    /// axis, it runs for 60 s and returns its up axis.
+    fn roll_release(com_y: f32, tilt_deg: f64) -> [f64; 3] {
+        let sea = Calm { h: 0.0 };
+        let p = BuoyancyParams::default();
+        let a = tilt_deg.to_radians() * 0.5;
+        let mut b = FloatingBody::new(
+            [1.0, 0.5, 0.3],
+            300.0,
+            [0.0, 0.0, 0.0],
+            [a.sin(), 0.0, 0.0, a.cos()],
+            1.0 / 120.0,
+        )
+        .unwrap();
+        b.set_centre_of_mass([0.0, com_y, 0.0]).unwrap();
+        let mut lowest = f64::MAX;
+        for _ in 0..(120 * 60) {
+            b.step(&sea, &p).unwrap();
+            lowest = lowest.min(b.state.position[1]);
+            assert!(b.state.position[1].is_finite());
+        }
+        assert!(lowest > -1.0, "it sank: {lowest}");
+        rotate(b.state.rotation, [0.0, 1.0, 0.0])
+    }
+
+    #[test]
+    fn released_upside_down_it_rights_itself_if_its_centre_of_mass_is_low() {
+        // Centre of mass 0.35 m below the centre, released 170° over: it rolls upright.
+        let up = roll_release(-0.35, 170.0);
+        eprintln!("centre of mass low, released at 170°: up = {up:?}");
+        assert!(up[1] > 0.999, "did not right itself: up = {up:?}");
+        // The same box with its centre of mass 0.35 m above the centre: released 10° from
+        // upright it capsizes, and floats upside down (its centre of mass low again).
+        let up = roll_release(0.35, 10.0);
+        eprintln!("centre of mass high, released at 10°: up = {up:?}");
+        assert!(up[1] < -0.999, "did not capsize: up = {up:?}");
+        // Released upside down with the centre of mass high, it stays upside down.
+        let up = roll_release(0.35, 170.0);
+        assert!(up[1] < -0.999, "up = {up:?}");
+    }
+
+    #[test]
+    fn the_centre_of_mass_must_lie_inside_the_box() {
+        let mut b = cube(0.0);
+        assert!(b.set_centre_of_mass([0.0, 0.3, 0.0]).is_err());
+        assert!(b.set_centre_of_mass([f32::NAN, 0.0, 0.0]).is_err());
+        let before = b.box_centre();
+        b.set_centre_of_mass([0.1, -0.2, 0.05]).unwrap();
+        let after = b.box_centre();
+        for k in 0..3 {
+            assert!((before[k] - after[k]).abs() < 1e-12, "the box moved");
+        }
+        assert!((b.state.position[1] - (before[1] - 0.2)).abs() < 1e-7);
     }
 
     #[test]
