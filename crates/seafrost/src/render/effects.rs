@@ -39,6 +39,8 @@ pub struct Effects {
     pub particles: crate::particles::Particles,
     /// The spray and splashes fed to the particle system (`super::spray`).
     pub spray: super::spray::SprayState,
+    /// Dynamic floating objects, simulated on the water's twin (`water.bodies`).
+    pub bodies: crate::water::float::bodies::Bodies,
     /// Sums of `--motion-reference` sub-frames (created on first use).
     pub reference: Option<Accumulator>,
     /// This frame's look (the scene's looks at the sun's hour, or the settings' override);

@@ -70,13 +70,31 @@ pub fn object_worlds(
     t: f32,
     frame: Option<&dyn seafrost_ocean::WaterSurface>,
 ) -> Vec<Mat4> {
+    object_worlds_with(scene, t, frame, &[])
+}
+
+/// [`object_worlds`], with the simulated world matrices of dynamic floating objects
+/// (`crate::water::float::bodies`, per object; None or missing: not simulated, so a dynamic
+/// object holds its animated pose). Their children follow them.
+pub fn object_worlds_with(
+    scene: &Scene,
+    t: f32,
+    frame: Option<&dyn seafrost_ocean::WaterSurface>,
+    simulated: &[Option<Mat4>],
+) -> Vec<Mat4> {
     let mut out: Vec<Mat4> = Vec::with_capacity(scene.objects.len());
     for (i, o) in scene.objects.iter().enumerate() {
+        if let Some(m) = simulated.get(i).copied().flatten() {
+            out.push(m);
+            continue;
+        }
         let mut own = o.animation.apply(o.transform.matrix(), t);
         if let (Some(f), Some(frame)) = (&o.floating, frame) {
-            let parent = o.parent.map(|p| out[p]).unwrap_or(Mat4::IDENTITY);
-            let world = crate::water::float_pose(frame, parent * own, f, scene.sea.level);
-            own = parent.inverse() * world;
+            if f.dynamic.is_none() {
+                let parent = o.parent.map(|p| out[p]).unwrap_or(Mat4::IDENTITY);
+                let world = crate::water::float_pose(frame, parent * own, f, scene.sea.level);
+                own = parent.inverse() * world;
+            }
         }
         let m = match o.parent {
             Some(p) if p < i => out[p] * own,
@@ -90,11 +108,13 @@ pub fn object_worlds(
 /// Objects at `t` and `t − dt` (floating ones on the water first, so that their children — a
 /// boat's cabin, its lantern — follow): object uniforms, bounds, motion and frost. Returns the
 /// states and the world matrices at `t` and `t − dt`.
+#[allow(clippy::too_many_arguments)]
 pub fn objects(
     gpu: &Gpu,
     scene: &Scene,
     g: &mut SceneGpu,
     water: Option<&WaterEffect>,
+    bodies: &crate::water::float::bodies::Bodies,
     v: &View,
     (t, tp): (f32, f32),
     frost: &crate::frozen::FrostSettings,
@@ -103,17 +123,19 @@ pub fn objects(
         let now = water.map(|w| w.water.surface_now());
         let before = water.map(|w| w.water.surface_prev());
         (
-            object_worlds(
+            object_worlds_with(
                 scene,
                 t,
                 now.as_ref().map(|s| s as &dyn seafrost_ocean::WaterSurface),
+                bodies.now(),
             ),
-            object_worlds(
+            object_worlds_with(
                 scene,
                 tp,
                 before
                     .as_ref()
                     .map(|s| s as &dyn seafrost_ocean::WaterSurface),
+                bodies.prev(),
             ),
         )
     };
@@ -475,9 +497,18 @@ pub fn frame<'a>(
             stats,
         );
     }
+    crate::water::float::bodies::prepare_frame(effects, scene, (t, dt), stats);
     let water = effects.water.as_ref();
-    let (mut draws, worlds, prev_worlds) =
-        objects(gpu, scene, g, water, &view, (t, t - dt), &s.frost);
+    let (mut draws, worlds, prev_worlds) = objects(
+        gpu,
+        scene,
+        g,
+        water,
+        &effects.bodies,
+        &view,
+        (t, t - dt),
+        &s.frost,
+    );
     {
         let surfaces = water.map(|w| (w.water.surface_now(), w.water.surface_prev()));
         let o = &s.water.ocean;
@@ -493,6 +524,7 @@ pub fn frame<'a>(
                 .map(|(a, b)| (a as &dyn seafrost_ocean::WaterSurface, b as _)),
             worlds: &worlds,
             prev_worlds: &prev_worlds,
+            impacts: effects.bodies.impacts(),
             camera: view.position,
             frame: frames,
             dt,

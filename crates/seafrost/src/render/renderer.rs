@@ -155,6 +155,7 @@ impl Renderer {
             god_rays: crate::water::underwater::god_rays::GodRays::new(gpu, &l.frame),
             particles: crate::particles::Particles::new(gpu, &l.frame),
             spray: Default::default(),
+            bodies: Default::default(),
             reference: None,
             look: None,
             keep_ldr: false,
@@ -279,6 +280,11 @@ impl Renderer {
     /// The spray of the last frame: its emitters (after the scene's) and bursts.
     pub fn spray(&self) -> &crate::render::spray::SprayState {
         &self.effects.spray
+    }
+
+    /// The dynamic floating objects (their poses this frame, impacts, counts).
+    pub fn bodies(&self) -> &crate::water::float::bodies::Bodies {
+        &self.effects.bodies
     }
 
     /// The HDR scene colour of the last frame (linear, before exposure).

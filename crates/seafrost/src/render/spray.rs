@@ -91,6 +91,8 @@ pub struct SprayInputs<'a> {
     pub water: Option<(&'a dyn WaterSurface, &'a dyn WaterSurface)>,
     pub worlds: &'a [Mat4],
     pub prev_worlds: &'a [Mat4],
+    /// Dynamic floating bodies that struck the water this frame.
+    pub impacts: &'a [crate::water::float::bodies::Impact],
     pub camera: Vec3,
     pub frame: u64,
     pub dt: f32,
@@ -132,6 +134,9 @@ impl SprayState {
         all.extend(ws::bow_bursts(now, &bows, s, i.dt));
         for p in lowest_points(i.scene, i.worlds, i.prev_worlds) {
             all.extend(ws::entry_bursts(now, before, p, s, i.dt));
+        }
+        for im in i.impacts {
+            all.extend(ws::impact_bursts(im.position, im.speed, s));
         }
         let shore = self
             .shore

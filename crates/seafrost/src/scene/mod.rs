@@ -9,6 +9,7 @@
 //! sea level is y = 0.
 
 pub mod animation;
+pub mod buoyant;
 pub mod emitter;
 pub mod frost;
 pub mod gltf_export;
@@ -22,6 +23,7 @@ pub mod procedural;
 pub mod terrain;
 
 pub use animation::{Animation, CameraKey, CameraPath};
+pub use buoyant::{Buoyant, Follow};
 pub use emitter::Emitter;
 pub use mesh::{Aabb, MeshData};
 
@@ -311,6 +313,10 @@ pub struct Floating {
     pub draft: f32,
     /// How much it tilts with the plane, 0 (stays upright) ..= 1 (follows fully).
     pub tilt: f32,
+    /// Simulated instead of posed (`mode = "dynamic"`): a buoyant box moved by the water
+    /// (`crate::water::float::bodies`). `half_extents` and `draft` are then the box's
+    /// footprint and its waterline at rest, for the spray along its hull.
+    pub dynamic: Option<Buoyant>,
 }
 
 impl Default for Object {

@@ -78,7 +78,23 @@ pub(super) fn floating(
 ) -> Result<Option<crate::scene::Floating>, DescError> {
     let Some(fd) = f else { return Ok(None) };
     let fp = format!("{p}.floating");
-    for v in fd.half_extents {
+    if fd.mode == FloatMode::Dynamic {
+        return super::buoyant::dynamic(&fp, fd).map(Some);
+    }
+    super::buoyant::kinematic_only(&fp, fd)?;
+    let [hx, hz] = match fd.half_extents[..] {
+        [x, z] => [x, z],
+        _ => {
+            return Err(derr(
+                format!("{fp}.half_extents"),
+                format!(
+                    "half_extents of a kinematic float are [x, z], not {} values",
+                    fd.half_extents.len()
+                ),
+            ));
+        }
+    };
+    for v in [hx, hz] {
         if !(v.is_finite() && v > 0.0 && v <= 1e4) {
             return Err(derr(
                 format!("{fp}.half_extents"),
@@ -86,12 +102,14 @@ pub(super) fn floating(
             ));
         }
     }
-    in_range(&fp, "draft", fd.draft, -100.0, 100.0)?;
-    in_range(&fp, "tilt", fd.tilt, 0.0, 1.0)?;
+    let (draft, tilt) = (fd.draft.unwrap_or(0.0), fd.tilt.unwrap_or(1.0));
+    in_range(&fp, "draft", draft, -100.0, 100.0)?;
+    in_range(&fp, "tilt", tilt, 0.0, 1.0)?;
     Ok(Some(crate::scene::Floating {
-        half_extents: fd.half_extents,
-        draft: fd.draft,
-        tilt: fd.tilt,
+        half_extents: [hx, hz],
+        draft,
+        tilt,
+        dynamic: None,
     }))
 }
 

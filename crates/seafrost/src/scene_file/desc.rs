@@ -545,19 +545,102 @@ pub struct ObjectDesc {
 /// plane that best fits its footprint on the simulated water, see [`crate::scene::Floating`].
 /// `half_extents` are along the object's local x and z; `draft` is how far the origin sits
 /// below the water plane (negative: above); `tilt` in [0, 1].
+///
+/// `floating = { mode = "dynamic", mass, half_extents = [x, y, z], centre, centre_of_mass,
+/// drag = { linear, quadratic, angular }, follow = "animation" | "free", release }`: a
+/// buoyant box simulated on the water instead ([`crate::scene::Buoyant`]); `draft` and `tilt`
+/// are then not given.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FloatingDesc {
-    #[serde(deserialize_with = "crate::schema::fixed::array")]
-    pub half_extents: [f32; 2],
-    #[serde(default)]
-    pub draft: f32,
-    #[serde(default = "one_f32")]
-    pub tilt: f32,
+    /// `"kinematic"` (default) or `"dynamic"`.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub mode: FloatMode,
+    /// Two values `[x, z]` (kinematic) or three `[x, y, z]` (dynamic).
+    pub half_extents: Vec<f32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub draft: Option<f32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tilt: Option<f32>,
+    /// Dynamic: kg.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f32>,
+    /// Dynamic: the box's centre in the object's frame (default the origin).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub centre: Option<[f32; 3]>,
+    /// Dynamic: the centre of mass relative to the box's centre (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub centre_of_mass: Option<[f32; 3]>,
+    /// Dynamic: drag coefficients (defaults [`seafrost_ocean::Drag::default`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drag: Option<DragDesc>,
+    /// Dynamic: `"animation"` (default) or `"free"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub follow: Option<crate::scene::Follow>,
+    /// Dynamic, free: the scene time it is let go, seconds (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub release: Option<f32>,
 }
 
-fn one_f32() -> f32 {
-    1.0
+/// See [`FloatingDesc::mode`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FloatMode {
+    #[default]
+    Kinematic,
+    Dynamic,
+}
+
+/// `drag = { linear, quadratic, angular }` of a dynamic floating object (1/s, 1/m, 1/s).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DragDesc {
+    #[serde(default = "drag_linear")]
+    pub linear: f32,
+    #[serde(default = "drag_quadratic")]
+    pub quadratic: f32,
+    #[serde(default = "drag_angular")]
+    pub angular: f32,
+}
+
+fn drag_linear() -> f32 {
+    seafrost_ocean::Drag::default().linear
+}
+fn drag_quadratic() -> f32 {
+    seafrost_ocean::Drag::default().quadratic
+}
+fn drag_angular() -> f32 {
+    seafrost_ocean::Drag::default().angular
+}
+
+impl FloatingDesc {
+    /// A kinematic float: footprint `[x, z]`, draft and tilt.
+    pub fn kinematic(half_extents: [f32; 2], draft: f32, tilt: f32) -> FloatingDesc {
+        FloatingDesc {
+            mode: FloatMode::Kinematic,
+            half_extents: half_extents.to_vec(),
+            draft: Some(draft),
+            tilt: Some(tilt),
+            mass: None,
+            centre: None,
+            centre_of_mass: None,
+            drag: None,
+            follow: None,
+            release: None,
+        }
+    }
+
+    /// A dynamic float: a box of `half_extents` and `mass` (the rest at its defaults).
+    pub fn dynamic(half_extents: [f32; 3], mass: f32) -> FloatingDesc {
+        FloatingDesc {
+            mode: FloatMode::Dynamic,
+            half_extents: half_extents.to_vec(),
+            mass: Some(mass),
+            draft: None,
+            tilt: None,
+            ..FloatingDesc::kinematic([1.0; 2], 0.0, 1.0)
+        }
+    }
 }
 
 /// `frost = { amount, snow_space, schedule = { mode, start, duration, hold } }` on an object:

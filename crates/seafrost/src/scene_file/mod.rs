@@ -25,6 +25,7 @@
 //! rejected, so an incompatible change can bump it.
 
 mod build;
+mod buoyant;
 mod check;
 mod desc;
 pub mod island;

@@ -217,6 +217,10 @@ pub fn hull_bursts(
     }
     let mut out = vec![];
     for p in points {
+        // A point still in the air (a dynamic body falling) has not met the water.
+        if p.now.y - now.height_at(p.now.x, p.now.z) > HULL_AIR_GAP {
+            continue;
+        }
         let w = relative_vertical_speed(now, before, *p, dt);
         let excess = -w - s.impact_speed;
         if excess <= 0.0 {
@@ -238,6 +242,26 @@ pub fn hull_bursts(
         });
     }
     out
+}
+
+/// How far above the water a hull point may be and still splash, m.
+pub const HULL_AIR_GAP: f32 = 0.25;
+
+/// A splash ring where a dynamic floating body's lowest corner struck the water at `speed`
+/// (m/s, downward; `crate::water::float::bodies::Impact`): as [`entry_bursts`], its count
+/// and height growing with the speed above `s.impact_speed`.
+pub fn impact_bursts(position: Vec3, speed: f32, s: &SpraySettings) -> Vec<Burst> {
+    let excess = speed - s.impact_speed;
+    if !s.splashes || excess.is_nan() || excess <= 0.0 {
+        return vec![];
+    }
+    vec![Burst {
+        kind: BurstKind::Entry,
+        position,
+        velocity: Vec3::Y * (0.6 * excess + 0.5),
+        spread: 0.6 * excess + 0.4,
+        count: (s.splash_count * excess).round().max(1.0) as u32,
+    }]
 }
 
 /// Points [`hull_points`] gives per floating object (the bow first).

@@ -227,10 +227,11 @@ fn the_island_boat_throws_spray_at_its_bow() {
     let splash = scene.emitters.len();
     let born = r.particles().fed_born(splash);
     let surface = r.water_surface().expect("the island has water");
-    let worlds = seafrost::render::prepare::object_worlds(
+    let worlds = seafrost::render::prepare::object_worlds_with(
         &scene,
         last_t,
         Some(&surface as &dyn seafrost_ocean::WaterSurface),
+        r.bodies().now(),
     );
     let f = scene.objects[boat].floating.as_ref().unwrap();
     let bow = worlds[boat].transform_point3(Vec3::new(f.half_extents[0], f.draft, 0.0));

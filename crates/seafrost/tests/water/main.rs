@@ -9,6 +9,7 @@ mod lens_water;
 mod transparent_water;
 mod underwater;
 mod underwater_images;
+mod water_bodies;
 mod water_clock;
 mod water_reflection;
 mod water_refraction;

@@ -79,6 +79,7 @@ fn floating_objects_sit_on_the_simulated_surface() {
         half_extents: [0.3, 0.3],
         draft: 0.1,
         tilt: 1.0,
+        dynamic: None,
     };
     for (x, z) in [(3.0f32, 4.0f32), (-20.0, 11.0), (50.0, -7.5)] {
         let m = glam::Mat4::from_translation(Vec3::new(x, 0.0, z));

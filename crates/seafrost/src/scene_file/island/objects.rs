@@ -7,7 +7,7 @@ use crate::scene::noise::Rng;
 use crate::scene::procedural::PalmTrunkParams;
 use crate::scene::terrain::TerrainParams;
 use crate::scene_file::{
-    AnimDesc, FloatingDesc, FrostDesc, GltfDesc, ObjectDesc, Ref, Scale, ScheduleDesc,
+    AnimDesc, DragDesc, FloatingDesc, FrostDesc, GltfDesc, ObjectDesc, Ref, Scale, ScheduleDesc,
 };
 use glam::{Vec2, Vec3};
 
@@ -66,11 +66,22 @@ fn glass_floats(pier: &PierFrame) -> Vec<ObjectDesc> {
                 "float_glass",
                 cm3(Vec3::new(w.x, 0.05, w.z)),
             );
-            o.floating = Some(FloatingDesc {
-                half_extents: [0.35, 0.35],
-                draft: -0.05,
-                tilt: 1.0,
+            // Dynamic, moored where it is: a 0.56 m box of the ball's size whose mass puts its
+            // waterline where the kinematic float's was, 5 cm below its centre, its centre
+            // of mass 12 cm low (a uniform cube of its density would float tilted).
+            let half = 0.28;
+            let draft = half - 0.05;
+            let mut f = FloatingDesc::dynamic(
+                [half; 3],
+                cm(draft * crate::scene::buoyant::WATER_DENSITY * 4.0 * half * half),
+            );
+            f.centre_of_mass = Some([0.0, -0.12, 0.0]);
+            f.drag = Some(DragDesc {
+                linear: 2.0,
+                quadratic: 0.4,
+                angular: 2.0,
             });
+            o.floating = Some(f);
             o.cast_shadows = false;
             o
         })
@@ -610,12 +621,17 @@ fn boat(pier: &PierFrame) -> Vec<ObjectDesc> {
         .collect();
     let mut boat = obj("boat", "boat_hull", "hull_paint", [0.0, 0.45, 0.0]);
     boat.rotation_deg = Some([0.0, -90.0, 0.0]);
-    // The hull is 6 m × 2.2 m; its deck (the origin) rides 0.45 m above the water.
-    boat.floating = Some(FloatingDesc {
-        half_extents: [3.0, 1.1],
-        draft: -0.45,
-        tilt: 0.8,
-    });
+    // The hull is 6 m × 2.2 m; its deck (the origin) rides 0.45 m above the water. Dynamic:
+    // a box of its waterline's length and beam (5.2 m × 1.7 m, 0.7 m deep) of 1.8 t with its
+    // centre of mass 0.15 m low (engine and keel), placed so that at rest its waterline is
+    // where the kinematic hull's was; its path sets where it goes and its heading, the waves
+    // its heave, pitch and roll.
+    let (half, mass) = ([2.6, 0.35, 0.85], 1800.0);
+    let draft = mass / (crate::scene::buoyant::WATER_DENSITY * 4.0 * half[0] * half[2]);
+    let mut f = FloatingDesc::dynamic(half, mass);
+    f.centre = Some([0.0, cm(-0.45 - draft + half[1]), 0.0]);
+    f.centre_of_mass = Some([0.0, -0.15, 0.0]);
+    boat.floating = Some(f);
     boat.animation = Some(AnimDesc::Path {
         points,
         duration: 30.0,

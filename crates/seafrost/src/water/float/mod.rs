@@ -1,5 +1,9 @@
-//! Floating objects posed on the waves (the seed: "Physics samples best water plane fitting
-//! object").
+//! Floating objects on the waves: kinematic ones posed on the best-fit plane (the seed:
+//! "Physics samples best water plane fitting object", [`float_pose`]), dynamic ones simulated
+//! as buoyant boxes ([`bodies`]).
+
+pub mod blend;
+pub mod bodies;
 
 use glam::Vec3;
 
