@@ -13,6 +13,7 @@ mod scene_antialiasing;
 mod scene_assets;
 mod scene_file;
 mod scene_file_emitters;
+mod scene_file_floating;
 mod scene_file_water;
 mod scene_gltf;
 mod scene_island;

@@ -631,6 +631,14 @@ fn boat(pier: &PierFrame) -> Vec<ObjectDesc> {
     let mut f = FloatingDesc::dynamic(half, mass);
     f.centre = Some([0.0, cm(-0.45 - draft + half[1]), 0.0]);
     f.centre_of_mass = Some([0.0, -0.15, 0.0]);
+    // Pitch and roll damped at about a quarter of critical: a hull loses its motion to the
+    // waves it radiates (and the box has no added mass to slow it); the default drag's 3 %
+    // would ring at the box's 1 s pitch period on every steep crest.
+    f.drag = Some(DragDesc {
+        linear: 3.0,
+        quadratic: 0.4,
+        angular: 12.0,
+    });
     boat.floating = Some(f);
     boat.animation = Some(AnimDesc::Path {
         points,
