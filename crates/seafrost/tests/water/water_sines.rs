@@ -6,8 +6,8 @@
 //!   coordinates, three times): height, displacement, J and normal within 2e-3 (the GPU's
 //!   sin/cos are not libm's).
 //! * `island_renders_with_sines_and_the_boat_rides_them`: the island with the sum of sines
-//!   renders without errors and differs from the FFT sea; the floating pose on the sines' CPU
-//!   surface (what the renderer's physics uses in this mode) puts the boat on those waves.
+//!   renders without errors and differs from the FFT sea; the boat, simulated on the sines' CPU
+//!   surface (what the renderer's bodies feel in this mode), rides those waves.
 
 use crate::common;
 
@@ -156,7 +156,8 @@ fn island_renders_with_sines_and_the_boat_rides_them() {
         differ > (common::W * common::H / 10) as usize,
         "the sines sea looks like the FFT sea ({differ} pixels differ)"
     );
-    // The boat floats on the sines: its height is the sines' best-fit plane, as drawn.
+    // The boat floats on the sines: simulated on the sines surface (what the renderer's
+    // bodies feel in this mode), its deck rides at its height above them, as drawn.
     let boat = scene
         .objects
         .iter()
@@ -165,9 +166,10 @@ fn island_renders_with_sines_and_the_boat_rides_them() {
     let ocean =
         SinesOcean::new(&sines.water.ocean, sines.water.sine_count as usize).expect("sines");
     let surface = ocean.surface(t);
-    let pose = scene.object_transform(boat, t);
     let f = scene.objects[boat].floating.expect("the boat floats");
-    let placed = seafrost::water::float_pose(&surface, pose, &f, scene.sea.level);
+    let mut bodies = seafrost::water::float::bodies::Bodies::new();
+    bodies.prepare(&scene, Some(&sines.water), scene.sea.level, t, 1.0 / 30.0);
+    let placed = bodies.pose(boat).0.expect("the boat is simulated");
     let (x, z) = (placed.w_axis.x, placed.w_axis.z);
     let h = surface.height_at(x, z);
     eprintln!(
