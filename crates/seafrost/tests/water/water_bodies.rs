@@ -160,6 +160,33 @@ fn a_crate_dropped_from_2_m_splashes_bobs_and_settles() {
         }
         for im in b.impacts() {
             impacts.push((t, im.speed));
+            // The renderer's spray makes it a splash ring where it struck.
+            let mut spray = seafrost::render::spray::SprayState::default();
+            let worlds = vec![b.pose(0).0.unwrap()];
+            let prev = vec![b.pose(0).1.unwrap()];
+            let settings = seafrost::water::spray::SpraySettings::default();
+            spray.prepare(&seafrost::render::spray::SprayInputs {
+                scene: &s,
+                settings: &settings,
+                wind: (1.0, [1.0, 0.0]),
+                water: None,
+                worlds: &worlds,
+                prev_worlds: &prev,
+                impacts: b.impacts(),
+                camera: Vec3::new(0.0, 5.0, 10.0),
+                frame: f as u64,
+                dt: 1.0 / fps as f32,
+            });
+            let ring: Vec<_> = spray
+                .bursts
+                .iter()
+                .flatten()
+                .filter(|k| k.kind == seafrost::water::spray::BurstKind::Entry)
+                .collect();
+            eprintln!("t = {t}: splash {ring:?}");
+            assert_eq!(ring.len(), 1, "one ring per impact");
+            assert!((ring[0].position - im.position).length() < 1e-6);
+            assert!(ring[0].count > 0 && ring[0].velocity.y > 0.5);
         }
         if entered.is_none() && y - body.half_extents[1] < 0.0 {
             entered = Some(t);

@@ -293,7 +293,7 @@ impl Track {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Impact {
     pub object: usize,
-    /// Where its lowest corner met the water (world).
+    /// Where its bottom met the water (world): under the middle of its lowest corners.
     pub position: Vec3,
     /// Its downward speed then, m/s.
     pub speed: f32,
@@ -706,22 +706,23 @@ impl Bodies {
             let (Some(now), Some(before)) = (self.now[i], self.prev[i]) else {
                 continue;
             };
+            // The lowest corner's height, at the middle of the corners as low (within 2 cm):
+            // a crate falling flat strikes with its whole bottom.
             let lowest = |m: Mat4| -> Vec3 {
                 let he = Vec3::from(tr.b.half_extents);
                 let c = Vec3::from(tr.b.centre);
-                let mut best = Vec3::splat(f32::MAX);
-                for s in 0..8 {
-                    let corner = Vec3::new(
-                        if s & 1 == 0 { -he.x } else { he.x },
-                        if s & 2 == 0 { -he.y } else { he.y },
-                        if s & 4 == 0 { -he.z } else { he.z },
-                    );
-                    let p = m.transform_point3(c + corner);
-                    if p.y < best.y {
-                        best = p;
-                    }
-                }
-                best
+                let corners: Vec<Vec3> = (0..8)
+                    .map(|s| {
+                        let sign = |bit: i32, v: f32| if s & bit == 0 { -v } else { v };
+                        m.transform_point3(
+                            c + Vec3::new(sign(1, he.x), sign(2, he.y), sign(4, he.z)),
+                        )
+                    })
+                    .collect();
+                let y = corners.iter().map(|p| p.y).fold(f32::MAX, f32::min);
+                let low: Vec<&Vec3> = corners.iter().filter(|p| p.y < y + 0.02).collect();
+                let mid = low.iter().fold(Vec3::ZERO, |a, p| a + **p) / low.len() as f32;
+                Vec3::new(mid.x, y, mid.z)
             };
             let (a, b) = (lowest(before), lowest(now));
             let speed = (a.y - b.y) as f64 / dt;
