@@ -46,3 +46,62 @@ impl Buoyant {
         self.centre[1] - self.half_extents[1] + self.equilibrium_draft()
     }
 }
+
+/// The crate [`add_dropped_crate`] drops: 1.2 m × 0.6 m × 1.2 m of 300 kg (it floats 0.2 m
+/// deep, upright: flat enough to have one way to float).
+pub const CRATE_HALF_EXTENTS: [f32; 3] = [0.6, 0.3, 0.6];
+/// See [`CRATE_HALF_EXTENTS`].
+pub const CRATE_MASS: f32 = 300.0;
+
+/// Add a wooden crate to `scene` (a box mesh, a wood material, a free dynamic object) whose
+/// centre is at `centre` turned `yaw` radians about the vertical, held there until scene time
+/// `release` and then let fall (the viewer's "drop a crate"). Returns the object's index.
+pub fn add_dropped_crate(
+    scene: &mut crate::scene::Scene,
+    centre: glam::Vec3,
+    yaw: f32,
+    release: f32,
+) -> usize {
+    let n = scene
+        .objects
+        .iter()
+        .filter(|o| o.name.starts_with("dropped_crate."))
+        .count();
+    let mesh = scene.meshes.len();
+    scene.meshes.push(crate::scene::MeshData::cuboid(
+        &format!("dropped_crate.{n}"),
+        glam::Vec3::from(CRATE_HALF_EXTENTS),
+    ));
+    let material = scene.materials.len();
+    scene.materials.push(crate::scene::Material {
+        name: format!("dropped_crate.{n}"),
+        base_color: [0.45, 0.3, 0.16, 1.0],
+        roughness: 0.8,
+        ..Default::default()
+    });
+    let b = Buoyant {
+        half_extents: CRATE_HALF_EXTENTS,
+        centre: [0.0; 3],
+        centre_of_mass: [0.0; 3],
+        mass: CRATE_MASS,
+        drag: seafrost_ocean::Drag::default(),
+        follow: Follow::Free,
+        release: release.max(0.0),
+    };
+    let mut o = crate::scene::Object {
+        name: format!("dropped_crate.{n}"),
+        mesh,
+        material,
+        ..Default::default()
+    };
+    o.transform.translation = centre;
+    o.transform.rotation = glam::Quat::from_rotation_y(yaw);
+    o.floating = Some(crate::scene::Floating {
+        half_extents: [b.half_extents[0], b.half_extents[2]],
+        draft: b.waterline(),
+        tilt: 1.0,
+        dynamic: Some(b),
+    });
+    scene.objects.push(o);
+    scene.objects.len() - 1
+}

@@ -298,3 +298,65 @@ fn the_island_boat_pitches_and_rolls_on_its_path() {
     assert!(pitch.1 - pitch.0 > 1.0, "pitch {pitch:?}");
     assert!(roll.1 - roll.0 > 1.0, "roll {roll:?}");
 }
+
+/// The viewer's dropped crate (`add_dropped_crate`) in the island, on its 9 m/s sea: held
+/// until its release, it falls, splashes once on entry, and rides the waves about its
+/// equilibrium draft.
+#[test]
+fn the_viewers_dropped_crate_falls_splashes_and_floats_in_the_island() {
+    use seafrost::scene::buoyant::{CRATE_HALF_EXTENTS, add_dropped_crate};
+    let seafrost::scene_file::Loaded {
+        mut scene,
+        settings,
+    } = seafrost::scene_file::island::island();
+    let at = Vec3::new(140.0, scene.sea.level + 3.5, 10.0);
+    let i = add_dropped_crate(&mut scene, at, 0.3, 5.0);
+    let j = add_dropped_crate(&mut scene, at + Vec3::new(4.0, 0.0, 0.0), 0.0, 5.0);
+    assert_eq!(
+        (
+            scene.objects[i].name.as_str(),
+            scene.objects[j].name.as_str()
+        ),
+        ("dropped_crate.0", "dropped_crate.1")
+    );
+    let mut ocean = seafrost_ocean::Ocean::new(settings.water.ocean.clone()).unwrap();
+    let mut b = Bodies::new();
+    let mut splashes = 0;
+    let mut gaps = vec![];
+    for f in 0..(30 * 25) {
+        let t = 4.0 + f as f32 / 30.0;
+        b.prepare(
+            &scene,
+            Some(&settings.water),
+            scene.sea.level,
+            t,
+            1.0 / 30.0,
+        );
+        assert!(b.error.is_none(), "{:?}", b.error);
+        let m = b.pose(i).0.unwrap();
+        if t < 5.0 {
+            assert_eq!(m.w_axis.truncate(), at, "held until its release");
+        }
+        splashes += b.impacts().iter().filter(|im| im.object == i).count();
+        if t > 15.0 {
+            use seafrost_ocean::WaterSurface;
+            let c = m.w_axis.truncate();
+            let h = ocean.step(t as f64).height_at(c.x, c.z) + scene.sea.level;
+            // the water's height above its bottom's centre
+            gaps.push(h - (c.y - CRATE_HALF_EXTENTS[1]));
+        }
+    }
+    let mean = gaps.iter().sum::<f32>() / gaps.len() as f32;
+    let (lo, hi) = gaps
+        .iter()
+        .fold((f32::MAX, f32::MIN), |(l, h), &g| (l.min(g), h.max(g)));
+    eprintln!(
+        "{splashes} splashes; draft on the waves {mean:.3} m on average ({lo:.3} .. {hi:.3})"
+    );
+    assert!(splashes >= 1, "no splash");
+    assert!((mean - 0.203).abs() < 0.1, "mean draft {mean}");
+    assert!(
+        lo > -0.3 && hi < 0.9,
+        "it left the water or sank: {lo} .. {hi}"
+    );
+}

@@ -372,6 +372,7 @@ impl Viewer {
                     Err(e) => self.message = Some(format!("cannot record: {e}")),
                 }
             }
+            Action::DropCrate => self.drop_crate(),
             Action::Bookmark => {
                 let Some(path) = self.scene_path.clone() else {
                     return;

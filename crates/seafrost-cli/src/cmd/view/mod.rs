@@ -22,6 +22,7 @@ mod adaptive;
 mod blit;
 mod bookmark;
 mod capture;
+mod drop;
 mod fly;
 mod fonts;
 mod frame;
@@ -551,6 +552,8 @@ impl Viewer {
                         self.clock.paused = !self.clock.paused;
                     } else if code == KeyCode::F12 {
                         self.pending.push(tools::Action::Capture);
+                    } else if code == KeyCode::KeyC {
+                        self.pending.push(tools::Action::DropCrate);
                     } else {
                         self.fly.key(code, true, &current);
                     }

@@ -108,7 +108,7 @@ pub fn settings_panel(ui: &mut Ui, p: &mut PanelState<'_>, tools: impl FnOnce(&m
     }
     ui.label(
         "WASD/QE move · right-drag look · shift fast · scroll speed · space pauses · F12 saves \
-         a picture · Esc quits",
+         a picture · C drops a crate · Esc quits",
     );
     ui.separator();
     egui::ScrollArea::vertical()

@@ -14,6 +14,8 @@ pub enum Action {
     StopRecord,
     /// Save the current camera as a key of the scene's flight.
     Bookmark,
+    /// Drop a crate 2 m above the water in front of the camera (key C).
+    DropCrate,
 }
 
 pub struct Tools {
@@ -52,6 +54,16 @@ pub fn tools_ui(
     message: &mut Option<String>,
 ) -> Vec<Action> {
     let mut actions = Vec::new();
+    egui::CollapsingHeader::new("Floating bodies")
+        .default_open(false)
+        .show(ui, |ui| {
+            if ui
+                .button("Drop a crate (C): 2 m above the water, in front of the camera")
+                .clicked()
+            {
+                actions.push(Action::DropCrate);
+            }
+        });
     egui::CollapsingHeader::new("Compare looks")
         .default_open(false)
         .show(ui, |ui| {
