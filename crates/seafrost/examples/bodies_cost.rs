@@ -1,0 +1,118 @@
+//! What the renderer's buoyant bodies cost on the CPU (`seafrost::water::float::bodies`), for
+//! docs/PERFORMANCE.md:
+//!
+//! ```text
+//! cargo run --release -p seafrost --example bodies_cost
+//! ```
+//!
+//! 64 dynamic crates (1.2 × 0.6 × 1.2 m, moored in an 8 × 8 grid 6 m apart) on the renderer's
+//! default water (the 64² FFT ocean, 9 m/s wind). It prints the minimum over repeats of:
+//! one fixed step of all 64 bodies on one ocean frame (`FloatingBody::step`: the 9-point
+//! plane fit, the exact submerged volume, the integration); the ocean's evaluation; a frame of
+//! the renderer at 30 fps (`Bodies::prepare`: 4 steps of each body, the next run warming up
+//! beside the shown one after 30 s, one ocean frame); and a cold jump to t = 90 s (the
+//! bounded warm-up: 60 s of simulation).
+
+use glam::Vec3;
+use seafrost::scene::{Buoyant, Floating, Follow, Object, Scene};
+use seafrost::water::WaterSettings;
+use seafrost::water::float::bodies::{Bodies, STEP_S};
+use seafrost_ocean::{BuoyancyParams, FloatingBody, Ocean};
+use std::time::Instant;
+
+fn crate_body() -> Buoyant {
+    Buoyant {
+        half_extents: [0.6, 0.3, 0.6],
+        centre: [0.0; 3],
+        centre_of_mass: [0.0; 3],
+        mass: 300.0,
+        drag: seafrost_ocean::Drag::default(),
+        follow: Follow::Animation,
+        release: 0.0,
+    }
+}
+
+fn min_ms(repeats: usize, mut f: impl FnMut()) -> f64 {
+    (0..repeats)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64() * 1e3
+        })
+        .fold(f64::MAX, f64::min)
+}
+
+fn main() {
+    let w = WaterSettings::default();
+    let b = crate_body();
+    let places: Vec<Vec3> = (0..64)
+        .map(|k| Vec3::new((k % 8) as f32 * 6.0 - 21.0, 0.0, (k / 8) as f32 * 6.0 - 21.0))
+        .collect();
+
+    // One step of 64 bodies on one frame.
+    let mut ocean = Ocean::new(w.ocean.clone()).unwrap();
+    let frame = ocean.step(10.0).clone();
+    let p = BuoyancyParams::default();
+    let mut bodies: Vec<FloatingBody> = places
+        .iter()
+        .map(|at| {
+            let mut f = FloatingBody::new(
+                b.half_extents,
+                b.mass,
+                [at.x as f64, 0.1, at.z as f64],
+                [0.0, 0.0, 0.0, 1.0],
+                STEP_S,
+            )
+            .unwrap();
+            f.drag = b.drag;
+            f
+        })
+        .collect();
+    let step64 = min_ms(200, || {
+        for f in &mut bodies {
+            f.step(&frame, &p).unwrap();
+        }
+    });
+    let mut t = 10.0;
+    let fft = min_ms(200, || {
+        t += 1.0 / 30.0;
+        ocean.step(t);
+    });
+
+    // The renderer's frames.
+    let mut scene = Scene::default();
+    for (k, at) in places.iter().enumerate() {
+        let mut o = Object {
+            name: format!("crate.{k}"),
+            ..Object::default()
+        };
+        o.transform.translation = *at;
+        o.floating = Some(Floating {
+            half_extents: [0.6, 0.6],
+            draft: b.waterline(),
+            tilt: 1.0,
+            dynamic: Some(b),
+        });
+        scene.objects.push(o);
+    }
+    let mut bodies = Bodies::new();
+    // Into the second run (past 30 s: two runs step side by side).
+    bodies.prepare(&scene, Some(&w), 0.0, 40.0, 1.0 / 30.0);
+    let mut frame_t = 40.0f32;
+    let mut steps = 0;
+    let per_frame = min_ms(120, || {
+        frame_t += 1.0 / 30.0;
+        bodies.prepare(&scene, Some(&w), 0.0, frame_t, 1.0 / 30.0);
+        steps = bodies.steps_last_frame;
+    });
+    let cold = min_ms(3, || {
+        let mut fresh = Bodies::new();
+        fresh.prepare(&scene, Some(&w), 0.0, 90.0, 1.0 / 30.0);
+    });
+    println!("64 bodies, one fixed step (1/120 s) on one ocean frame: {step64:.3} ms");
+    println!("64² FFT ocean evaluation: {fft:.3} ms");
+    println!(
+        "renderer frame at 30 fps, 64 bodies, two runs ({steps} body steps, one ocean frame): {per_frame:.3} ms"
+    );
+    println!("cold jump to t = 90 s (60 s warm-up, 64 bodies): {cold:.1} ms");
+}
