@@ -46,7 +46,13 @@ fn main() {
     let w = WaterSettings::default();
     let b = crate_body();
     let places: Vec<Vec3> = (0..64)
-        .map(|k| Vec3::new((k % 8) as f32 * 6.0 - 21.0, 0.0, (k / 8) as f32 * 6.0 - 21.0))
+        .map(|k| {
+            Vec3::new(
+                (k % 8) as f32 * 6.0 - 21.0,
+                0.0,
+                (k / 8) as f32 * 6.0 - 21.0,
+            )
+        })
         .collect();
 
     // One step of 64 bodies on one frame.

@@ -91,6 +91,7 @@ fn the_pose_at_a_time_does_not_depend_on_the_frames_or_on_jumps() {
             compared += 1;
         }
     }
+    eprintln!("{compared} common frames of 30 and 24 fps agree to the bit");
     assert!(compared > 200, "{compared} common frames");
     // Straight to a time, and back: the same as frame by frame.
     let mut j = Bodies::new();
@@ -256,6 +257,7 @@ fn the_island_boat_pitches_and_rolls_on_its_path() {
     let mut b = Bodies::new();
     let mut ocean = seafrost_ocean::Ocean::new(settings.water.ocean.clone()).unwrap();
     let (mut pitch, mut roll) = ((f32::MAX, f32::MIN), (f32::MAX, f32::MIN));
+    let mut deck_above = (f32::MAX, f32::MIN);
     for f in 0..(30 * 12) {
         let t = 4.0 + f as f32 / 30.0;
         b.prepare(
@@ -285,6 +287,7 @@ fn the_island_boat_pitches_and_rolls_on_its_path() {
             ocean.step(t as f64).height_at(deck.x, deck.z) + scene.sea.level
         };
         let above = deck.y - water;
+        deck_above = (deck_above.0.min(above), deck_above.1.max(above));
         eprintln!(
             "t {t:.2} deck {:.3} water {water:.3} above {above:.3} pitch {p:.2} roll {r:.2}",
             deck.y
@@ -294,7 +297,7 @@ fn the_island_boat_pitches_and_rolls_on_its_path() {
             "the deck {above} m above the water at t = {t}"
         );
     }
-    eprintln!("boat pitch {pitch:?}°, roll {roll:?}°");
+    eprintln!("boat pitch {pitch:?}°, roll {roll:?}°, deck above the water {deck_above:?} m");
     assert!(pitch.1 - pitch.0 > 1.0, "pitch {pitch:?}");
     assert!(roll.1 - roll.0 > 1.0, "roll {roll:?}");
 }
