@@ -11,7 +11,7 @@
 //! plane fit, the exact submerged volume, the integration); the ocean's evaluation; a frame of
 //! the renderer at 30 fps (`Bodies::prepare`: 4 steps of each body, the next run warming up
 //! beside the shown one after 30 s, one ocean frame); and a cold jump to t = 90 s (the
-//! bounded warm-up: 60 s of simulation).
+//! bounded warm-up: 60 s of simulation), of the 64 crates and of the island's four bodies.
 
 use glam::Vec3;
 use seafrost::scene::{Buoyant, Floating, Follow, Object, Scene};
@@ -115,10 +115,23 @@ fn main() {
         let mut fresh = Bodies::new();
         fresh.prepare(&scene, Some(&w), 0.0, 90.0, 1.0 / 30.0);
     });
+    let island = seafrost::scene_file::island::island();
+    let level = island.scene.sea.level;
+    let island_cold = min_ms(3, || {
+        let mut fresh = Bodies::new();
+        fresh.prepare(
+            &island.scene,
+            Some(&island.settings.water),
+            level,
+            90.0,
+            1.0 / 30.0,
+        );
+    });
     println!("64 bodies, one fixed step (1/120 s) on one ocean frame: {step64:.3} ms");
     println!("64² FFT ocean evaluation: {fft:.3} ms");
     println!(
         "renderer frame at 30 fps, 64 bodies, two runs ({steps} body steps, one ocean frame): {per_frame:.3} ms"
     );
     println!("cold jump to t = 90 s (60 s warm-up, 64 bodies): {cold:.1} ms");
+    println!("cold jump to t = 90 s, the island (boat and 3 floats): {island_cold:.1} ms");
 }
