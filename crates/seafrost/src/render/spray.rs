@@ -5,7 +5,8 @@
 //! What raises them: crest spray around the camera in the ocean's wind; hull splashes at
 //! every floating object's waterline, and bow spray where its bow cuts through the water
 //! (the island's boat throws it); entry
-//! splashes where an animated object's lowest vertex crosses the surface downward; surf at
+//! splashes where an animated object's lowest vertex crosses the surface downward, and where a
+//! dynamic floating body strikes the water (`crate::water::float::bodies::Impact`); surf at
 //! the points where static geometry crosses the sea plane (found once per renderer). The
 //! water is the water pass's CPU ocean at t and t − dt (`Water::surface_now`/`surface_prev`),
 //! or a flat sea at the scene's level without the FFT water.

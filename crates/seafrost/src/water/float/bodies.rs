@@ -466,7 +466,8 @@ impl Bodies {
         let Some(ws) = water else {
             return;
         };
-        if self.tracks.is_empty() {
+        // (a time the steps cannot count to holds every body at its animated pose)
+        if self.tracks.is_empty() || !(t.is_finite() && t.abs() < 1e9) {
             return;
         }
         let key = TwinKey {
