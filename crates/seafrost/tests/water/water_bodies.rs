@@ -363,3 +363,26 @@ fn the_viewers_dropped_crate_falls_splashes_and_floats_in_the_island() {
         "it left the water or sank: {lo} .. {hi}"
     );
 }
+
+/// Times the fixed steps cannot count to (NaN, infinite, beyond 10⁹ s) and a zero or negative
+/// frame step are no panic: the bodies hold their animated poses, or the frame has none before.
+#[test]
+fn odd_times_do_not_panic() {
+    let s = scene_with(crate_body(Follow::Animation, 0.0), Vec3::new(1.0, 0.0, 1.0));
+    let w = water(9.0);
+    let mut b = Bodies::new();
+    for (t, dt) in [
+        (f32::NAN, 1.0 / 30.0),
+        (f32::INFINITY, 1.0 / 30.0),
+        (-f32::INFINITY, 0.0),
+        (2e9, 1.0),
+        (5.0, f32::NAN),
+        (5.0, -1.0),
+        (-3.0, 1.0 / 30.0),
+    ] {
+        b.prepare(&s, Some(&w), 0.0, t, dt);
+        if let (Some(m), _) = b.pose(0) {
+            assert!(m.is_finite(), "t = {t}, dt = {dt}: {m}");
+        }
+    }
+}
