@@ -89,12 +89,12 @@ pub fn object_worlds_with(
             continue;
         }
         let mut own = o.animation.apply(o.transform.matrix(), t);
-        if let (Some(f), Some(frame)) = (&o.floating, frame) {
-            if f.dynamic.is_none() {
-                let parent = o.parent.map(|p| out[p]).unwrap_or(Mat4::IDENTITY);
-                let world = crate::water::float_pose(frame, parent * own, f, scene.sea.level);
-                own = parent.inverse() * world;
-            }
+        if let (Some(f), Some(frame)) = (&o.floating, frame)
+            && f.dynamic.is_none()
+        {
+            let parent = o.parent.map(|p| out[p]).unwrap_or(Mat4::IDENTITY);
+            let world = crate::water::float_pose(frame, parent * own, f, scene.sea.level);
+            own = parent.inverse() * world;
         }
         let m = match o.parent {
             Some(p) if p < i => out[p] * own,

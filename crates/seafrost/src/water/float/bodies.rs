@@ -502,10 +502,11 @@ impl Bodies {
                 }
             }
             // The next run, warming up beside the shown one (it needs only to keep up).
-            if let Some(r) = tr.run_at(jn) {
-                if tr.b.follow == Follow::Animation && tr.run_start(r + 1) <= jn + 1 {
-                    add(r + 1, jn + 1, jn + 1);
-                }
+            if let Some(r) = tr.run_at(jn)
+                && tr.b.follow == Follow::Animation
+                && tr.run_start(r + 1) <= jn + 1
+            {
+                add(r + 1, jn + 1, jn + 1);
             }
             self.tracks[ti]
                 .runs
