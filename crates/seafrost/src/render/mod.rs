@@ -5,6 +5,7 @@
 //! effects ([`effects`]), computes the frame context ([`prepare`]) and runs the passes in the
 //! order of [`schedule::FRAME`]. See `docs/ARCHITECTURE.md`.
 
+pub mod bodies;
 pub mod effects;
 pub mod prepare;
 pub mod renderer;

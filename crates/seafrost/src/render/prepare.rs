@@ -497,7 +497,7 @@ pub fn frame<'a>(
             stats,
         );
     }
-    crate::water::float::bodies::prepare_frame(effects, scene, (t, dt), stats);
+    super::bodies::prepare(effects, scene, (t, dt), stats);
     let water = effects.water.as_ref();
     let (mut draws, worlds, prev_worlds) = objects(
         gpu,

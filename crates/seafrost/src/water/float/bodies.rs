@@ -778,22 +778,3 @@ fn prescribe(scene: &Scene, object: usize, b: &Buoyant, body: &mut FloatingBody,
 
 /// The counter of dynamic floating objects simulated this frame (`seafrost bench`).
 pub const COUNTER: &str = "floating_bodies";
-
-/// The frame's step of the bodies (in the prepare step, after the water's, before the objects
-/// are placed): the counter [`COUNTER`] and the CPU time `water.bodies`.
-pub fn prepare_frame(
-    effects: &mut crate::render::effects::Effects,
-    scene: &Scene,
-    (t, dt): (f32, f32),
-    stats: &mut crate::frame::FrameStats,
-) {
-    let start = std::time::Instant::now();
-    let settings = effects.water.as_ref().map(|w| &w.water.settings);
-    effects
-        .bodies
-        .prepare(scene, settings, scene.sea.level, t, dt);
-    if effects.water.is_some() {
-        stats.counter(COUNTER, effects.bodies.count() as f64);
-        stats.cpu("water.bodies", start.elapsed().as_secs_f64() * 1e3);
-    }
-}
