@@ -386,3 +386,43 @@ fn odd_times_do_not_panic() {
         }
     }
 }
+
+/// The renderer's bodies end to end (GPU): over frames of the island at 30 fps from 61 s
+/// (past the first run switch), the boat the renderer draws is where a fresh simulation jumped
+/// straight to that time puts it, to the bit, and its previous pose is the last frame's.
+#[test]
+fn the_renderer_draws_the_boat_where_the_simulation_puts_it() {
+    use seafrost::frame::FrameInput;
+    let gpu = crate::common::gpu();
+    let seafrost::scene_file::Loaded { scene, settings } = seafrost::scene_file::island::island();
+    let boat = scene.objects.iter().position(|o| o.name == "boat").unwrap();
+    let mut r = seafrost::render::Renderer::new(&gpu, &scene, (64, 36), settings.clone()).unwrap();
+    let mut last: Option<glam::Vec4> = None;
+    for i in 0..4 {
+        let input = FrameInput::from_scene(&scene, 61.0, i, 30.0, false);
+        r.render(&gpu, &scene, &input).unwrap();
+        let (now, prev) = r.bodies().pose(boat);
+        let (now, prev) = (now.expect("simulated"), prev.expect("simulated"));
+        let mut fresh = Bodies::new();
+        fresh.prepare(
+            &scene,
+            Some(&settings.water),
+            scene.sea.level,
+            input.time,
+            input.dt,
+        );
+        assert_eq!(
+            fresh.pose(boat).0,
+            Some(now),
+            "frame {i} at t = {}",
+            input.time
+        );
+        if let Some(l) = last {
+            // t − dt rounds differently from the last frame's t in f32: the same pose within
+            // what a rounding of the time moves it.
+            assert!((prev.w_axis - l).truncate().length() < 1e-4, "frame {i}");
+        }
+        last = Some(now.w_axis);
+    }
+    crate::common::assert_no_gpu_errors(&gpu);
+}
