@@ -5,7 +5,8 @@
 //! What raises them: crest spray around the camera in the ocean's wind; hull splashes at
 //! every floating object's waterline, and bow spray where its bow cuts through the water
 //! (the island's boat throws it); entry
-//! splashes where an animated object's lowest vertex crosses the surface downward; surf at
+//! splashes where an animated object's lowest vertex crosses the surface downward, and where a
+//! dynamic floating body strikes the water (`crate::water::float::bodies::Impact`); surf at
 //! the points where static geometry crosses the sea plane (found once per renderer). The
 //! water is the water pass's CPU ocean at t and t − dt (`Water::surface_now`/`surface_prev`),
 //! or a flat sea at the scene's level without the FFT water.
@@ -91,6 +92,8 @@ pub struct SprayInputs<'a> {
     pub water: Option<(&'a dyn WaterSurface, &'a dyn WaterSurface)>,
     pub worlds: &'a [Mat4],
     pub prev_worlds: &'a [Mat4],
+    /// Dynamic floating bodies that struck the water this frame.
+    pub impacts: &'a [crate::water::float::bodies::Impact],
     pub camera: Vec3,
     pub frame: u64,
     pub dt: f32,
@@ -132,6 +135,9 @@ impl SprayState {
         all.extend(ws::bow_bursts(now, &bows, s, i.dt));
         for p in lowest_points(i.scene, i.worlds, i.prev_worlds) {
             all.extend(ws::entry_bursts(now, before, p, s, i.dt));
+        }
+        for im in i.impacts {
+            all.extend(ws::impact_bursts(im.position, im.speed, s));
         }
         let shore = self
             .shore
