@@ -365,6 +365,20 @@ impl ShoreWaves {
         }
     }
 
+    /// Scale every cell's amplitude by `f(depth, cells to the nearest edge)` (a renderer that
+    /// blends the field into another sea fades it where that one takes over and toward the
+    /// grid's edges); [`ShoreWaves::texels`] and [`ShoreWaves::sample`] follow.
+    pub fn scale_amplitude(&mut self, f: impl Fn(f32, usize) -> f32) {
+        for j in 0..self.nz {
+            for i in 0..self.nx {
+                let c = j * self.nx + i;
+                let edge = i.min(j).min(self.nx - 1 - i).min(self.nz - 1 - j);
+                self.amplitude[c] *= f(self.depth[c], edge).clamp(0.0, 1.0);
+            }
+        }
+        self.texels = self.texels();
+    }
+
     /// The field as two RGBA32F textures of `nx` × `nz` texels (row by row), what a shader
     /// samples bilinearly: `[Re A, Im A, λ, depth]` with the complex amplitude `A = a e^{iφ}`
     /// (0 on land) and the cell's choppiness λ (below the fold), and

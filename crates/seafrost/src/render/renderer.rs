@@ -125,8 +125,14 @@ impl Renderer {
         gpu_scene.bind_frame(gpu, &resources);
         let shader = SceneShader::new(gpu, &gpu_scene.layouts);
         let water = if with_water {
+            let shore = crate::water::shore::ShoreField::new(
+                gpu,
+                &settings.shore,
+                &scene.terrains,
+                scene.sea.level,
+            );
             Some(Self::new_water(
-                gpu, &settings, size, &gpu_scene, &shader, &sky, &resources,
+                gpu, &settings, size, &gpu_scene, &shader, &sky, &resources, shore,
             )?)
         } else {
             None
@@ -191,6 +197,7 @@ impl Renderer {
     }
 
     /// The water, its planar reflection and the reflection's pass over the mirrored camera.
+    #[allow(clippy::too_many_arguments)]
     fn new_water(
         gpu: &Gpu,
         settings: &RenderSettings,
@@ -199,14 +206,14 @@ impl Renderer {
         shader: &SceneShader,
         sky: &crate::sky::SkyPass,
         resources: &FrameResources,
+        shore: Option<crate::water::shore::ShoreField>,
     ) -> Result<crate::water::passes::WaterEffect, RenderError> {
         use crate::water::reflection::Reflection;
         let water = crate::water::Water::new(
             gpu,
             settings.water.clone(),
-            &g.layouts.frame,
-            HDR_FORMAT,
-            DEPTH_FORMAT,
+            (&g.layouts.frame, HDR_FORMAT, DEPTH_FORMAT),
+            shore,
         )
         .map_err(RenderError::Settings)?;
         let reflection = Reflection::new(

@@ -105,6 +105,8 @@ render_settings! {
         underwater: crate::water::underwater::UnderwaterSettings,
         /// Spray and splashes from the water (`crate::water::spray`, `crate::particles::spray`).
         spray: crate::water::spray::SpraySettings,
+        /// The swell that breaks on the shore (`crate::water::shore`).
+        shore: crate::water::shore::ShoreSettings,
     }
 }
 
@@ -190,7 +192,7 @@ mod tests {
         }
         let mut v = Keys(Vec::new());
         RenderSettings::default().panels(&mut v);
-        assert_eq!(v.0.len(), 12, "{:?}", v.0);
+        assert_eq!(v.0.len(), 13, "{:?}", v.0);
     }
 
     /// Every settings struct: keys once, a label and a range each, defaults in range.
@@ -211,6 +213,7 @@ mod tests {
         schema_is_sound::<crate::post::taa::TaaSettings>();
         schema_is_sound::<crate::water::underwater::UnderwaterSettings>();
         schema_is_sound::<crate::water::spray::SpraySettings>();
+        schema_is_sound::<crate::water::shore::ShoreSettings>();
         RenderSettings::default().validate().unwrap();
     }
 

@@ -61,6 +61,8 @@ pub struct WaterUniform {
     pub misc: [f32; 4],
     pub layers: [[f32; 4]; 4],
     pub reflection: [f32; 4],
+    /// The shore waves (`shore::ShoreField::uniform`).
+    pub shore: [[f32; 4]; 2],
 }
 
 /// The water surface of one instant for physics queries: the FFT frame or the sum of sines.
@@ -111,6 +113,8 @@ pub struct Water {
     sized: Option<Sized>,
     /// Foam raised by particles dying in the water (`particle_foam`).
     pub particle_foam: particle_foam::ParticleFoam,
+    /// The swell over the terrain (`shore`), added to the waves near the shore.
+    pub shore: shore::Shore,
 }
 
 struct Sized {
@@ -128,9 +132,12 @@ impl Water {
     pub fn new(
         gpu: &Gpu,
         settings: WaterSettings,
-        frame_layout: &wgpu::BindGroupLayout,
-        hdr: wgpu::TextureFormat,
-        depth: wgpu::TextureFormat,
+        (frame_layout, hdr, depth): (
+            &wgpu::BindGroupLayout,
+            wgpu::TextureFormat,
+            wgpu::TextureFormat,
+        ),
+        shore: Option<shore::ShoreField>,
     ) -> Result<Water, String> {
         settings.validate()?;
         let ocean = Ocean::new(settings.ocean.clone()).map_err(|e| ocean_error(&e))?;
@@ -185,6 +192,8 @@ impl Water {
                 layout::sampler(8, fs, wgpu::SamplerBindingType::Filtering),
                 layout::uniform(9, wgpu::ShaderStages::VERTEX, false),
                 layout::storage(10, fs, true),
+                layout::texture(12, wgpu::ShaderStages::VERTEX_FRAGMENT, d2, false),
+                layout::texture(13, wgpu::ShaderStages::VERTEX_FRAGMENT, d2, false),
             ],
         });
         let module = gpu.shader("water", WGSL);
@@ -377,6 +386,7 @@ impl Water {
             depth_copy_pipeline,
             sized: None,
             particle_foam: particle_foam::ParticleFoam::new(gpu),
+            shore: shore::Shore::new(gpu, shore),
         })
     }
 
@@ -505,6 +515,7 @@ impl Water {
                 0.0,
                 0.0,
             ],
+            shore: self.shore.uniform(t as f64),
         };
         gpu.queue
             .write_buffer(&self.uniform, 0, bytemuck::bytes_of(&u));
@@ -628,6 +639,14 @@ impl Water {
                 wgpu::BindGroupEntry {
                     binding: 10,
                     resource: self.particle_foam.levels.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 12,
+                    resource: wgpu::BindingResource::TextureView(&self.shore.views()[0]),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 13,
+                    resource: wgpu::BindingResource::TextureView(&self.shore.views()[1]),
                 },
             ],
         });

@@ -13,6 +13,7 @@
 #import seafrost_ocean::sines::ocean_sines
 #import seafrost::medium::{camera_side, medium_apply, medium_inscatter}
 #import seafrost::waterline::{displacement_bilinear, wave_height}
+#import seafrost::shore::{shore_wave, shore_fft_fade}
 
 struct Water {
     // xy = snapped grid centre (world xz), z = snapped yaw (rad), w = sea level
@@ -38,6 +39,9 @@ struct Water {
     layers: array<vec4f, 4>,
     // viewport of the refraction/reflection textures: xy = 1/size of reflection target
     reflection: vec4f,
+    // the shore waves (water/shore): [origin x, origin z, cell (m), 1 (0: none)],
+    // [cos ωt, sin ωt, hand-over depth (m), breaking foam]
+    shore: array<vec4f, 2>,
 };
 
 @group(1) @binding(0) var<uniform> water: Water;
@@ -53,6 +57,10 @@ struct Water {
 // Foam raised by particles dying in the water (water/particle_foam.rs): a header [centre x,
 // centre z, cell (m), n] and n² levels, toroidally addressed.
 @group(1) @binding(10) var<storage, read> particle_foam: array<f32>;
+// The shore waves' two textures (water/shore, seafrost::shore): [Re A, Im A, λ, depth] and
+// [direction x, direction z, k, breaking]; 1×1 stand-ins without a field.
+@group(1) @binding(12) var shore0: texture_2d<f32>;
+@group(1) @binding(13) var shore1: texture_2d<f32>;
 // The low-spec path: `ocean_sines` (seafrost-ocean's sines.wgsl; the composer registers it with
 // its uniform at group 1, binding 9), and SINES selects it at pipeline creation.
 override SINES: bool = false;
@@ -114,7 +122,12 @@ fn vs_water(@location(0) g: vec3f) -> WaterVsOut {
     } else if (fade > 0.0) {
         d = sample_displacement(p);
     }
-    let world = vec3f(p.x + d.x * fade, water.grid.w + d.y * fade, p.y + d.z * fade);
+    // The shore's swell near the beach; the FFT ocean (deep water everywhere) fades out
+    // toward the waterline, where it would otherwise run through the sand.
+    let sh = shore_wave(shore0, shore1, water.shore[0], water.shore[1], p);
+    let ff = fade * shore_fft_fade(sh.depth, water.shore[1].z);
+    let world = vec3f(p.x + d.x * ff + sh.displacement.x, water.grid.w + d.y * ff + sh.height,
+        p.y + d.z * ff + sh.displacement.y);
     o.world = world;
     o.grid = p;
     o.fade = fade;
@@ -280,7 +293,10 @@ fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> @location(0) 
     var s = textureSample(surface_tex, repeat_sampler, in.grid / water.tile.x);
     if (SINES) { s = in.wave; }
     let j = max(s.y, 0.05);
-    var slope = vec2f(-s.x, -s.z) / j * mix(0.35, 1.0, in.fade) + detail_slope(in.grid, dist);
+    let sh = shore_wave(shore0, shore1, water.shore[0], water.shore[1], in.grid);
+    let fft_weight = shore_fft_fade(sh.depth, water.shore[1].z);
+    var slope = vec2f(-s.x, -s.z) / j * mix(0.35, 1.0, in.fade) * fft_weight
+        + detail_slope(in.grid, dist) + sh.slope;
     var n = normalize(vec3f(-slope.x, 1.0, -slope.y));
     // The normal's change across the pixel, for the glitter's specular anti-aliasing (taken
     // here, in uniform control flow).
@@ -388,6 +404,8 @@ fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> @location(0) 
             amount = max(amount, 1.0 - clamp(thickness / max(water.foam.z, 0.01), 0.0, 1.0));
         }
         amount = max(amount, particle_foam_at(in.world.xz));
+        // where the swell breaks: on its crests and front faces
+        amount = max(amount, sh.breaking * smoothstep(-0.1, 0.25, sh.height) * water.shore[1].w);
         let t = water.fade.z;
         let bump = n.xz * 0.6;
         let f1 = textureSample(foam_tex, repeat_sampler, in.grid * 0.11 + vec2f(0.013, 0.007) * t + bump).r;

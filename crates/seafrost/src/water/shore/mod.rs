@@ -42,9 +42,10 @@ crate::settings_struct! {
         pub choppiness: f32 = 0.6 => "choppiness", range(0.0, 1.0);
         /// Cell of the swell's grid, metres.
         pub cell: f32 = 1.0 => "cell (m)", range(0.25, 10.0);
-        /// Depth above which the FFT ocean is at full height; it fades to nothing at the
-        /// waterline, metres.
-        pub fft_depth: f32 = 6.0 => "FFT ocean from depth (m)", range(0.0, 100.0);
+        /// Depth (m) from which the FFT ocean is at full height; it fades to nothing at the
+        /// waterline. The swell takes over the other way: whole up to this depth, gone at
+        /// twice it (and over the grid's outer 16 cells), so it shows only near the shore.
+        pub fft_depth: f32 = 6.0 => "hand-over depth (m)", range(0.5, 100.0);
         /// Foam where the waves break, 0..=4.
         pub foam: f32 = 1.0 => "breaking foam", range(0.0, 4.0);
     }
@@ -63,6 +64,13 @@ impl crate::schema::Panel for ShoreSettings {
 
 /// Most cells per side of the swell's grid.
 pub const MAX_CELLS: usize = 1024;
+/// Cells over which the swell fades out toward the grid's edges.
+pub const EDGE_CELLS: usize = 16;
+
+fn smoothstep(a: f32, b: f32, x: f32) -> f32 {
+    let t = ((x - a) / (b - a)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
 
 /// The swell over the scene's terrain, on the CPU and the GPU.
 pub struct ShoreField {
@@ -107,13 +115,18 @@ impl ShoreField {
             gravity: 9.81,
             choppiness: s.choppiness,
         };
-        let waves = match ShoreWaves::new(&bathy, &swell) {
+        let mut waves = match ShoreWaves::new(&bathy, &swell) {
             Ok(w) => w,
             Err(e) => {
                 log::warn!("shore waves left out: {e}");
                 return None;
             }
         };
+        let hand_over = s.fft_depth;
+        waves.scale_amplitude(|depth, edge| {
+            let by_depth = 1.0 - smoothstep(hand_over, 2.0 * hand_over, depth);
+            by_depth * smoothstep(0.0, EDGE_CELLS as f32, edge as f32)
+        });
         let (t0, t1) = waves.texels();
         let make = |label: &str, data: &[[f32; 4]]| {
             let size = wgpu::Extent3d {
@@ -170,3 +183,57 @@ impl ShoreField {
 
 /// The uniform of no shore field: no cells (the shader reads nothing), the FFT ocean everywhere.
 pub const NO_SHORE: [[f32; 4]; 2] = [[0.0, 0.0, 1.0, 0.0], [1.0, 0.0, 0.0, 0.0]];
+
+/// What the water pass binds for the shore: the field's textures, or 1×1 stand-ins.
+pub struct Shore {
+    pub field: Option<ShoreField>,
+    stand_in: [wgpu::Texture; 2],
+    views: [wgpu::TextureView; 2],
+}
+
+impl Shore {
+    pub fn new(gpu: &Gpu, field: Option<ShoreField>) -> Shore {
+        let stand_in = [0, 1].map(|i| {
+            gpu.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(if i == 0 {
+                    "water.shore.none.0"
+                } else {
+                    "water.shore.none.1"
+                }),
+                size: wgpu::Extent3d {
+                    width: 1,
+                    height: 1,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba32Float,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            })
+        });
+        let views = [0, 1].map(|i| {
+            field
+                .as_ref()
+                .map_or(&stand_in[i], |f| &f.textures[i])
+                .create_view(&Default::default())
+        });
+        Shore {
+            field,
+            stand_in,
+            views,
+        }
+    }
+
+    /// The views for bindings 12 and 13 of the water pass.
+    pub fn views(&self) -> &[wgpu::TextureView; 2] {
+        let _ = &self.stand_in;
+        &self.views
+    }
+
+    /// The uniform at the water's time `t` ([`ShoreField::uniform`], or [`NO_SHORE`]).
+    pub fn uniform(&self, t: f64) -> [[f32; 4]; 2] {
+        self.field.as_ref().map_or(NO_SHORE, |f| f.uniform(t))
+    }
+}

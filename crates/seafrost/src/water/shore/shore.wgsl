@@ -20,17 +20,13 @@ struct ShoreWave {
 };
 
 fn shore_wave(t0: texture_2d<f32>, t1: texture_2d<f32>, grid: vec4f, phase: vec4f, p: vec2f) -> ShoreWave {
+    // No early return (lavapipe miscompiles one ahead of the water's derivatives): every
+    // lookup is clamped into the grid and the result selected.
     var o: ShoreWave;
-    o.height = 0.0;
-    o.displacement = vec2f(0.0);
-    o.slope = vec2f(0.0);
-    o.breaking = 0.0;
-    o.depth = 1e6;
     let n = vec2i(textureDimensions(t0));
     let f = (p - grid.xy) / max(grid.z, 1e-6);
     let inside = grid.w > 0.5 && all(n > vec2i(1)) && all(f >= vec2f(0.0)) && all(f <= vec2f(n - vec2i(1)));
-    if (!inside) { return o; }
-    let i0 = min(vec2i(floor(f)), n - vec2i(2));
+    let i0 = clamp(vec2i(floor(f)), vec2i(0), max(n - vec2i(2), vec2i(0)));
     let uv = f - vec2f(i0);
     let a00 = textureLoad(t0, i0, 0);
     let a10 = textureLoad(t0, i0 + vec2i(1, 0), 0);
@@ -50,11 +46,11 @@ fn shore_wave(t0: texture_2d<f32>, t1: texture_2d<f32>, grid: vec4f, phase: vec4
     let re = a.x * phase.x + a.y * phase.y;
     let im = a.y * phase.x - a.x * phase.y;
     let dir = b.xy / max(length(b.xy), 1e-6);
-    o.height = re;
-    o.displacement = -a.z * im * dir;
-    o.slope = -b.z * im * dir;
-    o.breaking = b.w;
-    o.depth = a.w;
+    o.height = select(0.0, re, inside);
+    o.displacement = select(vec2f(0.0), -a.z * im * dir, inside);
+    o.slope = select(vec2f(0.0), -b.z * im * dir, inside);
+    o.breaking = select(0.0, b.w, inside);
+    o.depth = select(1e6, a.w, inside);
     return o;
 }
 
