@@ -544,3 +544,46 @@ fn spray_table_arrives_and_its_errors_are_located() {
         &["unknown field", "surf_sped"],
     );
 }
+
+const SHORE: &str = r#"
+[render.shore]
+period = 9.0
+direction_deg = 45.0
+amplitude = 0.5
+fft_depth = 4.0
+"#;
+
+/// `[render.shore]` (issue 14 part 3): the values arrive, `enabled` defaults to true, and a
+/// bad value is named with its line, its field and its range.
+#[test]
+fn shore_table_arrives_and_its_errors_are_located() {
+    let r = &parse_loaded(&format!("{BASE}{SHORE}"), Path::new("."))
+        .unwrap()
+        .settings;
+    let s = &r.shore;
+    assert!(s.enabled);
+    assert_eq!(
+        (s.period, s.direction_deg, s.amplitude, s.fft_depth),
+        (9.0, 45.0, 0.5, 4.0)
+    );
+    let with = |from: &str, to: &str| format!("{BASE}{SHORE}").replacen(from, to, 1);
+    let d = Path::new(".");
+    expect_error(
+        &with("period = 9.0", "period = 0.5"),
+        d,
+        "period = 0.5",
+        &["shore.period", "out of range"],
+    );
+    expect_error(
+        &with("fft_depth = 4.0", "fft_depth = 0.0"),
+        d,
+        "fft_depth = 0.0",
+        &["shore.fft_depth", "out of range"],
+    );
+    expect_error(
+        &with("amplitude = 0.5", "amplitud = 0.5"),
+        d,
+        "amplitud = 0.5",
+        &["unknown field", "amplitud"],
+    );
+}
