@@ -288,32 +288,56 @@ impl WakeField {
 
     /// Height (m) and slope (∂h/∂x, ∂h/∂z) at world (x, z), bilinear; zero outside the grid.
     pub fn sample(&self, x: f32, z: f32) -> (f32, [f32; 2]) {
-        let fx = (x - self.origin[0]) / self.dx;
-        let fz = (z - self.origin[1]) / self.dx;
-        if !(fx >= 0.0 && fz >= 0.0 && fx < (self.nx - 1) as f32 && fz < (self.nz - 1) as f32) {
-            return (0.0, [0.0; 2]);
-        }
-        let (i, j) = (fx as usize, fz as usize);
-        let (u, v) = (fx - i as f32, fz - j as f32);
-        let at = |a: usize, b: usize| self.h[b * self.nx + a];
-        let (h00, h10, h01, h11) = (at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1));
-        let h = (h00 * (1.0 - u) + h10 * u) * (1.0 - v) + (h01 * (1.0 - u) + h11 * u) * v;
-        let sx = ((h10 - h00) * (1.0 - v) + (h11 - h01) * v) / self.dx;
-        let sz = ((h01 - h00) * (1.0 - u) + (h11 - h10) * u) / self.dx;
-        (h, [sx, sz])
+        sample_grid(&self.h, (self.nx, self.nz), self.dx, self.origin, (x, z))
     }
 }
 
-/// A surface plus the wake field: heights add, normals tilt by the field's slope.
+/// A field of small heights over the sea (a wake field): height (m) and slope (∂h/∂x,
+/// ∂h/∂z) at world (x, z), zero where it has none.
+pub trait HeightField: Sync {
+    fn height_slope(&self, x: f32, z: f32) -> (f32, [f32; 2]);
+}
+
+impl HeightField for WakeField {
+    fn height_slope(&self, x: f32, z: f32) -> (f32, [f32; 2]) {
+        self.sample(x, z)
+    }
+}
+
+/// Height and slope of a row-major grid (x fastest) of `nx` × `nz` cells of `dx` metres, cell
+/// (0, 0) at world `origin`, bilinear; zero outside the grid.
+pub fn sample_grid(
+    h: &[f32],
+    (nx, nz): (usize, usize),
+    dx: f32,
+    origin: [f32; 2],
+    (x, z): (f32, f32),
+) -> (f32, [f32; 2]) {
+    let fx = (x - origin[0]) / dx;
+    let fz = (z - origin[1]) / dx;
+    if !(fx >= 0.0 && fz >= 0.0 && fx < (nx - 1) as f32 && fz < (nz - 1) as f32) {
+        return (0.0, [0.0; 2]);
+    }
+    let (i, j) = (fx as usize, fz as usize);
+    let (u, v) = (fx - i as f32, fz - j as f32);
+    let at = |a: usize, b: usize| h[b * nx + a];
+    let (h00, h10, h01, h11) = (at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1));
+    let hh = (h00 * (1.0 - u) + h10 * u) * (1.0 - v) + (h01 * (1.0 - u) + h11 * u) * v;
+    let sx = ((h10 - h00) * (1.0 - v) + (h11 - h01) * v) / dx;
+    let sz = ((h01 - h00) * (1.0 - u) + (h11 - h10) * u) / dx;
+    (hh, [sx, sz])
+}
+
+/// A surface plus a wave field: heights add, normals tilt by the field's slope.
 pub struct Disturbed<'a> {
     pub base: &'a dyn WaterSurface,
-    pub field: &'a WakeField,
+    pub field: &'a dyn HeightField,
 }
 
 impl WaterSurface for Disturbed<'_> {
     fn sample(&self, x: f32, z: f32) -> SurfaceSample {
         let mut s = self.base.sample(x, z);
-        let (h, [sx, sz]) = self.field.sample(x, z);
+        let (h, [sx, sz]) = self.field.height_slope(x, z);
         s.position[1] += h;
         let n = s.normal;
         let (nx, nz) = (n[0] - sx * n[1], n[2] - sz * n[1]);
@@ -352,55 +376,18 @@ mod tests {
         (f, x)
     }
 
-    /// Envelope rows: for each cross-section `d` metres behind the boat, |h| maximised over a
-    /// wavelength along the track and mirrored across it, from the track outwards.
-    fn sections(f: &WakeField, boat_x: f32, speed: f32) -> Vec<(f32, Vec<f32>)> {
-        let (nx, nz) = f.size();
-        let h = f.heights();
-        let jc = nz / 2;
-        let lambda = std::f32::consts::TAU * speed * speed / f.gravity;
-        let half = (0.5 * lambda / f.dx).ceil() as i64;
-        let mut out = vec![];
-        for i in 0..nx {
-            let x = f.origin[0] + i as f32 * f.dx;
-            let d = boat_x - x;
-            if d < 2.0 || i < 24 {
-                continue;
-            }
-            let env: Vec<f32> = (jc..nz - 20)
-                .map(|j| {
-                    let mut m = 0.0f32;
-                    for di in -half..=half {
-                        let ii = (i as i64 + di).clamp(0, nx as i64 - 1) as usize;
-                        m = m
-                            .max(h[j * nx + ii].abs())
-                            .max(h[(2 * jc - j) * nx + ii].abs());
-                    }
-                    m
-                })
-                .collect();
-            out.push((d, env));
-        }
-        out
-    }
-
-    /// The Kelvin half-angle measured on the height field: on each cross-section, the wake's
-    /// edge is the outermost point where the envelope is still half its largest value on that
-    /// section; θ = atan of the least-squares slope of edge against distance behind the boat,
-    /// over 4 to 20 m behind.
+    /// The half-angle by the shared measure ([`crate::kelvin`]), 4 to 20 m behind, the
+    /// absorbing border (20 cells) left out.
     fn wake_angle(f: &WakeField, boat_x: f32, speed: f32) -> f32 {
-        let (mut sdd, mut sdy) = (0.0f32, 0.0f32);
-        for (d, env) in sections(f, boat_x, speed) {
-            if !(4.0..=20.0).contains(&d) {
-                continue;
-            }
-            let peak = env.iter().cloned().fold(0.0, f32::max);
-            let edge = env.iter().rposition(|&e| e >= 0.5 * peak).unwrap_or(0);
-            let y = edge as f32 * f.dx;
-            sdd += d * d;
-            sdy += d * y;
-        }
-        (sdy / sdd).atan().to_degrees()
+        let (nx, nz) = f.size();
+        let g = crate::kelvin::Grid {
+            h: f.heights(),
+            nx,
+            nz,
+            dx: f.dx,
+            origin: f.origin,
+        };
+        crate::kelvin::wake_angle(&g, boat_x, speed, f.gravity, 20, (4.0, 20.0))
     }
 
     /// Kelvin's half-angle, asin(1/3) = 19.47°, whatever the speed, within 2°, at 2 and

@@ -116,6 +116,7 @@ mod error;
 mod floor;
 pub mod frame;
 pub mod interaction;
+pub mod kelvin;
 mod lanes;
 mod params;
 pub mod physics;
@@ -131,7 +132,7 @@ pub use error::OceanError;
 #[doc(hidden)]
 pub use floor::FftFloor;
 pub use frame::OceanFrame;
-pub use interaction::{Disturbed, Pusher, WakeField};
+pub use interaction::{Disturbed, HeightField, Pusher, WakeField, sample_grid};
 pub use params::{
     Cutoff, DEFAULT_SIZE, GRAVITY, MAX_SIZE, MAX_THREADS, MIN_SIZE, OceanParams,
     PHILLIPS_PM_AMPLITUDE, Spectrum, Spreading,

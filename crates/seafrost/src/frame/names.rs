@@ -17,6 +17,8 @@ pub const WATER_REFRACTION_COPY: &str = "water.refraction_copy";
 pub const WATER_CAUSTICS: &str = "water.caustics";
 pub const WATER_SURFACE: &str = "water.surface";
 pub const WATER_VISIBILITY: &str = "water.visibility";
+/// The wave field that floating objects push, compute (`crate::water::interaction`).
+pub const WATER_INTERACTION: &str = "water.interaction";
 /// The particles' fixed-step simulation, compute (`crate::particles`).
 pub const PARTICLES_SIMULATE: &str = "particles.simulate";
 /// The particles' soft, lit sprites (`crate::particles`).

@@ -474,6 +474,9 @@ pub fn frame<'a>(
             scene.sea.level,
             stats,
         );
+        let kinematic = |tau: f32| object_worlds(scene, tau, None);
+        let i = &mut w.water.interaction;
+        i.prepare(gpu, &s.interaction, scene, &kinematic, (t, dt), cam);
     }
     let water = effects.water.as_ref();
     let (mut draws, worlds, prev_worlds) =

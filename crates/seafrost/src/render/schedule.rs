@@ -45,6 +45,7 @@ pub const FRAME: &[Node] = &[
     node(names::SHADOW_SUN, &[Skinned], &[ShadowMaps], |e, _, c, r| e.shadows.record_sun(c, r)),
     node(names::SHADOW_POINTS, &[Skinned], &[ShadowMaps], |e, _, c, r| e.shadows.record_points(c, r)),
     node(names::PARTICLES_SIMULATE, &[], &[], |e, _, c, r| e.record_particles_simulate(c, r)),
+    node(names::WATER_INTERACTION, &[], &[], |e, _, c, r| e.water.as_mut().is_some_and(|w| w.water.interaction.record(c, r))),
     node(names::PREPASS, &[Skinned], &[Depth, Normal, Id, Velocity], |e, _, c, r| e.scene.record_prepass(c, r)),
     node(names::OPAQUE, &[Depth, ShadowMaps, SkyLut], &[Hdr], |e, _, c, r| e.scene.record_opaque(c, r)),
     node(names::SKY, &[Depth, SkyLut], &[Hdr], |e, _, c, r| e.sky.record(c, r)),

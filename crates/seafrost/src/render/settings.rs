@@ -105,6 +105,8 @@ render_settings! {
         underwater: crate::water::underwater::UnderwaterSettings,
         /// Spray and splashes from the water (`crate::water::spray`, `crate::particles::spray`).
         spray: crate::water::spray::SpraySettings,
+        /// The wave field that floating objects push (`crate::water::interaction`).
+        interaction: crate::water::interaction::InteractionSettings,
     }
 }
 

@@ -13,6 +13,7 @@
 pub mod desc;
 pub mod float;
 pub mod grid;
+pub mod interaction;
 pub mod lens_water;
 pub mod particle_foam;
 pub mod passes;
@@ -24,7 +25,7 @@ pub mod underwater;
 
 use crate::gpu::Gpu;
 use crate::gpu::util::{self, layout};
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 use seafrost_ocean::{Ocean, OceanFrame, OceanParams};
 use wgpu::util::DeviceExt;
 
@@ -265,22 +266,10 @@ pub struct WaterUniform {
     pub misc: [f32; 4],
     pub layers: [[f32; 4]; 4],
     pub reflection: [f32; 4],
+    pub interaction: [f32; 4],
 }
 
-/// The water surface of one instant for physics queries: the FFT frame or the sum of sines.
-pub enum WaterNow<'a> {
-    Fft(&'a OceanFrame),
-    Sines(seafrost_ocean::SinesSurface<'a>),
-}
-
-impl seafrost_ocean::WaterSurface for WaterNow<'_> {
-    fn sample(&self, x: f32, z: f32) -> seafrost_ocean::SurfaceSample {
-        match self {
-            WaterNow::Fft(f) => f.sample(x, z),
-            WaterNow::Sines(s) => s.sample(x, z),
-        }
-    }
-}
+pub use interaction::surface::{WaterNow, Waves};
 
 /// GPU state of the water.
 pub struct Water {
@@ -315,6 +304,8 @@ pub struct Water {
     sized: Option<Sized>,
     /// Foam raised by particles dying in the water (`particle_foam`).
     pub particle_foam: particle_foam::ParticleFoam,
+    /// The wave field that floating objects push (`interaction`), added to the waves.
+    pub interaction: interaction::Interaction,
 }
 
 struct Sized {
@@ -389,6 +380,7 @@ impl Water {
                 layout::sampler(8, fs, wgpu::SamplerBindingType::Filtering),
                 layout::uniform(9, wgpu::ShaderStages::VERTEX, false),
                 layout::storage(10, fs, true),
+                layout::texture(11, wgpu::ShaderStages::VERTEX_FRAGMENT, d2, false),
             ],
         });
         let module = gpu.shader("water", WGSL);
@@ -581,6 +573,7 @@ impl Water {
             depth_copy_pipeline,
             sized: None,
             particle_foam: particle_foam::ParticleFoam::new(gpu),
+            interaction: interaction::Interaction::new(gpu),
         })
     }
 
@@ -598,17 +591,25 @@ impl Water {
     /// The surface that physics samples at the current time (after [`Water::prepare`]): the
     /// FFT frame or the sum of sines, the very waves that are drawn.
     pub fn surface_now(&self) -> WaterNow<'_> {
-        match &self.sines {
-            Some(o) => WaterNow::Sines(o.surface(self.time)),
-            None => WaterNow::Fft(self.ocean.frame()),
+        let waves = match &self.sines {
+            Some(o) => Waves::Sines(o.surface(self.time)),
+            None => Waves::Fft(self.ocean.frame()),
+        };
+        WaterNow {
+            waves,
+            field: self.interaction.now(),
         }
     }
 
     /// The surface at the previous frame's time.
     pub fn surface_prev(&self) -> WaterNow<'_> {
-        match &self.sines {
-            Some(o) => WaterNow::Sines(o.surface(self.time - self.dt)),
-            None => WaterNow::Fft(&self.prev),
+        let waves = match &self.sines {
+            Some(o) => Waves::Sines(o.surface(self.time - self.dt)),
+            None => Waves::Fft(&self.prev),
+        };
+        WaterNow {
+            waves,
+            field: self.interaction.prev(),
         }
     }
 
@@ -709,6 +710,7 @@ impl Water {
                 0.0,
                 0.0,
             ],
+            interaction: self.interaction.window(),
         };
         gpu.queue
             .write_buffer(&self.uniform, 0, bytemuck::bytes_of(&u));
@@ -729,7 +731,6 @@ impl Water {
         };
         gpu.queue
             .write_buffer(&self.caustics_uniform, 0, bytemuck::bytes_of(&cu));
-        let _ = Vec2::ZERO;
     }
 
     /// Make sure the refraction copies match the frame size; rebuild the bind group.
@@ -832,6 +833,10 @@ impl Water {
                 wgpu::BindGroupEntry {
                     binding: 10,
                     resource: self.particle_foam.levels.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 11,
+                    resource: wgpu::BindingResource::TextureView(self.interaction.view()),
                 },
             ],
         });

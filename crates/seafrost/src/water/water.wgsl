@@ -38,6 +38,9 @@ struct Water {
     layers: array<vec4f, 4>,
     // viewport of the refraction/reflection textures: xy = 1/size of reflection target
     reflection: vec4f,
+    // the wave field (water/interaction): xy = world xz of cell (0, 0), z = cell size (m),
+    // w = cells per side (0: none)
+    interaction: vec4f,
 };
 
 @group(1) @binding(0) var<uniform> water: Water;
@@ -53,6 +56,9 @@ struct Water {
 // Foam raised by particles dying in the water (water/particle_foam.rs): a header [centre x,
 // centre z, cell (m), n] and n² levels, toroidally addressed.
 @group(1) @binding(10) var<storage, read> particle_foam: array<f32>;
+// The wave field that floating objects push (water/interaction): [h, ∂h/∂x, ∂h/∂z] per cell,
+// the slopes per cell.
+@group(1) @binding(11) var interaction_tex: texture_2d<f32>;
 // The low-spec path: `ocean_sines` (seafrost-ocean's sines.wgsl; the composer registers it with
 // its uniform at group 1, binding 9), and SINES selects it at pipeline creation.
 override SINES: bool = false;
@@ -79,6 +85,21 @@ fn particle_foam_at(p: vec2f) -> f32 {
     let b = mix(foam_level(i, j + 1, n), foam_level(i + 1, j + 1, n), f.x);
     let inside = all(abs(p - centre) < vec2f(half));
     return select(0.0, min(mix(a, b, f.y), 1.0), inside);
+}
+
+// The wave field at world (x, z): [h (m), ∂h/∂x, ∂h/∂z], bilinear; 0 outside its grid.
+fn interaction_at(p: vec2f) -> vec3f {
+    let w = water.interaction;
+    let n = i32(w.w);
+    let u = (p - w.xy) / max(w.z, 1e-6);
+    let i0 = floor(u);
+    let f = u - i0;
+    let i = clamp(vec2i(i0), vec2i(0), vec2i(max(n - 2, 0)));
+    let a = mix(textureLoad(interaction_tex, i, 0), textureLoad(interaction_tex, i + vec2i(1, 0), 0), f.x);
+    let b = mix(textureLoad(interaction_tex, i + vec2i(0, 1), 0), textureLoad(interaction_tex, i + vec2i(1, 1), 0), f.x);
+    let v = mix(a, b, f.y).xyz * vec3f(1.0, 1.0 / max(w.z, 1e-6), 1.0 / max(w.z, 1e-6));
+    let inside = n > 1 && all(u >= vec2f(0.0)) && all(u < vec2f(f32(n - 1)));
+    return select(vec3f(0.0), v, inside);
 }
 
 fn sample_displacement(p: vec2f) -> vec4f {
@@ -114,7 +135,7 @@ fn vs_water(@location(0) g: vec3f) -> WaterVsOut {
     } else if (fade > 0.0) {
         d = sample_displacement(p);
     }
-    let world = vec3f(p.x + d.x * fade, water.grid.w + d.y * fade, p.y + d.z * fade);
+    let world = vec3f(p.x + d.x * fade, water.grid.w + d.y * fade + interaction_at(p).x, p.y + d.z * fade);
     o.world = world;
     o.grid = p;
     o.fade = fade;
@@ -280,7 +301,8 @@ fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> @location(0) 
     var s = textureSample(surface_tex, repeat_sampler, in.grid / water.tile.x);
     if (SINES) { s = in.wave; }
     let j = max(s.y, 0.05);
-    var slope = vec2f(-s.x, -s.z) / j * mix(0.35, 1.0, in.fade) + detail_slope(in.grid, dist);
+    var slope = vec2f(-s.x, -s.z) / j * mix(0.35, 1.0, in.fade) + detail_slope(in.grid, dist)
+        + interaction_at(in.grid).yz;
     var n = normalize(vec3f(-slope.x, 1.0, -slope.y));
     // The normal's change across the pixel, for the glitter's specular anti-aliasing (taken
     // here, in uniform control flow).

@@ -10,6 +10,7 @@ mod transparent_water;
 mod underwater;
 mod underwater_images;
 mod water_clock;
+mod water_interaction;
 mod water_reflection;
 mod water_refraction;
 mod water_sines;

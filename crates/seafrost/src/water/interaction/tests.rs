@@ -1,0 +1,123 @@
+//! The scheme on the CPU twin: a ring's energy only falls, and a moving pusher leaves Kelvin's
+//! wedge. (The GPU against the twin: tests/water/water_interaction.rs.)
+
+use super::InteractionSettings;
+use super::kernel::taps;
+use super::twin::{Field, StepParams};
+
+/// A Gaussian mound of σ = 1 m released at rest in the middle of a 96-cell grid of 0.5 m
+/// (the defaults otherwise): the scheme's discrete energy ([`Field::energy`]) falls at every
+/// one of 900 steps (30 s), as the ring spreads, is damped and leaves through the borders,
+/// which take nearly all of it.
+#[test]
+fn the_energy_of_a_single_ring_decays_monotonically() {
+    let s = InteractionSettings {
+        cells: 96,
+        ..Default::default()
+    };
+    let n = s.grid_cells();
+    let t = taps(s.taps);
+    let mut f = Field::new(n);
+    for j in 0..n {
+        for i in 0..n {
+            let (x, z) = (
+                (i as f32 - n as f32 / 2.0) * s.cell_size,
+                (j as f32 - n as f32 / 2.0) * s.cell_size,
+            );
+            let h = 0.2 * (-(x * x + z * z) / 2.0).exp();
+            f.cells[j * n + i] = [h, h];
+        }
+    }
+    let p = StepParams::new(&s, t.len(), [0, 0], &[]);
+    let c = p.coef[1];
+    let e0 = f.energy(&t, c);
+    let mut last = e0;
+    let mut rises = vec![];
+    for k in 0..900 {
+        f.step(&t, &p);
+        let e = f.energy(&t, c);
+        if e > last {
+            rises.push((k, e / last - 1.0));
+        }
+        last = e;
+    }
+    eprintln!(
+        "ring energy after 900 steps: {:.3e} of the start",
+        last / e0
+    );
+    assert!(e0 > 0.0);
+    assert!(
+        rises.is_empty(),
+        "the energy rose at steps (step, relative rise): {rises:?}"
+    );
+    assert!(last / e0 < 0.01, "the borders kept {}", last / e0);
+}
+
+/// A pusher (σ = 1.5 cells, the island boat's patches on the default grid) crossing still water along +x at
+/// `speed` for 40 s on a 160-cell grid of `dx` that follows it (the pusher a quarter of the
+/// grid from its front edge, moved in whole cells), its push ramped up over 3 s. Returns the
+/// wake's half-angle by the shared measure (`seafrost_ocean::kelvin`), 1.5 to 7.8 transverse
+/// wavelengths behind.
+fn wake_angle(speed: f32, dx: f32) -> f32 {
+    let s = InteractionSettings {
+        cells: 160,
+        cell_size: dx,
+        ..Default::default()
+    };
+    let n = s.grid_cells();
+    let t = taps(s.taps);
+    let mut f = Field::new(n);
+    let lead = (0.75 * n as f32) as i64;
+    let origin_of = |x: f32| (x / dx).round() as i64 - lead;
+    let mut origin = origin_of(0.0);
+    let steps = (40.0 / s.step) as usize;
+    let mut x = 0.0f32;
+    for k in 0..steps {
+        x = speed * k as f32 * s.step;
+        let o = origin_of(x);
+        let ramp = (k as f32 * s.step / 3.0).min(1.0);
+        let push = [
+            x / dx - o as f32,
+            (n / 2) as f32,
+            1.5,
+            s.strength * ramp * ramp * (3.0 - 2.0 * ramp),
+        ];
+        let p = StepParams::new(&s, t.len(), [(o - origin) as i32, 0], &[push]);
+        f.step(&t, &p);
+        origin = o;
+    }
+    let h = f.heights();
+    let g = seafrost_ocean::kelvin::Grid {
+        h: &h,
+        nx: n,
+        nz: n,
+        dx,
+        origin: [origin as f32 * dx, -((n / 2) as f32) * dx],
+    };
+    let lambda = std::f32::consts::TAU * speed * speed / 9.81;
+    let range = (1.5 * lambda, 7.8 * lambda);
+    seafrost_ocean::kelvin::wake_angle(&g, x, speed, 9.81, s.border as usize, range)
+}
+
+/// Kelvin's half-angle, asin(1/3) = 19.47°, within 2°, measured on the height field: at the
+/// island boat's speed (3.3 m/s) on the default 0.8 m cells, and at 2 m/s on 0.3 m cells
+/// (measured 20.05° and 19.91°). Both put the transverse wave (2πU²/g: 8.7 and 8.5 cells) and
+/// the cusp's inside the kernel's accurate band. Outside it the angle is wrong: the boat's
+/// speed on 0.5 m cells (the transverse wave 14 cells long, 0.45 rad/cell, where the kernel's
+/// waves are 8 % slow) measured 33.4°; a pusher of σ = 1 cell on 0.8 m cells, 21.5°
+/// (docs/INTERACTION.md).
+#[test]
+fn a_moving_pusher_leaves_the_kelvin_wedge() {
+    let kelvin = (1.0f32 / 3.0).asin().to_degrees();
+    let cases = [(3.3f32, 0.8f32), (2.0, 0.3)];
+    let angles: Vec<f32> = cases.iter().map(|&(u, dx)| wake_angle(u, dx)).collect();
+    for (&(speed, dx), angle) in cases.iter().zip(&angles) {
+        eprintln!("speed {speed} m/s, cells {dx} m: wake half-angle {angle:.2} deg");
+    }
+    for (&(speed, _), &angle) in cases.iter().zip(&angles) {
+        assert!(
+            (angle - kelvin).abs() < 2.0,
+            "speed {speed}: {angle:.2} deg against {kelvin:.2}"
+        );
+    }
+}
