@@ -68,7 +68,7 @@ crate::settings_struct! {
         /// cells; 4 (49 taps) within 5 % over 5–8.
         pub taps: u32 = 6 => "kernel radius (cells)", range(2, kernel::MAX_RADIUS);
         /// Pressure of a pusher at its centre, m/s².
-        pub strength: f32 = 6.0 => "push (m/s²)", range(0.0, 100.0);
+        pub strength: f32 = 12.0 => "push (m/s²)", range(0.0, 100.0);
         /// History simulated on the CPU before the first frame, seconds.
         pub warm_up: f32 = 12.0 => "warm-up (s)", range(0.0, 120.0);
         /// The grid's centre ahead of the camera, as a fraction of its width.
@@ -132,6 +132,8 @@ pub struct Interaction {
     /// The CPU time of the last prepare, ms (the twin's steps), and the steps it took.
     pub cpu_ms: f64,
     pub steps_taken: usize,
+    /// The last step's pushers (cells of the grid now).
+    last_pushers: Vec<[f32; 4]>,
 }
 
 /// Kinematic world matrices of the scene's objects at a time (floating ones not yet placed
@@ -154,6 +156,7 @@ impl Interaction {
             prev: None,
             cpu_ms: 0.0,
             steps_taken: 0,
+            last_pushers: vec![],
         }
     }
 
@@ -200,14 +203,19 @@ impl Interaction {
         let p = self.step_params(s, scene, &w, origin);
         self.twin.step(&self.taps, &p);
         self.origin = origin;
+        self.last_pushers = p.pushers[..p.grid[3] as usize].to_vec();
         if record {
             self.steps.push(p);
         }
     }
 
+    /// The field for the physics: the twin's heights with each pusher's own pressure hollow
+    /// filled ([`fill_hollows`]).
     fn snapshot(&self, s: &InteractionSettings) -> Snapshot {
+        let mut h = self.twin.heights();
+        fill_hollows(&mut h, self.twin.n, &self.last_pushers);
         Snapshot {
-            h: self.twin.heights(),
+            h,
             n: self.twin.n,
             dx: s.cell_size,
             origin: [
@@ -354,5 +362,50 @@ impl Interaction {
     /// The CPU twin (tests).
     pub fn twin(&self) -> &Field {
         &self.twin
+    }
+}
+
+/// Fill each pusher's own hollow in `h` (an `n`² grid): within 2σ of its centre the height
+/// blends (smoothstep from σ to 2σ) to the mean of the ring 2σ to 2σ + 1.5 cells out.
+///
+/// A pressure patch presses a hollow under itself; the body that presses it *is* that hollow
+/// (its hull's displacement is its `floating.draft`), so the body must float on the water
+/// around it, not sink into its own hollow and tip into its slopes (measured before this: the
+/// island's boat sank past its deck at `strength` = 30). The wake outside the patches is
+/// kept: a body behind the boat feels it. The drawn field keeps the hollow, under the hull.
+pub fn fill_hollows(h: &mut [f32], n: usize, pushers: &[[f32; 4]]) {
+    let n = n as i32;
+    for p in pushers {
+        let r_in = 2.0 * p[2];
+        let r_out = r_in + 1.5;
+        let reach = r_out.ceil() as i32 + 1;
+        let (ci, cj) = (p[0].round() as i32, p[1].round() as i32);
+        let cells = || {
+            ((cj - reach).max(0)..(cj + reach + 1).min(n)).flat_map(move |j| {
+                ((ci - reach).max(0)..(ci + reach + 1).min(n)).map(move |i| {
+                    let (x, z) = (i as f32 - p[0], j as f32 - p[1]);
+                    (i, j, (x * x + z * z).sqrt())
+                })
+            })
+        };
+        let (mut sum, mut count) = (0.0f64, 0u32);
+        for (i, j, r) in cells() {
+            if (r_in..r_out).contains(&r) {
+                sum += f64::from(h[(j * n + i) as usize]);
+                count += 1;
+            }
+        }
+        if count == 0 {
+            continue;
+        }
+        let mean = (sum / f64::from(count)) as f32;
+        for (i, j, r) in cells() {
+            if r < r_in {
+                let t = ((r - p[2]) / (r_in - p[2])).clamp(0.0, 1.0);
+                let w = t * t * (3.0 - 2.0 * t);
+                let c = &mut h[(j * n + i) as usize];
+                *c = mean + (*c - mean) * w;
+            }
+        }
     }
 }
