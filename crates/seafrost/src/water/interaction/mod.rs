@@ -8,7 +8,7 @@
 //!   (deep-water dispersion, ω² = g|k|: what gives a moving boat its Kelvin wake). The GPU has
 //!   no FFT here, so √(−∇²) is a radial convolution of up to 113 taps ([`kernel`]: iWave's
 //!   kernel shape, its weights fitted to |k|), and the step runs as a compute shader
-//!   (`interaction.wgsl`) at a fixed Δt (`step`, 1/30 s by default), as many steps a frame as
+//!   (`interaction.wgsl`) at a fixed Δt (`step`, 1/15 s by default), as many steps a frame as
 //!   the frame's time holds, so the field is the same at any frame rate. Its borders absorb
 //!   (Cerjan et al., "A nonreflecting boundary condition for discrete acoustic and elastic
 //!   wave equations", Geophysics 1985). The scheme is written out in [`twin`].
@@ -56,8 +56,9 @@ crate::settings_struct! {
         /// Cell size, metres. The kernel carries waves of 3.5 to 10.5 cells well: at 0.8 m, the
         /// island boat's (3.3 m/s: transverse waves of 7 m, the cusp's 4.7 m).
         pub cell_size: f32 = 0.8 => "cell size (m)", range(0.05, 4.0);
-        /// The fixed step, seconds.
-        pub step: f32 = 1.0 / 30.0 => "step (s)", range(0.004, 0.067);
+        /// The fixed step, seconds. 1/15 s keeps 20 steps in the period of the shortest wave
+        /// the kernel carries on 0.8 m cells (1.3 s), and halves 1/30 s's cost.
+        pub step: f32 = 1.0 / 15.0 => "step (s)", range(0.004, 0.1);
         /// Damping α inside the grid, 1/s.
         pub damping: f32 = 0.05 => "damping (1/s)", range(0.0, 10.0);
         /// Width of the absorbing border, cells.
@@ -65,7 +66,7 @@ crate::settings_struct! {
         /// Damping rate at the grid's edge (the taper's exp(−rate·Δt·s²)), 1/s.
         pub border_damping: f32 = 8.0 => "border damping (1/s)", range(0.0, 100.0);
         /// Kernel radius, cells: 6 (113 taps) carries |k| within 4 % over waves of 3.5–10.5
-        /// cells; 4 (49 taps) within 5 % over 5–8.
+        /// cells; 4 (49 taps) within 5 % over 5–8 only, and the boat's wake then measures 32°.
         pub taps: u32 = 6 => "kernel radius (cells)", range(2, kernel::MAX_RADIUS);
         /// Pressure of a pusher at its centre, m/s².
         pub strength: f32 = 12.0 => "push (m/s²)", range(0.0, 100.0);

@@ -7,7 +7,7 @@ use super::twin::{Field, StepParams};
 
 /// A Gaussian mound of σ = 1 m released at rest in the middle of a 96-cell grid of 0.5 m
 /// (the defaults otherwise): the scheme's discrete energy ([`Field::energy`]) falls at every
-/// one of 900 steps (30 s), as the ring spreads, is damped and leaves through the borders,
+/// one of 900 steps (60 s), as the ring spreads, is damped and leaves through the borders,
 /// which take nearly all of it.
 #[test]
 fn the_energy_of_a_single_ring_decays_monotonically() {
