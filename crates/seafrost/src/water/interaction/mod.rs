@@ -311,8 +311,10 @@ impl Interaction {
             self.now = Some(now);
         }
         if self.upload && self.active {
+            // The twin's state is already at t: the GPU takes it and steps nothing this frame.
             self.gpu.upload(gpu, &self.twin.cells);
             self.upload = false;
+            self.steps.clear();
         }
         self.cpu_ms = start.elapsed().as_secs_f64() * 1e3;
     }
