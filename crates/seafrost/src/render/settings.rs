@@ -192,7 +192,7 @@ mod tests {
         }
         let mut v = Keys(Vec::new());
         RenderSettings::default().panels(&mut v);
-        assert_eq!(v.0.len(), 12, "{:?}", v.0);
+        assert_eq!(v.0.len(), 13, "{:?}", v.0);
     }
 
     /// Every settings struct: keys once, a label and a range each, defaults in range.
