@@ -591,26 +591,14 @@ impl Water {
     /// The surface that physics samples at the current time (after [`Water::prepare`]): the
     /// FFT frame or the sum of sines, the very waves that are drawn.
     pub fn surface_now(&self) -> WaterNow<'_> {
-        let waves = match &self.sines {
-            Some(o) => Waves::Sines(o.surface(self.time)),
-            None => Waves::Fft(self.ocean.frame()),
-        };
-        WaterNow {
-            waves,
-            field: self.interaction.now(),
-        }
+        let sines = self.sines.as_ref().map(|o| o.surface(self.time));
+        WaterNow::of(sines, self.ocean.frame(), self.interaction.now())
     }
 
     /// The surface at the previous frame's time.
     pub fn surface_prev(&self) -> WaterNow<'_> {
-        let waves = match &self.sines {
-            Some(o) => Waves::Sines(o.surface(self.time - self.dt)),
-            None => Waves::Fft(&self.prev),
-        };
-        WaterNow {
-            waves,
-            field: self.interaction.prev(),
-        }
+        let sines = self.sines.as_ref().map(|o| o.surface(self.time - self.dt));
+        WaterNow::of(sines, &self.prev, self.interaction.prev())
     }
 
     /// Step the simulation to `t` (and `t − dt` for previous transforms) and upload.

@@ -28,6 +28,21 @@ pub struct WaterNow<'a> {
     pub field: Option<&'a Snapshot>,
 }
 
+impl<'a> WaterNow<'a> {
+    /// The sum of sines when the water has one, else the FFT frame; plus the field.
+    pub fn of(
+        sines: Option<seafrost_ocean::SinesSurface<'a>>,
+        fft: &'a OceanFrame,
+        field: Option<&'a Snapshot>,
+    ) -> WaterNow<'a> {
+        let waves = match sines {
+            Some(s) => Waves::Sines(s),
+            None => Waves::Fft(fft),
+        };
+        WaterNow { waves, field }
+    }
+}
+
 impl WaterSurface for WaterNow<'_> {
     fn sample(&self, x: f32, z: f32) -> SurfaceSample {
         match self.field {
