@@ -121,3 +121,71 @@ fn a_moving_pusher_leaves_the_kelvin_wedge() {
         );
     }
 }
+
+/// The surface the physics samples is the waves plus the field: heights add and the normal
+/// tilts by the field's slope; outside the grid it is the waves alone.
+#[test]
+fn the_physics_surface_is_the_waves_plus_the_field() {
+    use seafrost_ocean::WaterSurface;
+    let mut ocean = seafrost_ocean::Ocean::new(seafrost_ocean::OceanParams {
+        size: 16,
+        ..Default::default()
+    })
+    .unwrap();
+    let frame = ocean.step(1.0).clone();
+    let n = 32;
+    let mut h = vec![0.0f32; n * n];
+    for j in 0..n {
+        for i in 0..n {
+            h[j * n + i] = 0.01 * i as f32;
+        }
+    }
+    let snap = super::Snapshot {
+        h,
+        n,
+        dx: 0.5,
+        origin: [10.0, -5.0],
+    };
+    let both = super::surface::WaterNow::of(None, &frame, Some(&snap));
+    let waves = super::surface::WaterNow::of(None, &frame, None);
+    let (x, z) = (13.3, -1.2);
+    let field = 0.01 * (x - 10.0) / 0.5;
+    assert!((both.height_at(x, z) - waves.height_at(x, z) - field).abs() < 1e-5);
+    // The field rises toward +x (0.02 per metre): the normal leans toward −x.
+    assert!(both.normal_at(x, z)[0] < waves.normal_at(x, z)[0] - 0.01);
+    assert_eq!(both.height_at(60.0, 60.0), waves.height_at(60.0, 60.0));
+}
+
+/// A pusher's own hollow is filled for the physics (to the ring around it), and the field
+/// beyond 2σ is left as it was.
+#[test]
+fn a_body_floats_on_the_water_around_its_own_hollow() {
+    let n = 48;
+    let p = [24.0f32, 24.0, 2.0, 10.0];
+    let mut h = vec![0.0f32; n * n];
+    for j in 0..n {
+        for i in 0..n {
+            let (x, z) = (i as f32 - p[0], j as f32 - p[1]);
+            let r2 = x * x + z * z;
+            // a hollow under the pusher and a swell across the grid
+            h[j * n + i] = -0.3 * (-r2 / 8.0).exp() + 0.05 * (0.3 * i as f32).sin();
+        }
+    }
+    let before = h.clone();
+    super::fill_hollows(&mut h, n, &[p]);
+    let c = 24 * n + 24;
+    assert!(
+        before[c] < -0.25 && h[c].abs() < 0.06,
+        "{} -> {}",
+        before[c],
+        h[c]
+    );
+    for j in 0..n {
+        for i in 0..n {
+            let r = ((i as f32 - p[0]).powi(2) + (j as f32 - p[1]).powi(2)).sqrt();
+            if r >= 2.0 * p[2] {
+                assert_eq!(h[j * n + i], before[j * n + i], "({i}, {j})");
+            }
+        }
+    }
+}
