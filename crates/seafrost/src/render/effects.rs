@@ -105,8 +105,8 @@ impl Effects {
         let level = ctx.scene.sea.level;
         let water = self.water.as_ref().map(|w| {
             let i = w.water.underwater_inputs(level);
-            let ceiling = match (i.displacement, w.water.surface_now()) {
-                (Some(_), crate::water::WaterNow::Fft(f)) => {
+            let ceiling = match (i.displacement, w.water.surface_now().waves) {
+                (Some(_), crate::water::Waves::Fft(f)) => {
                     crate::particles::ceiling(i.sea_level, f.displacement_j())
                 }
                 _ => i.sea_level,

@@ -105,6 +105,8 @@ render_settings! {
         underwater: crate::water::underwater::UnderwaterSettings,
         /// Spray and splashes from the water (`crate::water::spray`, `crate::particles::spray`).
         spray: crate::water::spray::SpraySettings,
+        /// The wave field that floating objects push (`crate::water::interaction`).
+        interaction: crate::water::interaction::InteractionSettings,
         /// The swell that breaks on the shore (`crate::water::shore`).
         shore: crate::water::shore::ShoreSettings,
     }
@@ -192,7 +194,7 @@ mod tests {
         }
         let mut v = Keys(Vec::new());
         RenderSettings::default().panels(&mut v);
-        assert_eq!(v.0.len(), 13, "{:?}", v.0);
+        assert_eq!(v.0.len(), 14, "{:?}", v.0);
     }
 
     /// Every settings struct: keys once, a label and a range each, defaults in range.

@@ -39,6 +39,9 @@ struct Water {
     layers: array<vec4f, 4>,
     // viewport of the refraction/reflection textures: xy = 1/size of reflection target
     reflection: vec4f,
+    // the wave field (water/interaction): xy = world xz of cell (0, 0), z = cell size (m),
+    // w = cells per side (0: none)
+    interaction: vec4f,
     // the shore waves (water/shore): [origin x, origin z, cell (m), 1 (0: none)],
     // [cos ωt, sin ωt, hand-over depth (m), breaking foam]
     shore: array<vec4f, 2>,
@@ -57,6 +60,9 @@ struct Water {
 // Foam raised by particles dying in the water (water/particle_foam.rs): a header [centre x,
 // centre z, cell (m), n] and n² levels, toroidally addressed.
 @group(1) @binding(10) var<storage, read> particle_foam: array<f32>;
+// The wave field that floating objects push (water/interaction): [h, ∂h/∂x, ∂h/∂z] per cell,
+// the slopes per cell.
+@group(1) @binding(11) var interaction_tex: texture_2d<f32>;
 // The shore waves' two textures (water/shore, seafrost::shore): [Re A, Im A, λ, depth] and
 // [direction x, direction z, k, breaking]; 1×1 stand-ins without a field.
 @group(1) @binding(12) var shore0: texture_2d<f32>;
@@ -87,6 +93,21 @@ fn particle_foam_at(p: vec2f) -> f32 {
     let b = mix(foam_level(i, j + 1, n), foam_level(i + 1, j + 1, n), f.x);
     let inside = all(abs(p - centre) < vec2f(half));
     return select(0.0, min(mix(a, b, f.y), 1.0), inside);
+}
+
+// The wave field at world (x, z): [h (m), ∂h/∂x, ∂h/∂z], bilinear; 0 outside its grid.
+fn interaction_at(p: vec2f) -> vec3f {
+    let w = water.interaction;
+    let n = i32(w.w);
+    let u = (p - w.xy) / max(w.z, 1e-6);
+    let i0 = floor(u);
+    let f = u - i0;
+    let i = clamp(vec2i(i0), vec2i(0), vec2i(max(n - 2, 0)));
+    let a = mix(textureLoad(interaction_tex, i, 0), textureLoad(interaction_tex, i + vec2i(1, 0), 0), f.x);
+    let b = mix(textureLoad(interaction_tex, i + vec2i(0, 1), 0), textureLoad(interaction_tex, i + vec2i(1, 1), 0), f.x);
+    let v = mix(a, b, f.y).xyz * vec3f(1.0, 1.0 / max(w.z, 1e-6), 1.0 / max(w.z, 1e-6));
+    let inside = n > 1 && all(u >= vec2f(0.0)) && all(u < vec2f(f32(n - 1)));
+    return select(vec3f(0.0), v, inside);
 }
 
 fn sample_displacement(p: vec2f) -> vec4f {
@@ -126,8 +147,8 @@ fn vs_water(@location(0) g: vec3f) -> WaterVsOut {
     // toward the waterline, where it would otherwise run through the sand.
     let sh = shore_wave(shore0, shore1, water.shore[0], water.shore[1], p);
     let ff = fade * shore_fft_fade(sh.depth, water.shore[1].z);
-    let world = vec3f(p.x + d.x * ff + sh.displacement.x, water.grid.w + d.y * ff + sh.height,
-        p.y + d.z * ff + sh.displacement.y);
+    let world = vec3f(p.x + d.x * ff + sh.displacement.x,
+        water.grid.w + d.y * ff + sh.height + interaction_at(p).x, p.y + d.z * ff + sh.displacement.y);
     o.world = world;
     o.grid = p;
     o.fade = fade;
@@ -296,7 +317,7 @@ fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> @location(0) 
     let sh = shore_wave(shore0, shore1, water.shore[0], water.shore[1], in.grid);
     let fft_weight = shore_fft_fade(sh.depth, water.shore[1].z);
     var slope = vec2f(-s.x, -s.z) / j * mix(0.35, 1.0, in.fade) * fft_weight
-        + detail_slope(in.grid, dist) + sh.slope;
+        + detail_slope(in.grid, dist) + sh.slope + interaction_at(in.grid).yz;
     var n = normalize(vec3f(-slope.x, 1.0, -slope.y));
     // The normal's change across the pixel, for the glitter's specular anti-aliasing (taken
     // here, in uniform control flow).
