@@ -249,8 +249,22 @@ pub fn flip_compare(
 /// Compare an RGB8 image with `tests/reference/NAME.png` (or rewrite it when
 /// `SEAFROST_UPDATE_REFERENCES` is set). On failure, write the actual image and the FLIP
 /// error map to `target/test-output/` and panic with both paths.
+/// The reference a render on this run's backend is compared with: `NAME.gl.png` on GL where
+/// one exists, else `NAME.png`. A shot whose two backends differ by more than the allowance
+/// (the water's sun sparkles seen from below, where the backends' last-bit rounding of the
+/// normal flips single pixels) keeps one reference per backend; the FLIP limits stay the same.
+fn backend_reference(name: &str) -> PathBuf {
+    let gl = std::env::var("WGPU_BACKEND").is_ok_and(|b| b.eq_ignore_ascii_case("gl"));
+    let own = reference_path(&format!("{name}.gl"));
+    if gl && own.exists() {
+        own
+    } else {
+        reference_path(name)
+    }
+}
+
 pub fn check_reference(name: &str, w: u32, h: u32, rgb: &[u8]) -> Option<FlipStats> {
-    let ref_path = reference_path(name);
+    let ref_path = backend_reference(name);
     let out = output_dir();
     let actual_path = out.join(format!("{name}.actual.png"));
     if update_references() {
