@@ -85,6 +85,16 @@ struct LayerKey {
 }
 
 impl LayerKey {
+    /// Whether a layer holding `held` can be kept for `key` (both known and equal); else it is
+    /// to be drawn and will hold `key`.
+    fn keep(held: &mut Option<LayerKey>, key: Option<LayerKey>) -> bool {
+        if key.is_some() && *held == key {
+            return true;
+        }
+        *held = key;
+        false
+    }
+
     /// The key of a layer placed by `view` drawing `casters`; None (always draw) with a
     /// skinned caster.
     fn new(ctx: &FrameContext, casters: &[usize], view: Vec<u32>) -> Option<LayerKey> {
@@ -337,12 +347,11 @@ impl Shadows {
                 .collect();
             let m = c.view_proj.to_cols_array().map(f32::to_bits);
             let key = LayerKey::new(ctx, &casters, m.to_vec());
-            if key.is_some() && self.sun_cache[ci] == key {
+            if LayerKey::keep(&mut self.sun_cache[ci], key) {
                 kept += 1;
-                continue;
+            } else {
+                todo.push((ci, casters));
             }
-            self.sun_cache[ci] = key;
-            todo.push((ci, casters));
         }
         let this = &*self;
         rec.scope(names::SHADOW_SUN, |enc, stats, _| {
@@ -390,12 +399,11 @@ impl Shadows {
                     .collect();
                 let light_bits = [light.pos.x, light.pos.y, light.pos.z, light.radius];
                 let key = LayerKey::new(ctx, &casters, light_bits.map(f32::to_bits).to_vec());
-                if key.is_some() && self.point_cache[layer] == key {
+                if LayerKey::keep(&mut self.point_cache[layer], key) {
                     kept += 1;
-                    continue;
+                } else {
+                    todo.push((layer, casters));
                 }
-                self.point_cache[layer] = key;
-                todo.push((layer, casters));
             }
         }
         let this = &*self;

@@ -128,34 +128,7 @@ impl ShoreField {
             by_depth * smoothstep(0.0, EDGE_CELLS as f32, edge as f32)
         });
         let (t0, t1) = waves.texels();
-        let make = |label: &str, data: &[[f32; 4]]| {
-            let size = wgpu::Extent3d {
-                width: waves.nx as u32,
-                height: waves.nz as u32,
-                depth_or_array_layers: 1,
-            };
-            let t = gpu.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size,
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: wgpu::TextureFormat::Rgba32Float,
-                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-                view_formats: &[],
-            });
-            gpu.queue.write_texture(
-                t.as_image_copy(),
-                bytemuck::cast_slice(data),
-                wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(waves.nx as u32 * 16),
-                    rows_per_image: Some(waves.nz as u32),
-                },
-                size,
-            );
-            t
-        };
+        let make = |label, data: &[[f32; 4]]| rgba32f(gpu, label, (waves.nx, waves.nz), data);
         let textures = [make("water.shore.0", &t0), make("water.shore.1", &t1)];
         Some(ShoreField {
             waves,
@@ -187,48 +160,24 @@ pub const NO_SHORE: [[f32; 4]; 2] = [[0.0, 0.0, 1.0, 0.0], [1.0, 0.0, 0.0, 0.0]]
 /// What the water pass binds for the shore: the field's textures, or 1×1 stand-ins.
 pub struct Shore {
     pub field: Option<ShoreField>,
-    stand_in: [wgpu::Texture; 2],
     views: [wgpu::TextureView; 2],
 }
 
 impl Shore {
     pub fn new(gpu: &Gpu, field: Option<ShoreField>) -> Shore {
-        let stand_in = [0, 1].map(|i| {
-            gpu.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(if i == 0 {
-                    "water.shore.none.0"
-                } else {
-                    "water.shore.none.1"
-                }),
-                size: wgpu::Extent3d {
-                    width: 1,
-                    height: 1,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: wgpu::TextureFormat::Rgba32Float,
-                usage: wgpu::TextureUsages::TEXTURE_BINDING,
-                view_formats: &[],
-            })
-        });
+        // (no field: the shader's grid says so and reads nothing it uses)
+        let stand_in = rgba32f(gpu, "water.shore.none", (1, 1), &[[0.0; 4]]);
         let views = [0, 1].map(|i| {
             field
                 .as_ref()
-                .map_or(&stand_in[i], |f| &f.textures[i])
+                .map_or(&stand_in, |f| &f.textures[i])
                 .create_view(&Default::default())
         });
-        Shore {
-            field,
-            stand_in,
-            views,
-        }
+        Shore { field, views }
     }
 
     /// The views for bindings 12 and 13 of the water pass.
     pub fn views(&self) -> &[wgpu::TextureView; 2] {
-        let _ = &self.stand_in;
         &self.views
     }
 
@@ -236,4 +185,28 @@ impl Shore {
     pub fn uniform(&self, t: f64) -> [[f32; 4]; 2] {
         self.field.as_ref().map_or(NO_SHORE, |f| f.uniform(t))
     }
+}
+
+/// A sampled RGBA32F texture of `(w, h)` texels holding `data` (row by row).
+fn rgba32f(gpu: &Gpu, label: &str, (w, h): (usize, usize), data: &[[f32; 4]]) -> wgpu::Texture {
+    use wgpu::util::DeviceExt;
+    gpu.device.create_texture_with_data(
+        &gpu.queue,
+        &wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d {
+                width: w as u32,
+                height: h as u32,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba32Float,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        },
+        wgpu::util::TextureDataOrder::LayerMajor,
+        bytemuck::cast_slice(data),
+    )
 }
