@@ -4,12 +4,15 @@
 //! The frames run in cycles of six phases: all effects on; bloom and sun shafts off (Hable);
 //! camera and object blur and eye adaptation off, no grade (Reinhard); a 1.5× larger image,
 //! frost off, one point shadow; a half-size image, no sun shafts, no point shadows; all on
-//! again. At the end of each cycle (back on the starting settings) the process's resident set
-//! (`/proc/self/statm`) and wgpu's allocator report (`Device::generate_allocator_report`,
-//! Vulkan/DX12/Metal; the GL backend has none) are printed. The first third of the cycles (at least two) is the warm-up; the run fails when a
-//! later sample is more than [`LIMIT`] above the sample that ends the warm-up, or on any wgpu
-//! validation error. For the RSS, "a later sample" is its floor from then on
-//! ([`floors`]): the process's resident set also holds what the driver and the allocator
+//! again. The warm-up (the first third of the cycles, at least two) plays the scene's clip from
+//! 0 and each later stretch as long replays it. The last phase of each cycle is measured at
+//! every frame and its least values are the cycle's sample: the anonymous resident set and the
+//! live C heap, both after trimming the heap ([`trim_heap`], [`heap_in_use`]), the file-backed
+//! resident set (printed only), and wgpu's allocator report (`Device::generate_allocator_report`,
+//! Vulkan/DX12/Metal; the GL backend has none). The run fails when a later sample is more than
+//! [`LIMIT`] above the sample that ends the warm-up, or on any wgpu validation error. Why each
+//! of these: docs/RELIABILITY.md, "The soak". For the RSS and the heap, "a later sample" is its
+//! floor from then on ([`floors`]): the process's resident set also holds what the driver and the allocator
 //! free a little later (one sample of a 300-frame run on lavapipe stood 5.2 % up and the next
 //! 0.2 %), while a leak raises every later sample. wgpu's own report is exact and its largest
 //! sample counts.
@@ -55,7 +58,12 @@ pub fn phase_frames(frames: u32) -> u32 {
 #[derive(Clone, Copy, Debug)]
 struct Sample {
     frame: u32,
+    /// Anonymous resident set (checked).
     rss: u64,
+    /// File-backed resident set (printed only).
+    rss_file: u64,
+    /// Live C-heap bytes ([`heap_in_use`]).
+    heap: Option<u64>,
     /// wgpu's allocator report: (allocated, reserved) bytes.
     alloc: Option<(u64, u64)>,
 }
@@ -110,11 +118,54 @@ fn mb(bytes: u64) -> String {
     format!("{:.1} MB", bytes as f64 / 1e6)
 }
 
-/// Resident set size of this process in bytes (`/proc/self/statm`, 4 KiB pages).
-pub fn rss_bytes() -> Option<u64> {
-    let s = std::fs::read_to_string("/proc/self/statm").ok()?;
-    let pages: u64 = s.split_whitespace().nth(1)?.parse().ok()?;
-    Some(pages * 4096)
+/// Hand the C heap's free pages back to the kernel (glibc's `malloc_trim(0)`), so that the
+/// next RSS sample counts memory in use rather than what the allocator keeps in its arenas
+/// after the driver freed it (each thread's arena keeps freed pages until trimmed). A no-op
+/// off glibc.
+pub fn trim_heap() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: malloc_trim only walks glibc's own arenas; it takes no pointers from us.
+    unsafe {
+        libc::malloc_trim(0);
+    }
+}
+
+/// Bytes the C heap has handed out and not had back (glibc's `mallinfo2`: `uordblks` in the
+/// arenas plus `hblkhd` in large `mmap`ed blocks), summed over every thread's arena: the live
+/// allocations of Rust, wgpu and the driver, with no fragmentation or freed-but-kept pages.
+/// `None` off glibc.
+pub fn heap_in_use() -> Option<u64> {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        // SAFETY: mallinfo2 returns a struct by value and takes no arguments.
+        let m = unsafe { libc::mallinfo2() };
+        Some((m.uordblks + m.hblkhd) as u64)
+    }
+    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+    {
+        None
+    }
+}
+
+/// This process's resident set in bytes, `(anonymous, file-backed)`, from the `RssAnon` and
+/// `RssFile` lines of `/proc/self/status` (Linux 4.5+).
+pub fn rss_bytes() -> Option<(u64, u64)> {
+    parse_rss(&std::fs::read_to_string("/proc/self/status").ok()?)
+}
+
+/// The `RssAnon` and `RssFile` fields (kB) of a `/proc/<pid>/status` text, in bytes.
+pub fn parse_rss(status: &str) -> Option<(u64, u64)> {
+    let field = |name: &str| -> Option<u64> {
+        let line = status.lines().find(|l| l.starts_with(name))?;
+        let kb: u64 = line[name.len()..]
+            .trim()
+            .trim_end_matches("kB")
+            .trim()
+            .parse()
+            .ok()?;
+        Some(kb * 1024)
+    };
+    Some((field("RssAnon:")?, field("RssFile:")?))
 }
 
 /// Every effect on, as far as the scene has it.
@@ -201,6 +252,18 @@ pub fn run(a: &SoakArgs) -> CliResult {
     }
     let mut r = Renderer::new(&gpu, &scene, a.size, base.clone()).map_err(common::render_error)?;
     let mut samples: Vec<Sample> = Vec::new();
+    let mut least: Option<(u64, u64, Option<u64>)> = None;
+    // A test hook: `SEAFROST_SOAK_TEST_LEAK=BYTES` holds BYTES more of heap every frame, a
+    // leak the soak must catch (`soak_cli.rs`).
+    let test_leak = match std::env::var("SEAFROST_SOAK_TEST_LEAK") {
+        Ok(v) => v.parse::<usize>().map_err(|_| {
+            CliError::input_msg(format!(
+                "SEAFROST_SOAK_TEST_LEAK: {v:?} is not a byte count"
+            ))
+        })?,
+        Err(_) => 0,
+    };
+    let mut held: Vec<Vec<u8>> = Vec::new();
     for i in 0..a.frames {
         if i % phase_len == 0 {
             let phase = (i / phase_len) % PHASES;
@@ -212,19 +275,54 @@ pub fn run(a: &SoakArgs) -> CliResult {
             };
             r.resize(&gpu, size).map_err(common::render_error)?;
         }
-        let input = FrameInput::from_scene(&scene, 0.0, i as u64, a.fps, false);
+        // The warm-up plays the scene's clip from 0 (time and camera) and every later stretch
+        // of the warm-up's length replays it, so memory after the warm-up is compared between
+        // states the warm-up has drawn. With the clock running on, the camera reaches views
+        // not seen in the warm-up, whose first draws compile shader variants for good (on
+        // lavapipe the live heap of one run stepped up 8.6 MB at frame 280, 9.3 s into the
+        // island's path, and stayed flat for the next 900 frames). The jump back at each
+        // replay runs the simulations' restarts (wake replay, particles, floating bodies), so
+        // a leak in them shows too.
+        let clip = (i % (warmup * cycle)) as u64;
+        let input = FrameInput::from_scene(&scene, 0.0, clip, a.fps, false);
         r.render(&gpu, &scene, &input)
             .map_err(common::render_error)?;
         r.finish_timings(&gpu);
+        if test_leak > 0 {
+            held.push(vec![1; test_leak]);
+        }
         gpu.check_errors()
             .map_err(|e| CliError::runtime_msg(format!("soak failed at frame {}: {e}", i + 1)))?;
+        // The last phase of a cycle (back on the starting settings) is measured at every
+        // frame, and its least value kept: some frames end with a few MB still held that the
+        // driver frees a frame later (on GL the live heap of one 300-frame run stood 265.9 MB
+        // at most frames and 5 MB more at about one frame in five), while a leak raises every
+        // frame's.
+        if (i % cycle) / phase_len == PHASES - 1 {
+            trim_heap();
+            let (anon, file) = rss_bytes().ok_or_else(|| {
+                CliError::runtime_msg(
+                    "soak: cannot read RssAnon/RssFile from /proc/self/status (Linux only)",
+                )
+            })?;
+            let heap = heap_in_use();
+            least = Some(match least {
+                None => (anon, file, heap),
+                Some((a0, f0, h0)) => (
+                    a0.min(anon),
+                    f0.min(file),
+                    h0.zip(heap).map(|(x, y)| x.min(y)),
+                ),
+            });
+        }
         if (i + 1) % cycle == 0 {
             let rep = gpu.device.generate_allocator_report();
+            let (rss, rss_file, heap) = least.take().expect("the last phase was measured");
             let s = Sample {
                 frame: i + 1,
-                rss: rss_bytes().ok_or_else(|| {
-                    CliError::runtime_msg("soak: cannot read /proc/self/statm (Linux only)")
-                })?,
+                rss,
+                rss_file,
+                heap,
                 alloc: rep.map(|r| (r.total_allocated_bytes, r.total_reserved_bytes)),
             };
             let n = samples.len() as u32 + 1;
@@ -235,7 +333,7 @@ pub fn run(a: &SoakArgs) -> CliResult {
             } else {
                 let b = samples[warmup as usize - 1].rss;
                 format!(
-                    "  rss {:+.1} %",
+                    "  rss anon {:+.1} %",
                     (s.rss as f64 - b as f64) / b as f64 * 100.0
                 )
             };
@@ -243,7 +341,13 @@ pub fn run(a: &SoakArgs) -> CliResult {
                 .alloc
                 .map(|(al, re)| format!("wgpu allocated {} reserved {}", mb(al), mb(re)))
                 .unwrap_or_else(|| "wgpu allocator report n/a".into());
-            println!("frame {:>6}  rss {:>9}  {alloc}{tag}", s.frame, mb(s.rss));
+            println!(
+                "frame {:>6}  rss anon {:>9} file {:>9}  heap {:>9}  {alloc}{tag}",
+                s.frame,
+                mb(s.rss),
+                mb(s.rss_file),
+                s.heap.map(mb).unwrap_or_else(|| "n/a".into())
+            );
             samples.push(s);
         }
     }
@@ -257,7 +361,11 @@ pub fn run(a: &SoakArgs) -> CliResult {
         Err(e) => failures.push(e),
     };
     let rss: Vec<u64> = after.iter().map(|s| s.rss).collect();
-    check("rss (floor)", floors(&rss));
+    check("rss anon (floor)", floors(&rss));
+    if after.iter().all(|s| s.heap.is_some()) {
+        let heap: Vec<u64> = after.iter().filter_map(|s| s.heap).collect();
+        check("heap in use (floor)", floors(&heap));
+    }
     if after.iter().all(|s| s.alloc.is_some()) {
         check(
             "wgpu allocated",
@@ -321,6 +429,18 @@ mod tests {
         // A leak of 2 % a sample still fails through its floor.
         let leak: Vec<u64> = (0..10).map(|i| 200_000_000 + 4_000_000 * i).collect();
         assert!(check_growth("rss (floor)", &frames, &floors(&leak), LIMIT).is_err());
+    }
+
+    #[test]
+    fn rss_is_read_from_the_status_fields() {
+        let status = "Name:\tseafrost\nVmRSS:\t  377500 kB\nRssAnon:\t  300000 kB\n\
+                      RssFile:\t   77000 kB\nRssShmem:\t     500 kB\n";
+        assert_eq!(parse_rss(status), Some((300_000 * 1024, 77_000 * 1024)));
+        assert_eq!(parse_rss("VmRSS:\t 1 kB\n"), None);
+        assert_eq!(parse_rss("RssAnon:\t x kB\nRssFile:\t 1 kB\n"), None);
+        // This process's own.
+        let (anon, file) = rss_bytes().expect("Linux /proc/self/status");
+        assert!(anon > 0 && file > 0);
     }
 
     #[test]
