@@ -1,0 +1,69 @@
+//! What the shore waves' one-off solve costs on the CPU (`seafrost::water::shore`), for
+//! docs/PERFORMANCE.md:
+//!
+//! ```text
+//! cargo run --release -p seafrost --example shore_cost
+//! ```
+//!
+//! The island's `[render.shore]` over its terrain, as `ShoreField::new` does it when a renderer
+//! is made: the bathymetry (the terrain's height function at every cell), the eikonal solve
+//! and the amplitudes (`ShoreWaves::new`: fast sweeping, then shoaling and refraction), the
+//! hand-over to the FFT ocean (`scale_amplitude`) and the two textures' texels. Each step's
+//! minimum and median over 7 repeats; the GPU upload is not timed.
+
+use seafrost::water::shore::bathymetry;
+use seafrost_ocean::shore::{ShoreWaves, Swell};
+use std::time::Instant;
+
+fn main() {
+    let loaded = seafrost::scene_file::island::island();
+    let s = loaded.settings.shore;
+    let terrain = loaded
+        .scene
+        .terrains
+        .first()
+        .expect("the island has a terrain")
+        .clone();
+    let level = loaded.scene.sea.level;
+    let a = s.direction_deg.to_radians();
+    let swell = Swell {
+        period: s.period,
+        direction: [a.cos(), a.sin()],
+        amplitude: s.amplitude,
+        gravity: 9.81,
+        choppiness: s.choppiness,
+    };
+    let mut times: [Vec<f64>; 4] = Default::default();
+    let mut cells = (0, 0);
+    for _ in 0..7 {
+        let t0 = Instant::now();
+        let bathy = bathymetry(&terrain, level, s.cell);
+        let t1 = Instant::now();
+        let mut waves = ShoreWaves::new(&bathy, &swell).expect("the island's swell comes in");
+        let t2 = Instant::now();
+        waves.scale_amplitude(|depth, _| if depth > 2.0 * s.fft_depth { 0.0 } else { 1.0 });
+        let t3 = Instant::now();
+        let texels = waves.texels();
+        let t4 = Instant::now();
+        std::hint::black_box(&texels);
+        cells = (waves.nx, waves.nz);
+        for (i, (a, b)) in [(t0, t1), (t1, t2), (t2, t3), (t3, t4)].iter().enumerate() {
+            times[i].push((*b - *a).as_secs_f64() * 1e3);
+        }
+    }
+    println!(
+        "shore solve, island ({}x{} cells of {} m), 7 repeats, min / median ms:",
+        cells.0, cells.1, s.cell
+    );
+    let mut total = (0.0, 0.0);
+    for (name, t) in ["bathymetry", "ShoreWaves::new", "scale_amplitude", "texels"]
+        .iter()
+        .zip(times.iter_mut())
+    {
+        t.sort_by(f64::total_cmp);
+        println!("  {name:<16} {:8.2} / {:8.2}", t[0], t[t.len() / 2]);
+        total.0 += t[0];
+        total.1 += t[t.len() / 2];
+    }
+    println!("  {:<16} {:8.2} / {:8.2}", "all", total.0, total.1);
+}
