@@ -19,6 +19,7 @@ pub const WATER_SURFACE: &str = "water.surface";
 pub const WATER_VISIBILITY: &str = "water.visibility";
 /// The wave field that floating objects push, compute (`crate::water::interaction`).
 pub const WATER_INTERACTION: &str = "water.interaction";
+pub const WATER_DECALS: &str = "water.decals";
 /// The particles' fixed-step simulation, compute (`crate::particles`).
 pub const PARTICLES_SIMULATE: &str = "particles.simulate";
 /// The particles' soft, lit sprites (`crate::particles`).

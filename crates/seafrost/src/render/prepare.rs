@@ -487,6 +487,15 @@ pub fn frame<'a>(
     let frames = f.frames_rendered;
     if let Some(w) = &mut effects.water {
         let cam = (view.position, view.forward);
+        // The wave field and the decals first: the water's uniform (written by `w.prepare`)
+        // carries their windows of this frame, where this frame's steps and draws put them.
+        let kinematic = |tau: f32| object_worlds(scene, tau, None);
+        let i = &mut w.water.interaction;
+        i.prepare(gpu, &s.interaction, scene, &kinematic, (t, dt), cam);
+        let at = [view.position.x, view.position.z];
+        w.water
+            .decals
+            .prepare(gpu, &s.water_decals, &scene.water_decals, t, at);
         w.prepare(
             gpu,
             &s.water,
@@ -497,9 +506,6 @@ pub fn frame<'a>(
             scene.sea.level,
             stats,
         );
-        let kinematic = |tau: f32| object_worlds(scene, tau, None);
-        let i = &mut w.water.interaction;
-        i.prepare(gpu, &s.interaction, scene, &kinematic, (t, dt), cam);
     }
     super::bodies::prepare(effects, scene, (t, dt), stats);
     let water = effects.water.as_ref();

@@ -53,6 +53,7 @@ pub const FRAME: &[Node] = &[
         |e, _, c, r| e.water.as_ref().is_some_and(|w| w.record_reflection(c, r, &e.sky, e.transparent.as_ref()))),
     node(names::TRANSPARENT_FAR, &[Depth, ShadowMaps, SkyLut], &[Hdr],
         |e, _, c, r| e.transparent.as_ref().is_some_and(|t| t.record(c, r, Side::Far))),
+    node(names::WATER_DECALS, &[], &[], |e, _, c, r| e.water.as_ref().is_some_and(|w| w.water.decals.record(c, r))),
     node(names::WATER_SURFACE, &[Hdr, Depth, Normal, Reflection], &[Hdr, Depth, WaterCopies],
         |e, _, c, r| e.water.as_ref().is_some_and(|w| w.record_surface(c, r))),
     node(names::WATER_VISIBILITY, &[Depth, WaterCopies], &[WaterCopies],

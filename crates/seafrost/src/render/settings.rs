@@ -109,6 +109,8 @@ render_settings! {
         interaction: crate::water::interaction::InteractionSettings,
         /// The swell that breaks on the shore (`crate::water::shore`).
         shore: crate::water::shore::ShoreSettings,
+        /// The scene's foam and oil decals on the water (`crate::water::decals`).
+        water_decals: crate::water::decals::DecalSettings,
     }
 }
 
@@ -194,7 +196,7 @@ mod tests {
         }
         let mut v = Keys(Vec::new());
         RenderSettings::default().panels(&mut v);
-        assert_eq!(v.0.len(), 14, "{:?}", v.0);
+        assert_eq!(v.0.len(), 15, "{:?}", v.0);
     }
 
     /// Every settings struct: keys once, a label and a range each, defaults in range.
@@ -216,6 +218,7 @@ mod tests {
         schema_is_sound::<crate::water::underwater::UnderwaterSettings>();
         schema_is_sound::<crate::water::spray::SpraySettings>();
         schema_is_sound::<crate::water::shore::ShoreSettings>();
+        schema_is_sound::<crate::water::decals::DecalSettings>();
         RenderSettings::default().validate().unwrap();
     }
 

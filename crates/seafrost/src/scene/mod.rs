@@ -21,11 +21,13 @@ pub mod mesh;
 pub mod noise;
 pub mod procedural;
 pub mod terrain;
+pub mod water_decal;
 
 pub use animation::{Animation, CameraKey, CameraPath};
 pub use buoyant::{Buoyant, Follow};
 pub use emitter::Emitter;
 pub use mesh::{Aabb, MeshData};
+pub use water_decal::{DecalKind, WaterDecal};
 
 use glam::{Mat4, Quat, Vec3};
 
@@ -498,6 +500,8 @@ pub struct Scene {
     pub terrains: Vec<terrain::TerrainParams>,
     /// Particle emitters (`crate::particles` simulates and draws them).
     pub emitters: Vec<Emitter>,
+    /// Foam and oil lying on the sea (`crate::water::decals`).
+    pub water_decals: Vec<WaterDecal>,
 }
 
 impl Scene {

@@ -436,6 +436,7 @@ pub fn build_scene(f: &SceneFile, assets: Assets) -> Result<Loaded, DescError> {
     }
 
     emitters(f, &mut s)?;
+    water_decals(f, &mut s)?;
 
     if let Some(sun) = &f.sun {
         s.sun = Sun {
@@ -561,6 +562,32 @@ fn emitters(f: &SceneFile, s: &mut Scene) -> Result<(), DescError> {
             ));
         }
         s.emitters.push(e);
+    }
+    Ok(())
+}
+
+/// `[[water_decals]]`: each over the defaults, range-checked by its schema
+/// (`water_decals.N.KEY`), at most [`MAX_WATER_DECALS`](crate::scene::water_decal::MAX_WATER_DECALS).
+fn water_decals(f: &SceneFile, s: &mut Scene) -> Result<(), DescError> {
+    use crate::scene::water_decal::MAX_WATER_DECALS;
+    if f.water_decals.len() > MAX_WATER_DECALS {
+        return Err(derr(
+            format!("water_decals.{MAX_WATER_DECALS}"),
+            format!(
+                "{} water decals; a scene has at most {MAX_WATER_DECALS}",
+                f.water_decals.len()
+            ),
+        ));
+    }
+    for (i, d) in f.water_decals.iter().enumerate() {
+        let p = format!("water_decals.{i}");
+        let mut w = crate::scene::WaterDecal::default();
+        d.apply(&mut w);
+        by_schema(&p, &w).map_err(|mut err| {
+            err.path = err.path.replace('[', ".").replace(']', "");
+            err
+        })?;
+        s.water_decals.push(w);
     }
     Ok(())
 }

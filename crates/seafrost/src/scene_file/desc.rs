@@ -164,6 +164,10 @@ pub struct SceneFile {
     /// (absent keys keep its defaults).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub emitters: Vec<EmitterDesc>,
+    /// `[[water_decals]]`: foam and oil on the sea, every key of [`crate::scene::WaterDecal`]
+    /// optional.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub water_decals: Vec<WaterDecalDesc>,
     /// `[grade]`: colour grading by time of day.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub grade: Option<GradeDesc>,
@@ -171,6 +175,9 @@ pub struct SceneFile {
 
 /// One `[[emitters]]` table: the keys of [`crate::scene::Emitter`], each optional.
 pub type EmitterDesc = crate::schema::Overrides<crate::scene::Emitter>;
+
+/// One `[[water_decals]]` table: the keys of [`crate::scene::WaterDecal`], each optional.
+pub type WaterDecalDesc = crate::schema::Overrides<crate::scene::WaterDecal>;
 
 /// `[grade]`: `looks` names a look schedule file (keyframes by hour, see
 /// [`crate::post::grade::LookSchedule`]) or `look` a single look file, relative to the scene

@@ -32,6 +32,7 @@ pub fn to_toml(f: &SceneFile, header: &str) -> String {
         "gltf",
         "lights",
         "emitters",
+        "water_decals",
     ];
     let mut keys: Vec<&String> = t.keys().collect();
     keys.sort_by_key(|k| order.iter().position(|o| o == k).unwrap_or(order.len()));

@@ -10,6 +10,7 @@
 //! mask against leaks and chromatic dispersion, Beer-Lambert absorption with depth, crest
 //! scattering, shore and wave foam from 2 moving layers, and a soft intersection.
 
+pub mod decals;
 pub mod desc;
 pub mod float;
 pub mod grid;
@@ -65,6 +66,8 @@ pub struct WaterUniform {
     pub interaction: [f32; 4],
     /// The shore waves (`shore::ShoreField::uniform`).
     pub shore: [[f32; 4]; 2],
+    /// The decal map's window (`decals::Decals::uniform`).
+    pub decals: [f32; 4],
 }
 
 pub use interaction::surface::{WaterNow, Waves};
@@ -106,6 +109,8 @@ pub struct Water {
     pub interaction: interaction::Interaction,
     /// The swell over the terrain (`shore`), added to the waves near the shore.
     pub shore: shore::Shore,
+    /// Foam and oil decals (`decals`), read as more foam and as a film.
+    pub decals: decals::Decals,
 }
 
 struct Sized {
@@ -186,6 +191,7 @@ impl Water {
                 layout::texture(11, wgpu::ShaderStages::VERTEX_FRAGMENT, d2, false),
                 layout::texture(12, wgpu::ShaderStages::VERTEX_FRAGMENT, d2, false),
                 layout::texture(13, wgpu::ShaderStages::VERTEX_FRAGMENT, d2, false),
+                layout::texture(14, fs, d2, false),
             ],
         });
         let module = gpu.shader("water", WGSL);
@@ -379,6 +385,7 @@ impl Water {
             sized: None,
             particle_foam: particle_foam::ParticleFoam::new(gpu),
             interaction: interaction::Interaction::new(gpu),
+            decals: decals::Decals::new(gpu),
             shore: shore::Shore::new(gpu, shore),
         })
     }
@@ -506,6 +513,7 @@ impl Water {
             ],
             interaction: self.interaction.window(),
             shore: self.shore.uniform(t as f64),
+            decals: self.decals.uniform(),
         };
         gpu.queue
             .write_buffer(&self.uniform, 0, bytemuck::bytes_of(&u));
@@ -640,6 +648,10 @@ impl Water {
                 wgpu::BindGroupEntry {
                     binding: 13,
                     resource: wgpu::BindingResource::TextureView(&self.shore.views()[1]),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 14,
+                    resource: wgpu::BindingResource::TextureView(&self.decals.view),
                 },
             ],
         });

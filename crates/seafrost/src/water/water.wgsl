@@ -45,6 +45,9 @@ struct Water {
     // the shore waves (water/shore): [origin x, origin z, cell (m), 1 (0: none)],
     // [cos ωt, sin ωt, hand-over depth (m), breaking foam]
     shore: array<vec4f, 2>,
+    // the decal map (water/decals): xy = world xz of texel (0, 0)'s corner, z = cell (m),
+    // w = cells per side (0: no decals this frame)
+    decals: vec4f,
 };
 
 @group(1) @binding(0) var<uniform> water: Water;
@@ -67,6 +70,8 @@ struct Water {
 // [direction x, direction z, k, breaking]; 1×1 stand-ins without a field.
 @group(1) @binding(12) var shore0: texture_2d<f32>;
 @group(1) @binding(13) var shore1: texture_2d<f32>;
+// Foam (r) and oil (g) of the water decals (water/decals), Rgba16Float, read with textureLoad.
+@group(1) @binding(14) var decal_tex: texture_2d<f32>;
 // The low-spec path: `ocean_sines` (seafrost-ocean's sines.wgsl; the composer registers it with
 // its uniform at group 1, binding 9), and SINES selects it at pipeline creation.
 override SINES: bool = false;
@@ -93,6 +98,30 @@ fn particle_foam_at(p: vec2f) -> f32 {
     let b = mix(foam_level(i, j + 1, n), foam_level(i + 1, j + 1, n), f.x);
     let inside = all(abs(p - centre) < vec2f(half));
     return select(0.0, min(mix(a, b, f.y), 1.0), inside);
+}
+
+// The decals' (foam, oil) at world (x, z): bilinear over the texels' centres, fading to 0 over
+// the window's outer 8 % (the window follows the camera). No branch on the uniform: the loads
+// are clamped and weighted (lavapipe specialises shaders on uniform values that decide
+// branches, docs/RELIABILITY.md).
+fn decals_at(p: vec2f) -> vec2f {
+    let n = max(water.decals.w, 1.0);
+    let on = select(0.0, 1.0, water.decals.w > 0.5);
+    let g = (p - water.decals.xy) / max(water.decals.z, 1e-6) - 0.5;
+    let i0 = floor(g);
+    let f = g - i0;
+    let last = vec2i(i32(n) - 1);
+    let a = clamp(vec2i(i0), vec2i(0), last);
+    let b = clamp(vec2i(i0) + vec2i(1), vec2i(0), last);
+    let t00 = textureLoad(decal_tex, a, 0).xy;
+    let t10 = textureLoad(decal_tex, vec2i(b.x, a.y), 0).xy;
+    let t01 = textureLoad(decal_tex, vec2i(a.x, b.y), 0).xy;
+    let t11 = textureLoad(decal_tex, b, 0).xy;
+    let v = mix(mix(t00, t10, f.x), mix(t01, t11, f.x), f.y);
+    // 1 inside, 0 at and past the edge
+    let uv = (g + 0.5) / n;
+    let edge = min(min(uv.x, 1.0 - uv.x), min(uv.y, 1.0 - uv.y));
+    return v * clamp(edge / 0.08, 0.0, 1.0) * on;
 }
 
 // The wave field at world (x, z): [h (m), ∂h/∂x, ∂h/∂z], bilinear; 0 outside its grid.
@@ -405,6 +434,19 @@ fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> @location(0) 
         let nol = max(dot(n, sun), 0.0);
         spec = sun_light * d_ggx(max(dot(n, h), 0.0), a * a) * v_smith(cos_v + 1e-3, nol, a * a) * fres * nol;
     }
+    // ---- water decals (water/decals): oil darkens the water seen into and tints the
+    // reflection with a thin film's colours; their foam joins the foam below. No branch.
+    let decal = decals_at(in.world.xz);
+    let oil = clamp(decal.y, 0.0, 1.0) * select(1.0, 0.0, below);
+    // The film's optical path 2·n·d·cos θt (n = 1.47, up to d = 0.6 µm at oil = 1) in
+    // wavelengths of red, green and blue light (650, 550, 450 nm); the reflection goes with
+    // the two-beam interference 1 − cos(2π·path), around oil's higher Fresnel (f0 0.036).
+    let cos_t = sqrt(max(1.0 - (1.0 - cos_v * cos_v) / (1.47 * 1.47), 0.0));
+    let path = 2.0 * 1.47 * 0.6 * oil * cos_t / vec3f(0.65, 0.55, 0.45);
+    let film = 1.0 - 0.6 * cos(2.0 * PI * path);
+    let fres_oil = mix(fres, schlick(0.036, cos_v), oil);
+    under = under * (1.0 - 0.75 * oil);
+    refl = refl * mix(vec3f(1.0), film * (fres_oil / max(fres, 1e-4)), oil);
     var c: vec3f;
     if (below) {
         c = from_below(in.world, n, v, screen_uv, water_depth, e0);    } else {
@@ -425,6 +467,7 @@ fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> @location(0) 
             amount = max(amount, 1.0 - clamp(thickness / max(water.foam.z, 0.01), 0.0, 1.0));
         }
         amount = max(amount, particle_foam_at(in.world.xz));
+        amount = max(amount, clamp(decal.x, 0.0, 1.0));
         // where the swell breaks: on its crests and front faces
         amount = max(amount, sh.breaking * smoothstep(-0.1, 0.25, sh.height) * water.shore[1].w);
         let t = water.fade.z;

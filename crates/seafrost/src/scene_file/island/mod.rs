@@ -106,6 +106,7 @@ pub fn island_desc() -> SceneFile {
         gltf: objects::flags(&pier),
         lights: lights_camera::lights(&lamps),
         emitters: emitters::emitters(&ground, &pier, pier.world(-6.0, 0.0, 9.0)),
+        water_decals: Vec::new(),
         grade: Some(look::grade()),
     }
 }
