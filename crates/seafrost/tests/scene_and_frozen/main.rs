@@ -12,6 +12,7 @@ mod fuzz_corpus;
 mod scene_antialiasing;
 mod scene_assets;
 mod scene_file;
+mod scene_file_decals;
 mod scene_file_emitters;
 mod scene_file_floating;
 mod scene_file_water;

@@ -11,6 +11,7 @@ mod underwater;
 mod underwater_images;
 mod water_bodies;
 mod water_clock;
+mod water_decals;
 mod water_interaction;
 mod water_reflection;
 mod water_refraction;

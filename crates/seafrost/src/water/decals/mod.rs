@@ -85,8 +85,7 @@ impl Decals {
             wgpu::TextureUsages::COPY_SRC,
         );
         let view = texture.create_view(&Default::default());
-        let window_buf =
-            util::storage_buffer(gpu, "water.decals.window", size_of::<DecalWindow>());
+        let window_buf = util::storage_buffer(gpu, "water.decals.window", size_of::<DecalWindow>());
         let decal_buf = util::storage_buffer(
             gpu,
             "water.decals.list",
@@ -195,6 +194,34 @@ impl Decals {
         }
     }
 
+    /// Clear the map and draw the prepared decals into it (what `water.decals` records).
+    pub fn draw(&self, enc: &mut wgpu::CommandEncoder) {
+        let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(names::WATER_DECALS),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &self.view,
+                resolve_target: None,
+                depth_slice: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.bind, &[]);
+        pass.draw(0..6, 0..self.count);
+    }
+
+    /// The window of this frame's map.
+    pub fn window(&self) -> Window {
+        self.window
+    }
+
     /// Decals drawn this frame.
     pub fn count(&self) -> u32 {
         self.count
@@ -221,25 +248,7 @@ impl Decals {
             return false;
         }
         rec.scope(names::WATER_DECALS, |enc, stats, _| {
-            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some(names::WATER_DECALS),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &self.view,
-                    resolve_target: None,
-                    depth_slice: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &self.bind, &[]);
-            pass.draw(0..6, 0..self.count);
+            self.draw(enc);
             stats.draw(names::WATER_DECALS, 2 * self.count as u64);
             stats.ran(names::WATER_DECALS);
             stats.counter(COUNTER, self.count as f64);
