@@ -435,20 +435,25 @@ fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> @location(0) 
         spec = sun_light * d_ggx(max(dot(n, h), 0.0), a * a) * v_smith(cos_v + 1e-3, nol, a * a) * fres * nol;
     }
     // ---- water decals (water/decals): oil darkens the water seen into and tints the
-    // reflection with a thin film's colours; their foam joins the foam below. No branch.
-    let decal = decals_at(in.world.xz);
-    let oil = clamp(decal.y, 0.0, 1.0) * select(1.0, 0.0, below);
-    // The film's optical path 2·n·d·cos θt (n = 1.47, d up to 1 µm at oil = 1: thin at a
-    // slick's soft edge, thick inside) in wavelengths of red, green and blue light (650, 550,
-    // 450 nm); the reflection goes with the two-beam interference 1 − cos(2π·path), whose
-    // fringes fade as the film grows thicker than sunlight's coherence (a few wavelengths):
-    // colour bands at the rim, a grey sheen inside, around oil's higher Fresnel (f0 0.036).
-    let cos_t = sqrt(max(1.0 - (1.0 - cos_v * cos_v) / (1.47 * 1.47), 0.0));
-    let path = 2.0 * 1.47 * oil * cos_t / vec3f(0.65, 0.55, 0.45);
-    let film = 1.0 - 0.8 * exp(-path / 6.0) * cos(2.0 * PI * path);
-    let fres_oil = mix(fres, schlick(0.036, cos_v), oil);
-    under = under * (1.0 - 0.85 * oil);
-    refl = refl * mix(vec3f(1.0), film * (fres_oil / max(fres, 1e-4)), oil);
+    // reflection with a thin film's colours; their foam joins the foam below. Skipped in a
+    // frame without decals (the film's arithmetic is a tenth of this pass on lavapipe).
+    var decal = vec2f(0.0);
+    if (water.decals.w > 0.5) {
+        decal = decals_at(in.world.xz);
+        let oil = clamp(decal.y, 0.0, 1.0) * select(1.0, 0.0, below);
+        // The film's optical path 2·n·d·cos θt (n = 1.47, d up to 1 µm at oil = 1: thin at a
+        // slick's soft edge, thick inside) in wavelengths of red, green and blue light (650,
+        // 550, 450 nm); the reflection goes with the two-beam interference 1 − cos(2π·path),
+        // whose fringes fade as the film grows thicker than sunlight's coherence (a few
+        // wavelengths): colour bands at the rim, a grey sheen inside, around oil's higher
+        // Fresnel (f0 0.036).
+        let cos_t = sqrt(max(1.0 - (1.0 - cos_v * cos_v) / (1.47 * 1.47), 0.0));
+        let path = 2.0 * 1.47 * oil * cos_t / vec3f(0.65, 0.55, 0.45);
+        let film = 1.0 - 0.8 * exp(-path / 6.0) * cos(2.0 * PI * path);
+        let fres_oil = mix(fres, schlick(0.036, cos_v), oil);
+        under = under * (1.0 - 0.85 * oil);
+        refl = refl * mix(vec3f(1.0), film * (fres_oil / max(fres, 1e-4)), oil);
+    }
     var c: vec3f;
     if (below) {
         c = from_below(in.world, n, v, screen_uv, water_depth, e0);    } else {
