@@ -11,8 +11,8 @@
 //! hand-over to the FFT ocean (`scale_amplitude`) and the two textures' texels. Each step's
 //! minimum and median over 7 repeats; the GPU upload is not timed.
 
-use seafrost::water::shore::bathymetry;
-use seafrost_ocean::shore::{ShoreWaves, Swell};
+use seafrost::water::shore::{bathymetry, hand_over};
+use seafrost_ocean::shore::ShoreWaves;
 use std::time::Instant;
 
 fn main() {
@@ -25,14 +25,7 @@ fn main() {
         .expect("the island has a terrain")
         .clone();
     let level = loaded.scene.sea.level;
-    let a = s.direction_deg.to_radians();
-    let swell = Swell {
-        period: s.period,
-        direction: [a.cos(), a.sin()],
-        amplitude: s.amplitude,
-        gravity: 9.81,
-        choppiness: s.choppiness,
-    };
+    let swell = s.swell();
     let mut times: [Vec<f64>; 4] = Default::default();
     let mut cells = (0, 0);
     for _ in 0..7 {
@@ -41,7 +34,7 @@ fn main() {
         let t1 = Instant::now();
         let mut waves = ShoreWaves::new(&bathy, &swell).expect("the island's swell comes in");
         let t2 = Instant::now();
-        waves.scale_amplitude(|depth, _| if depth > 2.0 * s.fft_depth { 0.0 } else { 1.0 });
+        hand_over(&mut waves, &s);
         let t3 = Instant::now();
         let texels = waves.texels();
         let t4 = Instant::now();

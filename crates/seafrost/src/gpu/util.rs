@@ -198,17 +198,14 @@ pub fn fullscreen_pass_load(
     fullscreen_pass_groups(encoder, label, target, pipeline, &[bind_group], load);
 }
 
-/// One full-screen triangle into `target` with bind groups 0, 1, … = `groups` (e.g. the
-/// frame's group and the pass's own).
-pub fn fullscreen_pass_groups(
-    encoder: &mut wgpu::CommandEncoder,
+/// Begin a pass that draws into `target` alone (loaded, or cleared with `load`), no depth.
+pub fn color_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
     label: &str,
     target: &wgpu::TextureView,
-    pipeline: &wgpu::RenderPipeline,
-    groups: &[&wgpu::BindGroup],
     load: wgpu::LoadOp<wgpu::Color>,
-) {
-    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some(label),
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
             view: target,
@@ -223,7 +220,20 @@ pub fn fullscreen_pass_groups(
         timestamp_writes: None,
         occlusion_query_set: None,
         multiview_mask: None,
-    });
+    })
+}
+
+/// One full-screen triangle into `target` with bind groups 0, 1, … = `groups` (e.g. the
+/// frame's group and the pass's own).
+pub fn fullscreen_pass_groups(
+    encoder: &mut wgpu::CommandEncoder,
+    label: &str,
+    target: &wgpu::TextureView,
+    pipeline: &wgpu::RenderPipeline,
+    groups: &[&wgpu::BindGroup],
+    load: wgpu::LoadOp<wgpu::Color>,
+) {
+    let mut pass = color_pass(encoder, label, target, load);
     pass.set_pipeline(pipeline);
     for (k, g) in groups.iter().enumerate() {
         pass.set_bind_group(k as u32, *g, &[]);

@@ -106,6 +106,11 @@ impl Window {
         }
     }
 
+    /// As the shaders take it: origin x, z (m), cell (m), cells per side.
+    pub fn words(&self) -> [f32; 4] {
+        [self.origin[0], self.origin[1], self.cell, self.cells as f32]
+    }
+
     /// Whether a decal of bounding radius `r` at (x, z) reaches into the window.
     pub fn reaches(&self, x: f32, z: f32, r: f32) -> bool {
         let w = self.cells as f32 * self.cell;

@@ -180,12 +180,7 @@ impl Decals {
         self.count = placed.len() as u32;
         if self.count > 0 {
             let w = DecalWindow {
-                w: [
-                    self.window.origin[0],
-                    self.window.origin[1],
-                    CELL_M,
-                    CELLS as f32,
-                ],
+                w: self.window.words(),
             };
             gpu.queue
                 .write_buffer(&self.window_buf, 0, bytemuck::bytes_of(&w));
@@ -196,22 +191,8 @@ impl Decals {
 
     /// Clear the map and draw the prepared decals into it (what `water.decals` records).
     pub fn draw(&self, enc: &mut wgpu::CommandEncoder) {
-        let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some(names::WATER_DECALS),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &self.view,
-                resolve_target: None,
-                depth_slice: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let clear = wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT);
+        let mut pass = util::color_pass(enc, names::WATER_DECALS, &self.view, clear);
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.bind, &[]);
         pass.draw(0..6, 0..self.count);
@@ -233,12 +214,7 @@ impl Decals {
         if self.count == 0 {
             return [0.0; 4];
         }
-        [
-            self.window.origin[0],
-            self.window.origin[1],
-            CELL_M,
-            CELLS as f32,
-        ]
+        self.window.words()
     }
 
     /// `water.decals`: clear the map and draw this frame's decals into it. False (nothing

@@ -92,6 +92,30 @@ pub fn bathymetry(terrain: &TerrainParams, sea_level: f32, cell: f32) -> Bathyme
     Bathymetry::from_fn((n, n), dx, origin, |x, z| sea_level - terrain.height(x, z))
 }
 
+impl ShoreSettings {
+    /// The deep-water swell these settings describe.
+    pub fn swell(&self) -> Swell {
+        let a = self.direction_deg.to_radians();
+        Swell {
+            period: self.period,
+            direction: [a.cos(), a.sin()],
+            amplitude: self.amplitude,
+            gravity: 9.81,
+            choppiness: self.choppiness,
+        }
+    }
+}
+
+/// The hand-over between the swell and the FFT ocean: the swell whole up to `fft_depth`, gone
+/// at twice it, and faded over the grid's outer [`EDGE_CELLS`] cells.
+pub fn hand_over(waves: &mut ShoreWaves, s: &ShoreSettings) {
+    let d = s.fft_depth;
+    waves.scale_amplitude(|depth, edge| {
+        let by_depth = 1.0 - smoothstep(d, 2.0 * d, depth);
+        by_depth * smoothstep(0.0, EDGE_CELLS as f32, edge as f32)
+    });
+}
+
 impl ShoreField {
     /// Solve the swell of `s` over the first of `terrains` below `sea_level`; None when
     /// switched off, without a terrain, or when the swell has nowhere to come in (an
@@ -107,26 +131,14 @@ impl ShoreField {
             return None;
         }
         let bathy = bathymetry(terrain, sea_level, s.cell);
-        let a = s.direction_deg.to_radians();
-        let swell = Swell {
-            period: s.period,
-            direction: [a.cos(), a.sin()],
-            amplitude: s.amplitude,
-            gravity: 9.81,
-            choppiness: s.choppiness,
-        };
-        let mut waves = match ShoreWaves::new(&bathy, &swell) {
+        let mut waves = match ShoreWaves::new(&bathy, &s.swell()) {
             Ok(w) => w,
             Err(e) => {
                 log::warn!("shore waves left out: {e}");
                 return None;
             }
         };
-        let hand_over = s.fft_depth;
-        waves.scale_amplitude(|depth, edge| {
-            let by_depth = 1.0 - smoothstep(hand_over, 2.0 * hand_over, depth);
-            by_depth * smoothstep(0.0, EDGE_CELLS as f32, edge as f32)
-        });
+        hand_over(&mut waves, s);
         let (t0, t1) = waves.texels();
         let make = |label, data: &[[f32; 4]]| rgba32f(gpu, label, (waves.nx, waves.nz), data);
         let textures = [make("water.shore.0", &t0), make("water.shore.1", &t1)];
