@@ -13,7 +13,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // a shelf 60 m deep rising toward an island of radius 120 m (a cone at 1:12)
     let depth = |x: f32, z: f32| {
         let r = (x * x + z * z).sqrt();
-        (((r - 120.0) / 12.0).min(60.0)).max(-3.0)
+        ((r - 120.0) / 12.0).clamp(-3.0, 60.0)
     };
     let (n, dx) = (640usize, 1.25f32);
     let origin = [-0.5 * n as f32 * dx, -0.5 * n as f32 * dx];
