@@ -9,8 +9,10 @@
 //! is made: the bathymetry (the terrain's height function at every cell), the eikonal solve
 //! and the amplitudes (`ShoreWaves::new`: fast sweeping, then shoaling and refraction), the
 //! hand-over to the FFT ocean (`scale_amplitude`) and the two textures' texels. Each step's
-//! minimum and median over 7 repeats; the GPU upload is not timed.
+//! minimum and median over 7 repeats; the GPU upload is not timed. Then the rollers' CPU side:
+//! finding the breaking cells once, and the crest segments of a frame.
 
+use seafrost::water::rollers::{MAX_SEGMENTS, cpu::Crests};
 use seafrost::water::shore::{bathymetry, hand_over};
 use seafrost_ocean::shore::ShoreWaves;
 use std::time::Instant;
@@ -59,4 +61,38 @@ fn main() {
         total.1 += t[t.len() / 2];
     }
     println!("  {:<16} {:8.2} / {:8.2}", "all", total.0, total.1);
+
+    // The rollers' CPU side (`water::rollers::cpu`): the breaking cells found once, then the
+    // crest segments of every frame (120 frames over 12 s, all within reach).
+    let bathy = bathymetry(&terrain, level, s.cell);
+    let mut waves = ShoreWaves::new(&bathy, &swell).expect("the island's swell comes in");
+    hand_over(&mut waves, &s);
+    let t0 = Instant::now();
+    let crests = Crests::new(&waves);
+    let made = t0.elapsed().as_secs_f64() * 1e3;
+    let mut per_frame = Vec::new();
+    let mut segs = Vec::new();
+    let mut count = 0;
+    for f in 0..120 {
+        let wt = (waves.omega * f as f64 * 0.1).rem_euclid(std::f64::consts::TAU);
+        segs.clear();
+        let t = Instant::now();
+        crests.segments(
+            (wt.cos() as f32, wt.sin() as f32),
+            [0.0; 2],
+            1e4,
+            MAX_SEGMENTS,
+            &mut segs,
+        );
+        per_frame.push(t.elapsed().as_secs_f64() * 1e3);
+        count += segs.len();
+    }
+    per_frame.sort_by(f64::total_cmp);
+    println!(
+        "rollers: Crests::new {made:.2} ms ({} breaking cells); segments per frame min / median {:.3} / {:.3} ms, {} segments on average",
+        crests.cells(),
+        per_frame[0],
+        per_frame[per_frame.len() / 2],
+        count / 120
+    );
 }

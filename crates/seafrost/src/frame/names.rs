@@ -20,6 +20,8 @@ pub const WATER_VISIBILITY: &str = "water.visibility";
 /// The wave field that floating objects push, compute (`crate::water::interaction`).
 pub const WATER_INTERACTION: &str = "water.interaction";
 pub const WATER_DECALS: &str = "water.decals";
+/// Rolling waves on the shore's breaking crests (`crate::water::rollers`).
+pub const WATER_ROLLERS: &str = "water.rollers";
 /// The particles' fixed-step simulation, compute (`crate::particles`).
 pub const PARTICLES_SIMULATE: &str = "particles.simulate";
 /// The particles' soft, lit sprites (`crate::particles`).

@@ -506,6 +506,8 @@ pub fn frame<'a>(
             scene.sea.level,
             stats,
         );
+        let phase = w.water.shore_phase();
+        w.water.rollers.prepare(gpu, &s.rollers, phase, at);
     }
     super::bodies::prepare(effects, scene, (t, dt), stats);
     let water = effects.water.as_ref();

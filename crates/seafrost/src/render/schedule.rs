@@ -56,6 +56,8 @@ pub const FRAME: &[Node] = &[
     node(names::WATER_DECALS, &[], &[], |e, _, c, r| e.water.as_ref().is_some_and(|w| w.water.decals.record(c, r))),
     node(names::WATER_SURFACE, &[Hdr, Depth, Normal, Reflection], &[Hdr, Depth, WaterCopies],
         |e, _, c, r| e.water.as_ref().is_some_and(|w| w.record_surface(c, r))),
+    node(names::WATER_ROLLERS, &[Hdr, Depth, ShadowMaps, SkyLut], &[Hdr],
+        |e, _, c, r| e.water.as_ref().is_some_and(|w| w.water.record_rollers(c, r))),
     node(names::WATER_VISIBILITY, &[Depth, WaterCopies], &[WaterCopies],
         |e, _, c, r| e.water.as_mut().is_some_and(|w| w.record_visibility(c, r))),
     node(names::PARTICLES_DRAW, &[Hdr, Depth, ShadowMaps, SkyLut], &[Hdr], |e, _, c, r| e.particles.record_draw(c, r)),

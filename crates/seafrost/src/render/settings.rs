@@ -111,6 +111,8 @@ render_settings! {
         shore: crate::water::shore::ShoreSettings,
         /// The scene's foam and oil decals on the water (`crate::water::decals`).
         water_decals: crate::water::decals::DecalSettings,
+        /// Rolling waves on the shore's breaking crests (`crate::water::rollers`).
+        rollers: crate::water::rollers::RollerSettings,
     }
 }
 
@@ -196,7 +198,7 @@ mod tests {
         }
         let mut v = Keys(Vec::new());
         RenderSettings::default().panels(&mut v);
-        assert_eq!(v.0.len(), 15, "{:?}", v.0);
+        assert_eq!(v.0.len(), 16, "{:?}", v.0);
     }
 
     /// Every settings struct: keys once, a label and a range each, defaults in range.
@@ -219,6 +221,7 @@ mod tests {
         schema_is_sound::<crate::water::spray::SpraySettings>();
         schema_is_sound::<crate::water::shore::ShoreSettings>();
         schema_is_sound::<crate::water::decals::DecalSettings>();
+        schema_is_sound::<crate::water::rollers::RollerSettings>();
         RenderSettings::default().validate().unwrap();
     }
 

@@ -23,6 +23,11 @@
 //!   above a point, from the displacement texture, as physics has it;
 //! * `seafrost::shore` (`water/shore/shore.wgsl`): the shore waves from their two textures,
 //!   as `seafrost_ocean::shore::ShoreWaves::sample` has them on the CPU;
+//! * `seafrost::water` (`water/water_common.wgsl`): the water's uniform, the group-1 bindings
+//!   its vertex stage reads and the displaced surface point, for `water.surface` and
+//!   `water.rollers`;
+//! * `seafrost::roller` (`water/rollers/profile.wgsl`): a rolling wave's cross-section, as
+//!   `water::rollers::cpu::section` has it on the CPU;
 //! * `seafrost_ocean::sines`: seafrost-ocean's sum of sines, its uniform at the water pass's
 //!   group 1, binding 9.
 //!
@@ -76,6 +81,14 @@ pub const MODULES: &[(&str, &str)] = &[
     (
         "water/shore/shore.wgsl",
         include_str!("../water/shore/shore.wgsl"),
+    ),
+    (
+        "water/water_common.wgsl",
+        include_str!("../water/water_common.wgsl"),
+    ),
+    (
+        "water/rollers/profile.wgsl",
+        include_str!("../water/rollers/profile.wgsl"),
     ),
 ];
 

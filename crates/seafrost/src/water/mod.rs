@@ -20,12 +20,14 @@ pub mod particle_foam;
 pub mod passes;
 pub mod reflection;
 pub mod reflection_pass;
+pub mod rollers;
 mod settings;
 pub mod shore;
 pub mod spray;
 pub mod textures;
 pub mod underwater;
 
+use crate::frame::{FrameContext, Recorder};
 use crate::gpu::Gpu;
 use crate::gpu::util::{self, layout};
 use glam::Vec3;
@@ -111,6 +113,8 @@ pub struct Water {
     pub shore: shore::Shore,
     /// Foam and oil decals (`decals`), read as more foam and as a film.
     pub decals: decals::Decals,
+    /// Rolling waves on the swell's breaking crests (`rollers`), drawn over the surface.
+    pub rollers: rollers::Rollers,
 }
 
 struct Sized {
@@ -355,6 +359,9 @@ impl Water {
             textures::upload_flat_surface(gpu, &surface, n);
         }
         let grid_shape = settings.grid.clone();
+        let crests = shore.as_ref().map(|f| rollers::cpu::Crests::new(&f.waves));
+        let layouts = (frame_layout, &layout, hdr, depth);
+        let rollers = rollers::Rollers::new(gpu, layouts, sines.is_some(), crests);
         Ok(Water {
             settings,
             ocean,
@@ -386,6 +393,7 @@ impl Water {
             particle_foam: particle_foam::ParticleFoam::new(gpu),
             interaction: interaction::Interaction::new(gpu),
             decals: decals::Decals::new(gpu),
+            rollers,
             shore: shore::Shore::new(gpu, shore),
         })
     }
@@ -781,6 +789,19 @@ impl Water {
         pass.set_index_buffer(self.grid_indices.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..self.grid_index_count, 0, 0..1);
         self.grid_index_count as u64 / 3
+    }
+
+    /// The swell's phase `(cos ωt, sin ωt)` at the last prepared time, as the water's uniform
+    /// has it (`Water::shore[1].xy`), for [`rollers::Rollers::prepare`].
+    pub fn shore_phase(&self) -> (f32, f32) {
+        let u = self.shore.uniform(self.time as f64);
+        (u[1][0], u[1][1])
+    }
+
+    /// `water.rollers` ([`rollers::Rollers::record`]), with the surface's group 1.
+    pub fn record_rollers(&self, ctx: &FrameContext, rec: &mut Recorder) -> bool {
+        let Some(s) = &self.sized else { return false };
+        self.rollers.record(ctx, rec, &s.bind)
     }
 
     /// What `water.underwater` reads: the FFT displacement (None with the sines), the tiling.

@@ -12,64 +12,22 @@
 #import seafrost::scene_common::{frame, fog_amount, fog_color, sky_radiance, sun_shadow_factor}
 #import seafrost_ocean::sines::ocean_sines
 #import seafrost::medium::{camera_side, medium_apply, medium_inscatter}
-#import seafrost::waterline::{displacement_bilinear, wave_height}
+#import seafrost::waterline::wave_height
 #import seafrost::shore::{shore_wave, shore_fft_fade}
+#import seafrost::water::{water, displacement, foam_tex, repeat_sampler, interaction_at, sample_displacement,
+    shore0, shore1, surface_point}
 
-struct Water {
-    // xy = snapped grid centre (world xz), z = snapped yaw (rad), w = sea level
-    grid: vec4f,
-    // x = patch size L (m), y = grid size N, z = 1/N, w = choppiness already applied (1) or not
-    tile: vec4f,
-    // x = displacement fade start spacing (m), y = fade end spacing, z = time (s), w = epoch of the sines (s)
-    fade: vec4f,
-    // rgb = absorption coefficients (1/m), w = soft intersection depth (m)
-    absorption: vec4f,
-    // rgb = scattering colour, w = crest scattering strength
-    scatter: vec4f,
-    // x = refraction strength, y = dispersion (relative spread of R,G,B offsets),
-    // z = reflection distortion, w = planar reflection available (1) or not
-    optics: vec4f,
-    // x = wave foam height threshold (m), y = foam J threshold, z = shore foam width (m),
-    // w = foam strength
-    foam: vec4f,
-    // x = detail normal strength, y = sun glitter roughness, z = max wave height (m), w = flags
-    // (bit 0 refraction on, bit 1 dispersion on, bit 2 foam on, bit 3 shore on, bit 4 detail on)
-    misc: vec4f,
-    // the 4 detail layers: xy = scroll velocity (uv/s), z = scale (1/m), w = weight
-    layers: array<vec4f, 4>,
-    // viewport of the refraction/reflection textures: xy = 1/size of reflection target
-    reflection: vec4f,
-    // the wave field (water/interaction): xy = world xz of cell (0, 0), z = cell size (m),
-    // w = cells per side (0: none)
-    interaction: vec4f,
-    // the shore waves (water/shore): [origin x, origin z, cell (m), 1 (0: none)],
-    // [cos ωt, sin ωt, hand-over depth (m), breaking foam]
-    shore: array<vec4f, 2>,
-    // the decal map (water/decals): xy = world xz of texel (0, 0)'s corner, z = cell (m),
-    // w = cells per side (0: no decals this frame)
-    decals: vec4f,
-};
-
-@group(1) @binding(0) var<uniform> water: Water;
-@group(1) @binding(1) var displacement: texture_2d<f32>;   // Rgba32Float [λDx, h, λDz, J]
+// (the uniform `water` and bindings 0, 1, 4, 8, 11, 12 and 13: seafrost::water,
+// water_common.wgsl)
 @group(1) @binding(2) var surface_tex: texture_2d<f32>;    // Rgba16Float mips [nx, J, nz, h]
 @group(1) @binding(3) var detail_tex: texture_2d<f32>;     // Rgba16Float mips [∂h/∂x, ∂h/∂z, 0, 0]
-@group(1) @binding(4) var foam_tex: texture_2d<f32>;       // Rgba8 mips, r = foam pattern
 @group(1) @binding(5) var refraction_tex: texture_2d<f32>; // HDR scene before water
 // The scene depth's bits in an R32Uint copy (`water::record_depth_copy`).
 @group(1) @binding(6) var refraction_depth: texture_2d<u32>;
 @group(1) @binding(7) var reflection_tex: texture_2d<f32>;
-@group(1) @binding(8) var repeat_sampler: sampler;
 // Foam raised by particles dying in the water (water/particle_foam.rs): a header [centre x,
 // centre z, cell (m), n] and n² levels, toroidally addressed.
 @group(1) @binding(10) var<storage, read> particle_foam: array<f32>;
-// The wave field that floating objects push (water/interaction): [h, ∂h/∂x, ∂h/∂z] per cell,
-// the slopes per cell.
-@group(1) @binding(11) var interaction_tex: texture_2d<f32>;
-// The shore waves' two textures (water/shore, seafrost::shore): [Re A, Im A, λ, depth] and
-// [direction x, direction z, k, breaking]; 1×1 stand-ins without a field.
-@group(1) @binding(12) var shore0: texture_2d<f32>;
-@group(1) @binding(13) var shore1: texture_2d<f32>;
 // Foam (r) and oil (g) of the water decals (water/decals), Rgba16Float, read with textureLoad.
 @group(1) @binding(14) var decal_tex: texture_2d<f32>;
 // The low-spec path: `ocean_sines` (seafrost-ocean's sines.wgsl; the composer registers it with
@@ -124,25 +82,6 @@ fn decals_at(p: vec2f) -> vec2f {
     return v * clamp(edge / 0.08, 0.0, 1.0) * on;
 }
 
-// The wave field at world (x, z): [h (m), ∂h/∂x, ∂h/∂z], bilinear; 0 outside its grid.
-fn interaction_at(p: vec2f) -> vec3f {
-    let w = water.interaction;
-    let n = i32(w.w);
-    let u = (p - w.xy) / max(w.z, 1e-6);
-    let i0 = floor(u);
-    let f = u - i0;
-    let i = clamp(vec2i(i0), vec2i(0), vec2i(max(n - 2, 0)));
-    let a = mix(textureLoad(interaction_tex, i, 0), textureLoad(interaction_tex, i + vec2i(1, 0), 0), f.x);
-    let b = mix(textureLoad(interaction_tex, i + vec2i(0, 1), 0), textureLoad(interaction_tex, i + vec2i(1, 1), 0), f.x);
-    let v = mix(a, b, f.y).xyz * vec3f(1.0, 1.0 / max(w.z, 1e-6), 1.0 / max(w.z, 1e-6));
-    let inside = n > 1 && all(u >= vec2f(0.0)) && all(u < vec2f(f32(n - 1)));
-    return select(vec3f(0.0), v, inside);
-}
-
-fn sample_displacement(p: vec2f) -> vec4f {
-    return displacement_bilinear(displacement, p, water.tile.x, water.tile.y);
-}
-
 struct WaterVsOut {
     @invariant @builtin(position) clip: vec4f,
     @location(0) world: vec3f,
@@ -174,10 +113,7 @@ fn vs_water(@location(0) g: vec3f) -> WaterVsOut {
     }
     // The shore's swell near the beach; the FFT ocean (deep water everywhere) fades out
     // toward the waterline, where it would otherwise run through the sand.
-    let sh = shore_wave(shore0, shore1, water.shore[0], water.shore[1], p);
-    let ff = fade * shore_fft_fade(sh.depth, water.shore[1].z);
-    let world = vec3f(p.x + d.x * ff + sh.displacement.x,
-        water.grid.w + d.y * ff + sh.height + interaction_at(p).x, p.y + d.z * ff + sh.displacement.y);
+    let world = surface_point(p, d, fade);
     o.world = world;
     o.grid = p;
     o.fade = fade;

@@ -1,4 +1,4 @@
-//! Scene files: the `[[water_decals]]` tables (`seafrost::scene::WaterDecal`) and their
+//! Scene files: the `[[water_decals]]` tables (`seafrost::scene::WaterDecal`), `[render.rollers]`, and their
 //! errors, each located at its line (uses `scene_file.rs`'s helpers).
 
 use seafrost::scene::DecalKind;
@@ -114,4 +114,29 @@ fn bad_water_decals_are_located() {
     let err = parse(&text, dir).expect_err("too many decals").to_string();
     assert!(err.contains("at most 256"), "{err}");
     assert!(err.starts_with("test.toml:"), "{err}");
+}
+
+/// `[render.rollers]` (`seafrost::water::rollers::RollerSettings`): the values arrive, and a
+/// value out of range, an unknown key or a wrong type is an error at its line.
+#[test]
+fn roller_settings_arrive_and_bad_ones_are_located() {
+    let dir = Path::new(".");
+    let table = "\n[render.rollers]\nenabled = true\nsize = 1.4\nlean = 2.0\nopacity = 0.7\n";
+    let loaded = parse_loaded(&format!("{BASE}{table}"), dir).expect("loads");
+    let r = loaded.settings.rollers;
+    assert_eq!((r.size, r.lean, r.opacity), (1.4, 2.0, 0.7));
+    for (from, to, words) in [
+        (
+            "size = 1.4",
+            "size = 5.0",
+            &["rollers.size", "out of range"][..],
+        ),
+        ("lean = 2.0", "lean = 0.1", &["rollers.lean"]),
+        ("opacity = 0.7", "opacity = 1.5", &["rollers.opacity"]),
+        ("lean = 2.0", "leaning = 2.0", &["leaning"]),
+        ("enabled = true", "enabled = 1", &["bool"]),
+    ] {
+        let text = format!("{BASE}{}", table.replacen(from, to, 1));
+        expect_error(&text, dir, to, words);
+    }
 }

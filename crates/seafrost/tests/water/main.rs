@@ -15,6 +15,7 @@ mod water_decals;
 mod water_interaction;
 mod water_reflection;
 mod water_refraction;
+mod water_rollers;
 mod water_shore;
 mod water_sines;
 mod water_surface;

@@ -17,6 +17,8 @@ struct ShoreWave {
     breaking: f32,
     // the water's depth there (m); a large value outside the field
     depth: f32,
+    // the unit direction the swell travels there (x, z); +x outside the field
+    direction: vec2f,
 };
 
 fn shore_wave(t0: texture_2d<f32>, t1: texture_2d<f32>, grid: vec4f, phase: vec4f, p: vec2f) -> ShoreWave {
@@ -51,6 +53,7 @@ fn shore_wave(t0: texture_2d<f32>, t1: texture_2d<f32>, grid: vec4f, phase: vec4
     o.slope = select(vec2f(0.0), -b.z * im * dir, inside);
     o.breaking = select(0.0, b.w, inside);
     o.depth = select(1e6, a.w, inside);
+    o.direction = select(vec2f(1.0, 0.0), dir, inside);
     return o;
 }
 
