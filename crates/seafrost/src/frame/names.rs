@@ -22,6 +22,8 @@ pub const WATER_INTERACTION: &str = "water.interaction";
 pub const WATER_DECALS: &str = "water.decals";
 /// Rolling waves on the shore's breaking crests (`crate::water::rollers`).
 pub const WATER_ROLLERS: &str = "water.rollers";
+/// Swash running up the beach and the wet sand behind it (`crate::water::swash`).
+pub const WATER_SWASH: &str = "water.swash";
 /// The particles' fixed-step simulation, compute (`crate::particles`).
 pub const PARTICLES_SIMULATE: &str = "particles.simulate";
 /// The particles' soft, lit sprites (`crate::particles`).

@@ -493,9 +493,11 @@ pub fn frame<'a>(
         let i = &mut w.water.interaction;
         i.prepare(gpu, &s.interaction, scene, &kinematic, (t, dt), cam);
         let at = [view.position.x, view.position.z];
-        w.water
-            .decals
-            .prepare(gpu, &s.water_decals, &scene.water_decals, t, at);
+        let max = crate::scene::water_decal::MAX_WATER_DECALS;
+        let trails =
+            crate::water::decals::trails::trails(scene, &kinematic, t, &s.water_decals, max);
+        let d = (&scene.water_decals[..], &trails[..]);
+        w.water.decals.prepare(gpu, &s.water_decals, d, t, at);
         w.prepare(
             gpu,
             &s.water,
@@ -508,6 +510,9 @@ pub fn frame<'a>(
         );
         let phase = w.water.shore_phase();
         w.water.rollers.prepare(gpu, &s.rollers, phase, at);
+        let normals = &targets.normal_view;
+        w.water
+            .prepare_swash(gpu, &s.swash, scene.sea.level, normals);
     }
     super::bodies::prepare(effects, scene, (t, dt), stats);
     let water = effects.water.as_ref();

@@ -113,6 +113,8 @@ render_settings! {
         water_decals: crate::water::decals::DecalSettings,
         /// Rolling waves on the shore's breaking crests (`crate::water::rollers`).
         rollers: crate::water::rollers::RollerSettings,
+        /// Swash up the beach and wet sand behind it (`crate::water::swash`).
+        swash: crate::water::swash::SwashSettings,
     }
 }
 
@@ -198,7 +200,7 @@ mod tests {
         }
         let mut v = Keys(Vec::new());
         RenderSettings::default().panels(&mut v);
-        assert_eq!(v.0.len(), 16, "{:?}", v.0);
+        assert_eq!(v.0.len(), 17, "{:?}", v.0);
     }
 
     /// Every settings struct: keys once, a label and a range each, defaults in range.
@@ -222,6 +224,7 @@ mod tests {
         schema_is_sound::<crate::water::shore::ShoreSettings>();
         schema_is_sound::<crate::water::decals::DecalSettings>();
         schema_is_sound::<crate::water::rollers::RollerSettings>();
+        schema_is_sound::<crate::water::swash::SwashSettings>();
         RenderSettings::default().validate().unwrap();
     }
 

@@ -28,6 +28,8 @@
 //!   `water.rollers`;
 //! * `seafrost::roller` (`water/rollers/profile.wgsl`): a rolling wave's cross-section, as
 //!   `water::rollers::cpu::section` has it on the CPU;
+//! * `seafrost::swash` (`water/swash/level.wgsl`): the swash's cycle on the beach, as
+//!   `water::swash::cpu` has it;
 //! * `seafrost_ocean::sines`: seafrost-ocean's sum of sines, its uniform at the water pass's
 //!   group 1, binding 9.
 //!
@@ -89,6 +91,10 @@ pub const MODULES: &[(&str, &str)] = &[
     (
         "water/rollers/profile.wgsl",
         include_str!("../water/rollers/profile.wgsl"),
+    ),
+    (
+        "water/swash/level.wgsl",
+        include_str!("../water/swash/level.wgsl"),
     ),
 ];
 

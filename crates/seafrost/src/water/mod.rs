@@ -24,6 +24,7 @@ pub mod rollers;
 mod settings;
 pub mod shore;
 pub mod spray;
+pub mod swash;
 pub mod textures;
 pub mod underwater;
 
@@ -115,6 +116,8 @@ pub struct Water {
     pub decals: decals::Decals,
     /// Rolling waves on the swell's breaking crests (`rollers`), drawn over the surface.
     pub rollers: rollers::Rollers,
+    /// The swash up the beach and the wet sand (`swash`), drawn over the opaque scene.
+    pub swash: swash::Swash,
 }
 
 struct Sized {
@@ -126,6 +129,8 @@ struct Sized {
     refraction: wgpu::Texture,
     _depth: wgpu::Texture,
     bind: wgpu::BindGroup,
+    /// Counts the rebuilds (bind groups over `depth_view` elsewhere tell by it).
+    generation: usize,
 }
 
 impl Water {
@@ -362,6 +367,13 @@ impl Water {
         let crests = shore.as_ref().map(|f| rollers::cpu::Crests::new(&f.waves));
         let layouts = (frame_layout, &layout, hdr, depth);
         let rollers = rollers::Rollers::new(gpu, layouts, sines.is_some(), crests);
+        let waves = shore.as_ref().map(|f| (&f.waves, f.settings.period));
+        let swash = swash::Swash::new(
+            gpu,
+            (frame_layout, hdr),
+            waves.map(|w| w.0),
+            waves.map_or(1.0, |w| w.1),
+        );
         Ok(Water {
             settings,
             ocean,
@@ -394,6 +406,7 @@ impl Water {
             interaction: interaction::Interaction::new(gpu),
             decals: decals::Decals::new(gpu),
             rollers,
+            swash,
             shore: shore::Shore::new(gpu, shore),
         })
     }
@@ -702,6 +715,7 @@ impl Water {
             caustics_bind,
             refraction,
             bind,
+            generation: self.sized.as_ref().map_or(1, |s| s.generation + 1),
         });
     }
 
@@ -789,6 +803,22 @@ impl Water {
         pass.set_index_buffer(self.grid_indices.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..self.grid_index_count, 0, 0..1);
         self.grid_index_count as u64 / 3
+    }
+
+    /// The swash's uniform and bind group for this frame ([`swash::Swash::prepare`]), at the
+    /// water's clock, over the depth copy and the prepass `normals`.
+    pub fn prepare_swash(
+        &mut self,
+        gpu: &Gpu,
+        s: &swash::SwashSettings,
+        sea_level: f32,
+        normals: &wgpu::TextureView,
+    ) {
+        let Some(z) = &self.sized else { return };
+        let depth = (&z.depth_view, z.generation, normals);
+        let foam = (&self.foam_view, &self.sampler);
+        self.swash
+            .prepare(gpu, s, (self.time, sea_level), depth, foam);
     }
 
     /// The swell's phase `(cos ωt, sin ωt)` at the last prepared time, as the water's uniform

@@ -154,6 +154,12 @@ impl WaterEffect {
                 stats.draw(names::WATER_CAUSTICS, 1);
             }
         });
+        rec.scope(names::WATER_SWASH, |enc, stats, tg| {
+            if water.swash.record(enc, frame_bind, tg.hdr_current()) {
+                stats.draw(names::WATER_SWASH, 1);
+                stats.ran(names::WATER_SWASH);
+            }
+        });
         rec.scope(names::WATER_REFRACTION_COPY, |enc, stats, tg| {
             let hdr = tg.current(crate::frame::Slot::Hdr).expect("hdr").0;
             water.record_refraction_copy(enc, hdr);

@@ -19,3 +19,4 @@ mod water_rollers;
 mod water_shore;
 mod water_sines;
 mod water_surface;
+mod water_swash;

@@ -63,7 +63,7 @@ fn gpu_map_matches_the_cpu_twin() {
     let mut d = Decals::new(&gpu);
     let t = 10.0;
     let camera = [1.3, -2.7];
-    d.prepare(&gpu, &DecalSettings::default(), &decals(), t, camera);
+    d.prepare(&gpu, &DecalSettings::default(), (&decals(), &[]), t, camera);
     assert_eq!(d.count(), 5, "the one not started yet is left out");
     let mut enc = gpu.device.create_command_encoder(&Default::default());
     d.draw(&mut enc);

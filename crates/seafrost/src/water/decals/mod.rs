@@ -23,6 +23,7 @@
 //! the two.
 
 pub mod cpu;
+pub mod trails;
 
 use crate::frame::{FrameContext, Recorder, names};
 use crate::gpu::Gpu;
@@ -46,12 +47,23 @@ crate::settings_struct! {
     pub struct DecalSettings in "water_decals" {
         /// Draw the scene's water decals.
         pub enabled: bool = true => "enabled";
+        /// Foam trails behind the floating objects that move ([`trails`]).
+        pub trails: bool = true => "foam trails";
+        /// How long a trail's foam lasts, seconds.
+        pub trail_seconds: f32 = 8.0 => "trail length (s)", range(0.0, 60.0);
+        /// A trail's foam at the hull, 0..=1.
+        pub trail_strength: f32 = 0.6 => "trail foam", range(0.0, 1.0);
+        /// Slower than this (m/s) an object leaves no trail; full foam from twice it.
+        pub trail_min_speed: f32 = 0.5 => "trail from (m/s)", range(0.0, 20.0);
     }
 }
 
 impl crate::schema::Panel for DecalSettings {
     const TITLE: &'static str = "Water decals";
-    const ROWS: &'static [crate::schema::Row] = &[crate::schema::Row::Keys(&["enabled"])];
+    const ROWS: &'static [crate::schema::Row] = &[
+        crate::schema::Row::Keys(&["enabled", "trails"]),
+        crate::schema::Row::Keys(&["trail_seconds", "trail_strength", "trail_min_speed"]),
+    ];
 }
 
 /// Keep in sync with `DecalWindow` in decals.wgsl: origin x, z (m), cell (m), cells.
@@ -162,21 +174,30 @@ impl Decals {
     }
 
     /// This frame's decals: those of `decals` alive at `t` and reaching the window around
-    /// `camera` (x, z), placed and uploaded (none when `s` switches them off).
+    /// `camera` (x, z), placed, then the foam trails `trails` ([`trails::trails`]) that reach
+    /// it, at most [`MAX_WATER_DECALS`] in all, uploaded (none when `s` switches them off).
     pub fn prepare(
         &mut self,
         gpu: &Gpu,
         s: &DecalSettings,
-        decals: &[WaterDecal],
+        (decals, trails): (&[WaterDecal], &[Placed]),
         t: f32,
         camera: [f32; 2],
     ) {
         self.window = Window::around(camera, CELL_M, CELLS);
-        let placed = if s.enabled {
+        let mut placed = if s.enabled {
             placed(decals, t, &self.window)
         } else {
             Vec::new()
         };
+        if s.enabled {
+            let w = self.window;
+            let reaching = trails
+                .iter()
+                .filter(|p| w.reaches(p.centre_half[0], p.centre_half[1], p.shape[2]));
+            let room = MAX_WATER_DECALS - placed.len();
+            placed.extend(reaching.take(room));
+        }
         self.count = placed.len() as u32;
         if self.count > 0 {
             let w = DecalWindow {

@@ -200,7 +200,12 @@ impl Shore {
 }
 
 /// A sampled RGBA32F texture of `(w, h)` texels holding `data` (row by row).
-fn rgba32f(gpu: &Gpu, label: &str, (w, h): (usize, usize), data: &[[f32; 4]]) -> wgpu::Texture {
+pub(crate) fn rgba32f(
+    gpu: &Gpu,
+    label: &str,
+    (w, h): (usize, usize),
+    data: &[[f32; 4]],
+) -> wgpu::Texture {
     use wgpu::util::DeviceExt;
     gpu.device.create_texture_with_data(
         &gpu.queue,
