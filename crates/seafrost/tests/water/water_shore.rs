@@ -131,3 +131,70 @@ fn the_island_has_breaking_shore_waves() {
     assert_eq!(summit.height, 0.0);
     common::assert_no_gpu_errors(&gpu);
 }
+
+/// No water on the dry beach: over the island's shore (every cell within 3 m of the
+/// waterline's depth, at 4 points a cell) and 16 instants over 40 s, the surface the water
+/// pass draws there (its vertex stage on the CPU: the FFT ocean's displacement, faded out
+/// toward the waterline as `shore_fft_fade` does, plus the swell's height and displacement;
+/// the grid's distance fade at its strongest, 1) never stands above the sand at the point it
+/// is moved to, wherever that sand is more than 0.25 m above the sea. (The grid covers the
+/// whole sea and runs on under the land, so no gap can open between sea and sand; what could
+/// go wrong is the deep-water waves running up through the beach, which the fade prevents.)
+#[test]
+fn no_water_stands_on_the_dry_beach() {
+    let gpu = common::gpu();
+    let loaded = seafrost::scene_file::island::island();
+    let (scene, s) = (loaded.scene, loaded.settings);
+    let sea = scene.sea.level;
+    let terrain = &scene.terrains[0];
+    let field = ShoreField::new(&gpu, &s.shore, &scene.terrains, sea).expect("a field");
+    let w = &field.waves;
+    let mut ocean = seafrost_ocean::Ocean::new(s.water.ocean.clone()).expect("the ocean");
+    let smooth = |a: f32, b: f32, x: f32| {
+        let t = ((x - a) / (b - a)).clamp(0.0, 1.0);
+        t * t * (3.0 - 2.0 * t)
+    };
+    let mut points = Vec::new();
+    for j in 0..w.nz {
+        for i in 0..w.nx {
+            let d = w.depth[i + j * w.nx];
+            if d.abs() > 3.0 {
+                continue;
+            }
+            for (u, v) in [(0.25, 0.25), (0.75, 0.25), (0.25, 0.75), (0.75, 0.75)] {
+                points.push([
+                    w.origin[0] + (i as f32 + u) * w.dx,
+                    w.origin[1] + (j as f32 + v) * w.dx,
+                ]);
+            }
+        }
+    }
+    let (mut worst, mut over, mut near_dry) = (f32::MIN, 0, 0);
+    for k in 0..16 {
+        let t = k as f64 * 2.5;
+        let frame = ocean.step(t * s.water.time_scale as f64);
+        for p in &points {
+            let fft = frame.sample_grid(p[0], p[1]);
+            let depth = sea - terrain.height(p[0], p[1]);
+            let ff = smooth(0.0, s.shore.fft_depth, depth);
+            let sw = w.sample(p[0], p[1], t * s.water.time_scale as f64);
+            let q = [
+                p[0] + fft[0] * ff + sw.displacement[0],
+                p[1] + fft[2] * ff + sw.displacement[1],
+            ];
+            let h = sea + fft[1] * ff + sw.height;
+            let sand = terrain.height(q[0], q[1]);
+            if sand > sea + 0.25 {
+                near_dry += 1;
+                worst = worst.max(h - sand);
+                over += (h > sand) as usize;
+            }
+        }
+    }
+    eprintln!(
+        "dry beach: {} points × 16 instants, {near_dry} moved over sand > 0.25 m up: water above it at {over}, highest water − sand {worst:.3} m",
+        points.len()
+    );
+    assert!(near_dry > 1000, "{near_dry}");
+    assert_eq!(over, 0, "water above the dry sand by up to {worst} m");
+}
