@@ -113,7 +113,8 @@ fn vs_water(@location(0) g: vec3f) -> WaterVsOut {
     }
     // The shore's swell near the beach; the FFT ocean (deep water everywhere) fades out
     // toward the waterline, where it would otherwise run through the sand.
-    let world = surface_point(p, d, fade);
+    let sh = shore_wave(shore0, shore1, water.shore[0], water.shore[1], p);
+    let world = surface_point(p, d, fade, sh);
     o.world = world;
     o.grid = p;
     o.fade = fade;

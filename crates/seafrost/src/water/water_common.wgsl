@@ -4,7 +4,7 @@
 #define_import_path seafrost::water
 
 #import seafrost::waterline::displacement_bilinear
-#import seafrost::shore::{shore_wave, shore_fft_fade}
+#import seafrost::shore::{ShoreWave, shore_fft_fade}
 
 struct Water {
     // xy = snapped grid centre (world xz), z = snapped yaw (rad), w = sea level
@@ -74,9 +74,9 @@ fn sample_displacement(p: vec2f) -> vec4f {
 
 // The displaced surface over the grid point `p` (world x, z): the FFT ocean's (or the sines')
 // displacement `d` [x, h, z, J], scaled by the grid's distance `fade` and faded out toward
-// the waterline, plus the shore's swell and the wave field's height.
-fn surface_point(p: vec2f, d: vec4f, fade: f32) -> vec3f {
-    let sh = shore_wave(shore0, shore1, water.shore[0], water.shore[1], p);
+// the waterline, plus the shore's swell `sh` there (`shore_wave` at p, which the callers
+// also need) and the wave field's height.
+fn surface_point(p: vec2f, d: vec4f, fade: f32, sh: ShoreWave) -> vec3f {
     let ff = fade * shore_fft_fade(sh.depth, water.shore[1].z);
     return vec3f(p.x + d.x * ff + sh.displacement.x,
         water.grid.w + d.y * ff + sh.height + interaction_at(p).x, p.y + d.z * ff + sh.displacement.y);

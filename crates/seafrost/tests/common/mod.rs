@@ -85,6 +85,17 @@ pub fn image_settings() -> RenderSettings {
     RenderSettings::default()
 }
 
+/// `s` without the passes that spread a change over the whole frame (bloom, auto exposure,
+/// sun shafts, camera and object blur): a test that renders with and without an effect then
+/// sees only the pixels the effect itself changed.
+pub fn without_frame_wide_passes(s: &mut RenderSettings) {
+    s.bloom.enabled = false;
+    s.exposure.auto = false;
+    s.sun_shafts.enabled = false;
+    s.camera_blur.enabled = false;
+    s.object_blur.enabled = false;
+}
+
 /// Create a renderer for `scene` at `size` and render one frame at scene time `time` with the
 /// scene's own camera path (`FrameInput::from_scene`, 30 fps). A single frame from a fresh
 /// renderer is a pure function of `time`: auto exposure adopts its metered value on the

@@ -116,15 +116,27 @@ fn bad_water_decals_are_located() {
     assert!(err.starts_with("test.toml:"), "{err}");
 }
 
-/// `[render.rollers]` (`seafrost::water::rollers::RollerSettings`): the values arrive, and a
-/// value out of range, an unknown key or a wrong type is an error at its line.
+/// `[render.rollers]`, `[render.swash]` and the trail keys of `[render.water_decals]`
+/// (`RollerSettings`, `SwashSettings`, `DecalSettings`): the values arrive, and a value out of
+/// range, an unknown key or a wrong type is an error at its line.
 #[test]
-fn roller_settings_arrive_and_bad_ones_are_located() {
+fn roller_swash_and_trail_settings_arrive_and_bad_ones_are_located() {
     let dir = Path::new(".");
-    let table = "\n[render.rollers]\nenabled = true\nsize = 1.4\nlean = 2.0\nopacity = 0.7\n";
-    let loaded = parse_loaded(&format!("{BASE}{table}"), dir).expect("loads");
-    let r = loaded.settings.rollers;
+    let tables = "\n[render.rollers]\nenabled = true\nsize = 1.4\nlean = 2.0\nopacity = 0.7\n\
+        \n[render.swash]\nrun_up = 1.5\ndrying = 2.0\ndamp = 0.2\n\
+        \n[render.water_decals]\ntrails = true\ntrail_seconds = 12.0\ntrail_min_speed = 1.0\n";
+    let loaded = parse_loaded(&format!("{BASE}{tables}"), dir).expect("loads");
+    let (r, w, d) = (
+        loaded.settings.rollers,
+        loaded.settings.swash,
+        loaded.settings.water_decals,
+    );
     assert_eq!((r.size, r.lean, r.opacity), (1.4, 2.0, 0.7));
+    assert_eq!((w.run_up, w.drying, w.damp), (1.5, 2.0, 0.2));
+    assert_eq!(
+        (d.trails, d.trail_seconds, d.trail_min_speed),
+        (true, 12.0, 1.0)
+    );
     for (from, to, words) in [
         (
             "size = 1.4",
@@ -135,8 +147,25 @@ fn roller_settings_arrive_and_bad_ones_are_located() {
         ("opacity = 0.7", "opacity = 1.5", &["rollers.opacity"]),
         ("lean = 2.0", "leaning = 2.0", &["leaning"]),
         ("enabled = true", "enabled = 1", &["bool"]),
+        (
+            "run_up = 1.5",
+            "run_up = -1.0",
+            &["swash.run_up", "out of range"],
+        ),
+        ("drying = 2.0", "drying = 0.0", &["swash.drying"]),
+        ("damp = 0.2", "damp = \"wet\"", &["expected f32"]),
+        (
+            "trail_seconds = 12.0",
+            "trail_seconds = 100.0",
+            &["water_decals.trail_seconds"],
+        ),
+        (
+            "trail_min_speed = 1.0",
+            "trail_speed = 1.0",
+            &["trail_speed"],
+        ),
     ] {
-        let text = format!("{BASE}{}", table.replacen(from, to, 1));
+        let text = format!("{BASE}{}", tables.replacen(from, to, 1));
         expect_error(&text, dir, to, words);
     }
 }

@@ -110,11 +110,7 @@ fn decals_change_the_water_where_they_lie_and_nowhere_else() {
         roll: 0.0,
     };
     let mut s = RenderSettings::default();
-    s.bloom.enabled = false;
-    s.exposure.auto = false;
-    s.sun_shafts.enabled = false;
-    s.camera_blur.enabled = false;
-    s.object_blur.enabled = false;
+    common::without_frame_wide_passes(&mut s);
     let foam = WaterDecal {
         position: [-5.0, -12.0],
         size: [7.0, 7.0],

@@ -78,11 +78,7 @@ fn rollers_are_drawn_on_the_breaking_crests_only() {
         .expect("scenes/surf.toml loads");
     let scene = loaded.scene;
     let mut s = loaded.settings;
-    s.bloom.enabled = false;
-    s.exposure.auto = false;
-    s.sun_shafts.enabled = false;
-    s.camera_blur.enabled = false;
-    s.object_blur.enabled = false;
+    common::without_frame_wide_passes(&mut s);
     s.spray.enabled = false;
     let size = (320, 180);
     let t = 6.0;

@@ -80,11 +80,7 @@ fn swash_changes_the_beach_above_the_waterline_only() {
     let loaded = seafrost::scene_file::island::island();
     let scene = loaded.scene;
     let mut s = loaded.settings;
-    s.bloom.enabled = false;
-    s.exposure.auto = false;
-    s.sun_shafts.enabled = false;
-    s.camera_blur.enabled = false;
-    s.object_blur.enabled = false;
+    common::without_frame_wide_passes(&mut s);
     s.spray.enabled = false;
     // The water's screen-space refraction offsets its samples by a few pixels, so a water
     // pixel beside the beach could show changed sand that its own ray does not meet: off,

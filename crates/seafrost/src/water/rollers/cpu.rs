@@ -12,6 +12,7 @@
 //! bilinear filter is this same linear interpolation, so at a segment's ends the GPU's swell
 //! has its crest (`g = 0`) exactly where the CPU put it.
 
+use crate::water::shore::smoothstep;
 use seafrost_ocean::shore::ShoreWaves;
 
 /// The swell's breaking crests over the cells where it breaks.
@@ -143,11 +144,6 @@ impl Crests {
             }
         }
     }
-}
-
-fn smoothstep(a: f32, b: f32, x: f32) -> f32 {
-    let t = ((x - a) / (b - a)).clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
 }
 
 fn mix(a: f32, b: f32, t: f32) -> f32 {

@@ -14,7 +14,7 @@
 //!   swell's direction of travel, its radius proportional to the local amplitude, grown in as
 //!   the wave starts to break and curling further (from a spilling lip to a plunging one) as
 //!   it breaks harder; gone in water shallower than half a metre.
-//! * **Drawing** (`rollers.wgsl`): one instance of `ROWS − 1` quads per segment. Both ends
+//! * **Drawing** (`rollers.wgsl`): one instance of `COLS × (ROWS − 1)` quads per segment. Its points
 //!   sit on the water surface where `water.surface` draws it (the same displacement, swell
 //!   and wave field: `seafrost::water::surface_point`), so neighbouring segments join and the
 //!   roller rides the waves. Its face is thin water lit through from behind with the water's
@@ -33,11 +33,14 @@ use crate::gpu::Gpu;
 use crate::gpu::util::{self, layout};
 
 pub const WGSL: &str = include_str!("rollers.wgsl");
-/// `seafrost::roller`: the cross-section, shared with tests.
-pub const PROFILE_WGSL: &str = include_str!("profile.wgsl");
 
 /// Sections across a roller (`ROWS` in rollers.wgsl).
 pub const ROWS: u32 = 10;
+/// Columns along each segment (`COLS` in rollers.wgsl): the strip follows the water between
+/// the segment's ends.
+pub const COLS: u32 = 4;
+/// Triangles per segment.
+const TRIANGLES: u32 = 2 * (ROWS - 1) * COLS;
 /// Most segments drawn in a frame.
 pub const MAX_SEGMENTS: usize = 16384;
 /// Counter of `water.rollers`: crest segments drawn.
@@ -211,16 +214,6 @@ impl Rollers {
             .write_buffer(&self.segment_buf, 0, bytemuck::cast_slice(&self.segments));
     }
 
-    /// This frame's segments, `[x0, z0, x1, z1]`.
-    pub fn segments(&self) -> &[[f32; 4]] {
-        &self.segments
-    }
-
-    /// The crests searched, if there is a shore field.
-    pub fn crests(&self) -> Option<&cpu::Crests> {
-        self.crests.as_ref()
-    }
-
     /// `water.rollers`: draw this frame's rollers over the water, with the water's group 1
     /// `water_bind`. False (nothing recorded) without any.
     pub fn record(
@@ -247,9 +240,9 @@ impl Rollers {
             pass.set_bind_group(0, frame_bind, &[]);
             pass.set_bind_group(1, water_bind, &[]);
             pass.set_bind_group(2, &self.bind, &[]);
-            pass.draw(0..(ROWS - 1) * 6, 0..n);
+            pass.draw(0..TRIANGLES * 3, 0..n);
             drop(pass);
-            stats.draw(names::WATER_ROLLERS, 2 * (ROWS as u64 - 1) * n as u64);
+            stats.draw(names::WATER_ROLLERS, TRIANGLES as u64 * n as u64);
             stats.ran(names::WATER_ROLLERS);
             stats.counter(COUNTER, n as f64);
         });
@@ -271,5 +264,7 @@ mod tests {
         .unwrap();
         let rows = super::WGSL.contains(&format!("const ROWS: u32 = {}u;", super::ROWS));
         assert!(rows, "ROWS differs between mod.rs and rollers.wgsl");
+        let cols = super::WGSL.contains(&format!("const COLS: u32 = {}u;", super::COLS));
+        assert!(cols, "COLS differs between mod.rs and rollers.wgsl");
     }
 }

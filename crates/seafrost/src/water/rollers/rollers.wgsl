@@ -3,7 +3,7 @@
 // lit passes', group 1 the water surface's (seafrost::water), group 2 this pass's.
 //
 // One instance per crest segment that the CPU found this frame (water/rollers/cpu.rs); each
-// is a strip of ROWS − 1 quads across the cross-section (seafrost::roller). Its two ends sit
+// is COLS × (ROWS − 1) quads, along the segment and across the cross-section (seafrost::roller). Its two ends sit
 // on the water surface exactly where `water.surface` puts it (the same displacement, swell
 // and wave field), and the section is laid out along the swell's direction of travel there.
 
@@ -25,8 +25,12 @@ struct RollerParams {
 
 override SINES: bool = false;
 
-// Sections across a roller (keep in step with `ROWS` in mod.rs).
+// Sections across a roller, and columns along each segment (keep in step with `ROWS` and
+// `COLS` in mod.rs). The columns follow the water between a segment's ends: the FFT's short
+// waves rise and fall within a metre, and a straight strip between the ends would sink into
+// them and rise out again, drawing a scalloped edge.
 const ROWS: u32 = 10u;
+const COLS: u32 = 4u;
 
 struct RollerOut {
     @builtin(position) clip: vec4f,
@@ -40,10 +44,13 @@ struct RollerOut {
 fn vs_roller(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -> RollerOut {
     let seg = segments[ii];
     let corner = vi % 6u;
-    // two triangles per quad: (end, row) = (0,0) (1,0) (0,1) and (0,1) (1,0) (1,1)
-    let end = select(0u, 1u, corner == 1u || corner == 4u || corner == 5u);
-    let row = vi / 6u + select(0u, 1u, corner == 2u || corner == 3u || corner == 5u);
-    let p = select(seg.xy, seg.zw, end == 1u);
+    let quad = vi / 6u;
+    // two triangles per quad: (column, row) = (0,0) (1,0) (0,1) and (0,1) (1,0) (1,1)
+    let col = quad / (ROWS - 1u) + select(0u, 1u, corner == 1u || corner == 4u || corner == 5u);
+    let row = quad % (ROWS - 1u) + select(0u, 1u, corner == 2u || corner == 3u || corner == 5u);
+    // the ends exactly (the neighbours share them), the columns between
+    let c = f32(col) / f32(COLS);
+    let p = select(mix(seg.xy, seg.zw, c), seg.zw, col == COLS);
     let s = f32(row) / f32(ROWS - 1u);
     var d = vec4f(0.0, 0.0, 0.0, 1.0);
     if (SINES) {
@@ -52,8 +59,8 @@ fn vs_roller(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -
     } else {
         d = sample_displacement(p);
     }
-    let base = surface_point(p, d, 1.0);
     let sh = shore_wave(shore0, shore1, water.shore[0], water.shore[1], p);
+    let base = surface_point(p, d, 1.0, sh);
     // At the crest the swell's height is its amplitude. Along the crest (u, metres) the curl
     // swells and thins by ±25 %, so that a long roller is not one even tube.
     let u = dot(p, vec2f(-sh.direction.y, sh.direction.x));

@@ -67,7 +67,9 @@ pub const MAX_CELLS: usize = 1024;
 /// Cells over which the swell fades out toward the grid's edges.
 pub const EDGE_CELLS: usize = 16;
 
-fn smoothstep(a: f32, b: f32, x: f32) -> f32 {
+/// WGSL's `smoothstep`: `t²(3 − 2t)` of `t = (x − a) / (b − a)` clamped to 0..=1 (the CPU
+/// twins of the shore's passes share it).
+pub(crate) fn smoothstep(a: f32, b: f32, x: f32) -> f32 {
     let t = ((x - a) / (b - a)).clamp(0.0, 1.0);
     t * t * (3.0 - 2.0 * t)
 }

@@ -1,17 +1,13 @@
 //! The swash's CPU side: the shoreline's phase carried up the beach ([`shoreline`], once per
 //! field) and the CPU twins of `level.wgsl` ([`level`], [`wetness`], [`foam`]).
 
+use crate::water::shore::smoothstep;
 use seafrost_ocean::shore::ShoreWaves;
 
 /// Fraction of the period that the uprush takes (`UPRUSH` in level.wgsl).
 pub const UPRUSH: f32 = 0.3;
 /// Depths (m) of the water cells whose swell is carried up the beach: where it breaks.
 pub const SOURCE_DEPTHS: (f32, f32) = (0.4, 1.5);
-
-fn smoothstep(a: f32, b: f32, x: f32) -> f32 {
-    let t = ((x - a) / (b - a)).clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
-}
 
 /// `swash_level`: the sheet's edge at progress `q` over the run-up height.
 pub fn level(q: f32) -> f32 {
