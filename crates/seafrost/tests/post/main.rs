@@ -15,6 +15,7 @@ mod grade_stream;
 mod own_device;
 mod pass_formats;
 mod post_blur_first_person;
+mod post_blur_gather_twin;
 mod post_blur_identity;
 mod post_blur_leak;
 mod post_blur_quad;

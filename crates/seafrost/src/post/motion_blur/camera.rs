@@ -324,6 +324,27 @@ impl CameraBlur {
         src: &wgpu::TextureView,
         dst: &wgpu::TextureView,
     ) {
+        let v = &self.velocity_view;
+        self.record_gather_with(gpu, encoder, s, plan, near, pass, v, src, dst);
+    }
+
+    /// [`CameraBlur::record_gather`] with `velocity` (blur vector in uv in xy, pull mask in
+    /// z, as the velocity pass writes) in place of the velocity pass's target: for tests,
+    /// which compare the gather with its CPU twin on chosen vectors
+    /// ([`super::cpu::camera_gather_pass`]). The renderer size must match `src`'s.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record_gather_with(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        s: &CameraBlurSettings,
+        plan: &CameraPlan,
+        near: f32,
+        pass: u32,
+        velocity: &wgpu::TextureView,
+        src: &wgpu::TextureView,
+        dst: &wgpu::TextureView,
+    ) {
         let u = self.uniform(s, plan, near, false, pass);
         let buf = self.uniforms.write(gpu, 1 + pass as usize, &u);
         let bg = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -336,7 +357,7 @@ impl CameraBlur {
                 },
                 wgpu::BindGroupEntry {
                     binding: 3,
-                    resource: wgpu::BindingResource::TextureView(&self.velocity_view),
+                    resource: wgpu::BindingResource::TextureView(velocity),
                 },
                 wgpu::BindGroupEntry {
                     binding: 4,

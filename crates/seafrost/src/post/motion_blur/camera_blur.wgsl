@@ -92,10 +92,20 @@ fn fs_gather(in: FullscreenOut) -> @location(0) vec4f {
     if (cb.pass_.z > 0.0 && len <= 1.0) {
         return centre;
     }
-    let n = u32(clamp(ceil(len), 1.0, cb.pass_.y));
-    let jit = cb.view.z;
+    // At least two taps, so that a blur under a pixel is a small symmetric kernel (its
+    // variance set by `kernel_mix`), not the sharp pixel.
+    let n = u32(clamp(ceil(len), 2.0, cb.pass_.y));
+    // Jitter only where the taps are more than a pixel apart (capped at `taps`; a later pass
+    // fills between them): there it turns banding into noise. With a tap per pixel there is
+    // no banding to hide, and jitter would only add noise.
+    let jit = select(0.0, cb.view.z, len > cb.pass_.y);
     let j = mix(0.5, ign(vec2f(p) + cb.pass_.z * vec2f(5.588238, 3.129371)), jit);
+    // Unit direction of the blur in pixels, for the kernel's second moment along it.
+    let vpx = cv.xy * cb.viewport.xy;
+    let dir = vpx / max(length(vpx), 1e-6);
     var acc = vec3f(0.0);
+    var comb = 0.0;
+    var foot = 0.0;
     for (var i = 0u; i < n; i = i + 1u) {
         let u = span * ((f32(i) + j) / f32(n) - 0.5);
         let q = uv + cv.xy * u;
@@ -105,6 +115,27 @@ fn fs_gather(in: FullscreenOut) -> @location(0) vec4f {
         let qp = clamp(vec2i(floor(q * cb.viewport.xy)), vec2i(0), size - 1);
         let pull = textureLoad(cam_vel, qp, 0).z;
         acc = acc + bilinear_load(src, uv + cv.xy * u * pull, size).rgb;
+        // The tap's offset in pixels, and its bilinear footprint's variance along `dir`.
+        let o = vpx * u * pull;
+        let f = fract(o);
+        comb = comb + dot(o, dir) * dot(o, dir);
+        foot = foot + dot(dir * dir, f * (1.0 - f));
     }
-    return vec4f(acc / f32(n), centre.a);
+    return vec4f(mix(centre.rgb, acc / f32(n), kernel_mix(comb, foot, len, n, cb.pass_.y)), centre.a);
+}
+
+// How much of the gathered mean to keep so that the kernel's variance along the blur is what
+// it should be (the rest is the centre pixel, whose variance is 0). Each bilinear tap between
+// texels averages them, which is blur of its own: a tap at fraction f spreads by f(1 − f) px²
+// on top of its offset. A short blur (1–3 px: a slow camera) is mostly that footprint, up to
+// 2.5× a box's variance, and looked farther from the ground truth than no blur at all. So
+// the pass measures its kernel's second moment along the blur, V = Σ (offset² + footprint)
+// / n, and scales it to the target: a box of the pass's length, len²/12, where this pass has
+// a tap per pixel and finishes the blur; the comb's own Σ offset² / n where it is capped at
+// `taps` and a later pass fills between its taps. Never more than the gathered mean.
+// CPU twin: `cpu::kernel_mix`.
+fn kernel_mix(comb: f32, foot: f32, len: f32, n: u32, taps: f32) -> f32 {
+    let v = (comb + foot) / f32(n);
+    let target_var = select(comb / f32(n), len * len / 12.0, len <= taps);
+    return select(1.0, clamp(target_var / max(v, 1e-12), 0.0, 1.0), v > target_var);
 }

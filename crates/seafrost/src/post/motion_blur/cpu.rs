@@ -55,10 +55,12 @@ pub struct BlurTexel {
 }
 
 /// One camera blur gather pass (CPU twin of `fs_gather` in camera_blur.wgsl): up to `taps`
-/// taps over `span` of each pixel's blur vector, about one per pixel of that span (a later
-/// pass, `pass` > 0, leaves pixels whose span is at most a pixel alone), each pulled back by
-/// the mask at the tap. `jitter`: taps at slice midpoints (false) or offset by interleaved
-/// gradient noise seeded by the pass (true).
+/// taps over `span` of each pixel's blur vector, about one per pixel of that span and at
+/// least two (a later pass, `pass` > 0, leaves pixels whose span is at most a pixel alone),
+/// each pulled back by the mask at the tap, the mean mixed with the centre to a box's variance
+/// ([`kernel_mix`]). `jitter`: taps at slice midpoints (false) or, where they are capped at
+/// `taps` and so over a pixel apart, offset by interleaved gradient noise seeded by the pass
+/// (true).
 pub fn camera_gather_pass(
     src: &Image,
     blur: &[BlurTexel],
@@ -97,11 +99,11 @@ fn gather(
                 continue;
             }
             let n = if adaptive {
-                len.ceil().clamp(1.0, taps as f32) as u32
+                len.ceil().clamp(2.0, taps as f32) as u32
             } else {
                 taps
             };
-            let j = if jitter {
+            let j = if jitter && (!adaptive || len > taps as f32) {
                 super::ign(
                     x as f32 + pass as f32 * 5.588_238,
                     y as f32 + pass as f32 * 3.129_371,
@@ -110,7 +112,11 @@ fn gather(
                 0.5
             };
             let (u0, v0) = ((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
+            let vpx = [b.v[0] * w as f32, b.v[1] * h as f32];
+            let vl = vpx[0].hypot(vpx[1]).max(1e-6);
+            let dir = [vpx[0] / vl, vpx[1] / vl];
             let mut acc = [0.0f32; 3];
+            let (mut comb, mut foot) = (0.0f32, 0.0f32);
             for k in 0..n {
                 let s = span * ((k as f32 + j) / n as f32 - 0.5);
                 let (qu, qv) = (u0 + b.v[0] * s, v0 + b.v[1] * s);
@@ -121,16 +127,47 @@ fn gather(
                 for ch in 0..3 {
                     acc[ch] += t[ch];
                 }
+                let o = [vpx[0] * s * pull, vpx[1] * s * pull];
+                let along = o[0] * dir[0] + o[1] * dir[1];
+                comb += along * along;
+                for a in 0..2 {
+                    let f = o[a] - o[a].floor();
+                    foot += dir[a] * dir[a] * f * (1.0 - f);
+                }
             }
-            out.push([
-                acc[0] / n as f32,
-                acc[1] / n as f32,
-                acc[2] / n as f32,
-                c[3],
-            ]);
+            let m = if adaptive {
+                kernel_mix(comb, foot, len, n, taps as f32)
+            } else {
+                1.0
+            };
+            let mut o = [0.0f32; 4];
+            for ch in 0..3 {
+                o[ch] = c[ch] + (acc[ch] / n as f32 - c[ch]) * m;
+            }
+            o[3] = c[3];
+            out.push(o);
         }
     }
     Image::new(w, h, out)
+}
+
+/// How much of a gather pass's mean to keep (the rest is the centre pixel) so that its kernel's
+/// variance along the blur is a box's (CPU twin of `kernel_mix` in camera_blur.wgsl, which
+/// explains it). `comb`: the sum over the `n` taps of their offsets² along the blur (px²);
+/// `foot`: the sum of their bilinear footprints' variances along it; `len`: the pass's span
+/// in pixels; `taps`: the most taps a pass takes.
+pub fn kernel_mix(comb: f32, foot: f32, len: f32, n: u32, taps: f32) -> f32 {
+    let v = (comb + foot) / n as f32;
+    let target = if len <= taps {
+        len * len / 12.0
+    } else {
+        comb / n as f32
+    };
+    if v > target {
+        (target / v.max(1e-12)).clamp(0.0, 1.0)
+    } else {
+        1.0
+    }
 }
 
 /// The iterative camera blur: `passes` passes of up to `taps` taps, pass k over 1/taps^k of
@@ -254,6 +291,67 @@ mod tests {
         };
         for (a, b) in interior(&two_pass).iter().zip(interior(&single_64)) {
             assert!((a[0] - b[0]).abs() < 5e-3, "{a:?} vs {b:?}");
+        }
+    }
+
+    /// The second moment about the centre pixel, along `dir`, of the gather's kernel at the
+    /// middle pixel of a `w`×`h` image blurred by `v_px` pixels: the gather is linear and the
+    /// bilinear taps reproduce linear and (per texel) quadratic images, so it is
+    /// out(X²) − 2 p out(X) + p² with X the pixel's coordinate along `dir`.
+    fn kernel_variance(v_px: [f32; 2], taps: u32, jitter: bool) -> (f32, [f32; 2]) {
+        let (w, h) = (41u32, 41u32);
+        let l = v_px[0].hypot(v_px[1]);
+        let dir = [v_px[0] / l, v_px[1] / l];
+        let coord = |x: u32, y: u32| x as f32 * dir[0] + y as f32 * dir[1];
+        let img = |f: &dyn Fn(f32) -> f32| {
+            let px = (0..w * h)
+                .map(|i| {
+                    let c = f(coord(i % w, i / w));
+                    [c, 0.0, 0.0, 1.0]
+                })
+                .collect();
+            Image::new(w, h, px)
+        };
+        let blur = vec![
+            BlurTexel {
+                v: [v_px[0] / w as f32, v_px[1] / h as f32],
+                pull: 1.0,
+            };
+            (w * h) as usize
+        ];
+        let mid = (w / 2) as i32;
+        let p = coord(w / 2, h / 2);
+        let m1 = camera_gather_pass(&img(&|x| x - p), &blur, taps, 1.0, 0, jitter).at(mid, mid)[0];
+        let m2 = camera_gather_pass(&img(&|x| (x - p) * (x - p)), &blur, taps, 1.0, 0, jitter)
+            .at(mid, mid)[0];
+        (m2, [m1, l])
+    }
+
+    #[test]
+    fn short_blurs_have_a_box_variance_not_the_bilinear_taps_extra() {
+        // A box of length L has variance L²/12. Bilinear taps between texels add their own
+        // footprint (2.5× that at L = 1.2 px before this); the gather takes it back out, so
+        // where its kernel was wider it is the box's, to rounding, on the axes and on a
+        // diagonal alike (across the blur, a diagonal's footprint still spreads: not removed).
+        for dir in [[1.0f32, 0.0], [0.0, 1.0], [0.6, 0.8]] {
+            for &l in &[0.3f32, 0.8, 1.2, 1.5, 2.0, 2.7, 3.0, 4.5, 6.3, 8.0] {
+                let (var, [mean, len]) = kernel_variance([dir[0] * l, dir[1] * l], 8, false);
+                let box_var = len * len / 12.0;
+                assert!(mean.abs() < 1e-4, "L {l} {dir:?}: centred, mean {mean}");
+                // Where the taps' own kernel is narrower than the box (a comb of n taps lacks
+                // 1/n² of it), it is left alone: at most the box, and not far below it.
+                assert!(
+                    var <= box_var * 1.0001 + 1e-5 && var >= 0.85 * box_var,
+                    "L {l} {dir:?}: variance {var} against a box's {box_var}"
+                );
+            }
+        }
+        // With a tap per pixel the taps are not jittered (there is no banding to hide): the
+        // same kernel with jitter on.
+        for &l in &[0.7f32, 1.3, 2.2, 5.0] {
+            let (a, _) = kernel_variance([l, 0.0], 8, true);
+            let (b, _) = kernel_variance([l, 0.0], 8, false);
+            assert_eq!(a, b, "L {l}");
         }
     }
 

@@ -23,8 +23,19 @@
 //! 2. **Iterative gather.** Pass k takes `samples` taps over 1/samples^k of the blur vector,
 //!    reading pass k−1: 8 → 64 → 512 virtual taps. Each tap is pulled back toward the centre
 //!    by the mask at the tap (the seed's `tcFinal += vStep * (s - s * fDepthMask)`), so
-//!    first-person and moving objects do not smear into the world. Taps are jittered per
-//!    pixel (interleaved gradient noise) to trade banding for fine noise.
+//!    first-person and moving objects do not smear into the world. Where a pass's taps are
+//!    more than a pixel apart (capped at `samples`; a later pass fills between them) they are
+//!    jittered per pixel (interleaved gradient noise) to trade banding for fine noise; with a
+//!    tap per pixel they are not, since there is no banding to hide.
+//!
+//!    **What we changed: the kernel's variance.** A bilinear tap between texels averages
+//!    them, a blur of its own (f(1 − f) px² at fraction f). On a short blur, 1–3 px (a slow
+//!    camera), that footprint was most of the kernel, up to 2.5× a box's variance, and the
+//!    blurred frame came out farther from `--motion-reference` than the sharp one
+//!    (docs/QUALITY.md). Each pass now computes its kernel's second moment along the blur
+//!    (tap offsets² + footprints) and mixes the centre pixel back in until it is a box's,
+//!    L²/12 (`kernel_mix` in camera_blur.wgsl), and takes at least two taps, so a blur under
+//!    a pixel is a small symmetric kernel rather than the sharp pixel or one jittered tap.
 //! 3. **Skipping and pass count.** The CPU compares the effective previous camera with the
 //!    current one and estimates the longest blur in pixels from the rotation angle and the
 //!    translation at the nearest blurred depth; under `skip_below_px` the effect records
@@ -108,7 +119,8 @@ crate::settings_struct! {
         pub max_length: f32 = 0.25 => "longest blur (× height)", range(0.001, 0.5);
         /// Skip the effect when the estimated longest blur is under this many pixels, [0, 16].
         pub skip_below_px: f32 = 0.5 => "skip below (px)", range(0.0, 16.0);
-        /// Per-pixel jitter of the taps, [0, 1] (0 = taps at fixed offsets: banding).
+        /// Per-pixel jitter of the taps, [0, 1], where they are more than a pixel apart (0 =
+        /// taps at fixed offsets: banding). With a tap per pixel the taps are never jittered.
         pub jitter: f32 = 1.0 => "jitter", range(0.0, 1.0);
     }
 }
