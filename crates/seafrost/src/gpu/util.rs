@@ -369,17 +369,40 @@ pub fn color_depth_pass<'e>(
     depth: &wgpu::TextureView,
     occlusion_query_set: Option<&wgpu::QuerySet>,
 ) -> wgpu::RenderPass<'e> {
+    colors_depth_pass(
+        encoder,
+        label,
+        &[(color, color_load)],
+        depth,
+        occlusion_query_set,
+    )
+}
+
+/// [`color_depth_pass`] with several colour targets, each with its load op.
+pub fn colors_depth_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    label: &str,
+    colors: &[(&wgpu::TextureView, wgpu::LoadOp<wgpu::Color>)],
+    depth: &wgpu::TextureView,
+    occlusion_query_set: Option<&wgpu::QuerySet>,
+) -> wgpu::RenderPass<'e> {
+    let attachments: Vec<Option<wgpu::RenderPassColorAttachment>> = colors
+        .iter()
+        .map(|&(view, load)| {
+            Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load,
+                    store: wgpu::StoreOp::Store,
+                },
+            })
+        })
+        .collect();
     encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some(label),
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view: color,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load: color_load,
-                store: wgpu::StoreOp::Store,
-            },
-        })],
+        color_attachments: &attachments,
         depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
             view: depth,
             depth_ops: Some(wgpu::Operations {

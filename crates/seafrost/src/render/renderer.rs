@@ -279,6 +279,18 @@ impl Renderer {
         self.effects.water.as_ref().map(|w| w.water.surface_now())
     }
 
+    /// The water surface one frame before the last frame (None without water).
+    pub fn water_surface_prev(&self) -> Option<crate::water::WaterNow<'_>> {
+        self.effects.water.as_ref().map(|w| w.water.surface_prev())
+    }
+
+    /// The water's own screen motion over the last frame (`water.surface`'s second target,
+    /// `Rgba16Float`: uv now − before in xy, 1 in z where the water is seen; None without
+    /// water).
+    pub fn water_motion(&self) -> Option<&wgpu::Texture> {
+        self.effects.water.as_ref()?.water.motion_texture()
+    }
+
     /// The particle system (its live count and the spray's births, for tests).
     pub fn particles(&self) -> &crate::particles::Particles {
         &self.effects.particles

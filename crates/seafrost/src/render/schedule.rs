@@ -10,7 +10,9 @@ use super::effects::Effects;
 use super::settings::RenderSettings;
 use crate::frame::Slot::*;
 use crate::frame::{FrameContext, Recorder, Slot, effect, names};
+use crate::post::motion_blur::effect::WaterMotion;
 use crate::scene_pass::transparent::Side;
+use crate::water::passes::WaterEffect;
 
 /// Records a node's passes; false when it recorded nothing.
 pub type Run = fn(&mut Effects, &RenderSettings, &FrameContext, &mut Recorder) -> bool;
@@ -67,10 +69,11 @@ pub const FRAME: &[Node] = &[
         e.transparent.as_ref().is_some_and(|t| t.record(c, r, side))
     }),
     node(names::GOD_RAYS, &[Depth], &[Hdr], |e, s, c, r| e.record_god_rays(c, r, &s.underwater)),
-    node(names::TAA, &[Hdr, Depth, Id, Velocity], &[Hdr],
-        |e, s, c, r| e.taa.record(c, r, (&s.antialiasing, &s.taa, &s.exposure), e.finish.exposure.buffer())),
-    node(names::MOTION_BLUR, &[Hdr, Depth, Id, Skinned], &[Hdr, ObjectVelocity],
-        |e, s, c, r| effect::run(&mut e.motion_blur, c, r, &(&s.camera_blur, &s.object_blur))),
+    node(names::TAA, &[Hdr, Depth, Id, Velocity, WaterCopies], &[Hdr],
+        |e, s, c, r| e.taa.record(c, r, (&s.antialiasing, &s.taa, &s.exposure), e.finish.exposure.buffer(),
+            water_motion(e.water.as_ref()).map(|w| w.view))),
+    node(names::MOTION_BLUR, &[Hdr, Depth, Id, Skinned, WaterCopies], &[Hdr, ObjectVelocity],
+        |e, s, c, r| effect::run(&mut e.motion_blur, c, r, &(&s.camera_blur, &s.object_blur, water_motion(e.water.as_ref())))),
     node(names::SUN_SHAFTS, &[Hdr, Depth], &[Hdr], |e, s, c, r| effect::run(&mut e.sun_shafts, c, r, &s.sun_shafts)),
     node(names::LENS_WATER, &[Hdr], &[Hdr], |e, s, c, r| effect::run(&mut e.lens_water, c, r, &s.underwater)),
     node(names::MOTION_REFERENCE, &[Hdr], &[], |e, _, c, r| e.accumulate_reference(c, r)),
@@ -83,6 +86,16 @@ pub const FRAME: &[Node] = &[
     node(names::GRADE, &[Ldr], &[Output], |e, _, c, r| !c.reference_subframe && e.record_grade(c, r)),
     node(names::FXAA, &[Output], &[Output], |e, s, c, r| !c.reference_subframe && e.fxaa.record(c, r, &s.antialiasing)),
 ];
+
+/// The water's own motion for camera blur, when the frame has water.
+fn water_motion(w: Option<&WaterEffect>) -> Option<WaterMotion<'_>> {
+    let w = &w?.water;
+    Some(WaterMotion {
+        view: w.motion_view()?,
+        step_m: w.step_m(),
+        sea_level: w.sea_level(),
+    })
+}
 
 /// The first node of the display part (the `--motion-reference` mean runs from here).
 pub const DISPLAY_FROM: &str = names::BLOOM;

@@ -71,6 +71,11 @@ pub struct WaterUniform {
     pub shore: [[f32; 4]; 2],
     /// The decal map's window (`decals::Decals::uniform`).
     pub decals: [f32; 4],
+    /// The surface one frame before: the swell's phase then (cos, sin), the sines' time then
+    /// (relative to their epoch), 1 when the previous frame is uploaded.
+    pub prev: [f32; 4],
+    /// The slope pattern's drift over the frame (m, world xz): the drift velocity × dt.
+    pub drift: [f32; 4],
 }
 
 pub use interaction::surface::{WaterNow, Waves};
@@ -85,6 +90,12 @@ pub struct Water {
     time: f32,
     dt: f32,
     prev: OceanFrame,
+    /// The farthest any surface point moved over the last frame (m), for camera blur's plan.
+    step_m: f32,
+    /// The sea level of the last prepared frame (m).
+    sea_level: f32,
+    /// The waves' slope pattern's mean phase velocity (m/s, world xz).
+    drift: [f32; 2],
     max_height: f32,
     grid_vertices: wgpu::Buffer,
     grid_indices: wgpu::Buffer,
@@ -128,6 +139,9 @@ struct Sized {
     caustics_bind: wgpu::BindGroup,
     refraction: wgpu::Texture,
     _depth: wgpu::Texture,
+    /// `water.surface`'s second target: the surface's own screen motion (uv, now − before).
+    motion: wgpu::Texture,
+    motion_view: wgpu::TextureView,
     bind: wgpu::BindGroup,
     /// Counts the rebuilds (bind groups over `depth_view` elsewhere tell by it).
     generation: usize,
@@ -175,7 +189,21 @@ impl Water {
                 view_formats: &[],
             })
         };
-        let displacement = tex("water.displacement", wgpu::TextureFormat::Rgba32Float, 1);
+        // N × 2N: this frame's displacement in rows 0..N, the previous frame's below.
+        let displacement = d.create_texture(&wgpu::TextureDescriptor {
+            label: Some("water.displacement"),
+            size: wgpu::Extent3d {
+                width: n,
+                height: 2 * n,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba32Float,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
         let mips = 32 - n.leading_zeros();
         let surface = tex("water.surface", wgpu::TextureFormat::Rgba16Float, mips);
         let detail_view = textures::detail_normals(gpu, &settings.ocean)?;
@@ -258,11 +286,18 @@ impl Water {
                     constants: &sines_constant,
                     ..Default::default()
                 },
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: hdr,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
+                targets: &[
+                    Some(wgpu::ColorTargetState {
+                        format: hdr,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    }),
+                    Some(wgpu::ColorTargetState {
+                        format: MOTION_FORMAT,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    }),
+                ],
             }),
             multiview_mask: None,
             cache: None,
@@ -353,6 +388,10 @@ impl Water {
             DEPTH_COPY_FORMAT,
             None,
         );
+        let drift = match &sines {
+            Some(o) => textures::sines_drift(o.waves()),
+            None => textures::pattern_drift(&settings.ocean),
+        };
         let max_height = match &sines {
             // The sum of sines: no higher than the sum of the amplitudes.
             Some(o) => o.waves().iter().map(|w| w.amplitude).sum::<f32>().max(0.1),
@@ -382,6 +421,9 @@ impl Water {
             time: 0.0,
             dt: 0.0,
             prev: OceanFrame::default(),
+            step_m: 0.0,
+            sea_level: 0.0,
+            drift,
             max_height,
             grid_vertices,
             grid_indices,
@@ -450,6 +492,7 @@ impl Water {
     ) {
         self.time = t;
         self.dt = dt;
+        self.sea_level = sea_level;
         let n = self.settings.ocean.size as u32;
         // The sines' epoch: whole 100 s steps, so that the shader's f32 phase stays precise.
         let epoch = (t / 100.0).floor() * 100.0;
@@ -459,29 +502,24 @@ impl Water {
                 0,
                 bytemuck::bytes_of(&o.uniform(epoch as f64)),
             );
+            // No point moves faster than a ω (up and down) and as much again sideways.
+            let speed: f32 = o.waves().iter().map(|w| w.amplitude * w.omega).sum();
+            self.step_m = speed * std::f32::consts::SQRT_2 * dt.abs();
         } else {
             let mut prev = std::mem::take(&mut self.prev);
             self.ocean.step_into((t - dt) as f64, &mut prev);
             self.prev = prev;
+            let prev_bytes = self.prev.displacement_j_bytes();
+            textures::upload_displacement(gpu, &self.displacement, prev_bytes, n, n);
             let frame = self.ocean.step(t as f64);
-            gpu.queue.write_texture(
-                wgpu::TexelCopyTextureInfo {
-                    texture: &self.displacement,
-                    mip_level: 0,
-                    origin: wgpu::Origin3d::ZERO,
-                    aspect: wgpu::TextureAspect::All,
-                },
+            self.step_m =
+                textures::largest_step(self.prev.displacement_j(), frame.displacement_j());
+            textures::upload_displacement(
+                gpu,
+                &self.displacement,
                 frame.displacement_j_bytes(),
-                wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(n * 16),
-                    rows_per_image: Some(n),
-                },
-                wgpu::Extent3d {
-                    width: n,
-                    height: n,
-                    depth_or_array_layers: 1,
-                },
+                n,
+                0,
             );
             textures::upload_surface_mips(gpu, &self.surface, frame);
         }
@@ -535,6 +573,16 @@ impl Water {
             interaction: self.interaction.window(),
             shore: self.shore.uniform(t as f64),
             decals: self.decals.uniform(),
+            prev: {
+                let sp = self.shore.uniform((t - dt) as f64)[1];
+                [
+                    sp[0],
+                    sp[1],
+                    t - dt - epoch,
+                    if dt > 0.0 { 1.0 } else { 0.0 },
+                ]
+            },
+            drift: [self.drift[0] * dt, self.drift[1] * dt, 0.0, 0.0],
         };
         gpu.queue
             .write_buffer(&self.uniform, 0, bytemuck::bytes_of(&u));
@@ -676,6 +724,13 @@ impl Water {
                 },
             ],
         });
+        let motion = util::render_target(
+            gpu,
+            "water.motion",
+            size,
+            MOTION_FORMAT,
+            wgpu::TextureUsages::COPY_SRC,
+        );
         let caustics_bind = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("water.caustics"),
             layout: &self.caustics_layout,
@@ -712,6 +767,8 @@ impl Water {
             depth_copy_bind,
             depth_view,
             _depth: depth_tex,
+            motion_view: v(&motion),
+            motion,
             caustics_bind,
             refraction,
             bind,
@@ -765,6 +822,30 @@ impl Water {
             &self.depth_copy_pipeline,
             &s.depth_copy_bind,
         );
+    }
+
+    /// `water.surface`'s second target, once sized: the surface's own screen motion over the
+    /// last frame (uv, now − before, in xy; z = 1 where the water is what is seen, 0 where it
+    /// was not drawn). Camera blur adds it
+    /// to its reprojection of the depth, which moves the surface with the camera only.
+    pub fn motion_view(&self) -> Option<&wgpu::TextureView> {
+        self.sized.as_ref().map(|s| &s.motion_view)
+    }
+
+    /// The texture of [`Water::motion_view`] (tests read it back).
+    pub fn motion_texture(&self) -> Option<&wgpu::Texture> {
+        self.sized.as_ref().map(|s| &s.motion)
+    }
+
+    /// How far (m) the surface point that moved most moved over the last frame (the FFT's
+    /// displacement, or a bound of the sines'; not the swell's or the wave field's).
+    pub fn step_m(&self) -> f32 {
+        self.step_m
+    }
+
+    /// The sea level of the last prepared frame (m).
+    pub fn sea_level(&self) -> f32 {
+        self.sea_level
     }
 
     /// The copy of the scene depth before the water (R32Uint bits), once sized.
@@ -866,5 +947,39 @@ impl Water {
 /// backend renders to neither Depth32Float copies nor R32Float, but to R32Uint everywhere).
 const DEPTH_COPY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 
+/// Format of [`Water::motion_view`].
+pub const MOTION_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+
 /// The depth copy's shader (`depth_copy.wgsl`).
 pub const DEPTH_COPY_WGSL: &str = include_str!("depth_copy.wgsl");
+
+#[cfg(test)]
+mod uniform_tests {
+    use super::*;
+
+    #[test]
+    fn uniform_matches_wgsl() {
+        use crate::shaders::{check_layout, compose_module, rust_layout};
+        let m = compose_module("water", WGSL).unwrap();
+        let rust = rust_layout!(WaterUniform {
+            grid,
+            tile = patch,
+            fade,
+            absorption,
+            scatter,
+            optics,
+            foam,
+            misc,
+            layers,
+            reflection,
+            interaction,
+            shore,
+            decals,
+            prev,
+            drift
+        });
+        if let Err(e) = check_layout(&m, "Water", rust) {
+            panic!("{e}");
+        }
+    }
+}

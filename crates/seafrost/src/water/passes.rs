@@ -168,14 +168,16 @@ impl WaterEffect {
         let refl = &self.reflection;
         rec.scope(names::WATER_SURFACE, |enc, stats, tg| {
             let query = refl.query_set();
-            let mut pass = util::color_depth_pass(
-                enc,
-                names::WATER_SURFACE,
-                tg.hdr_current(),
-                wgpu::LoadOp::Load,
-                &tg.depth_view,
-                query,
-            );
+            let Some(motion) = water.motion_view() else {
+                return;
+            };
+            // The colour, and the surface's own motion (cleared: 0 where no water is drawn).
+            let colors = [
+                (tg.hdr_current(), wgpu::LoadOp::Load),
+                (motion, wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT)),
+            ];
+            let mut pass =
+                util::colors_depth_pass(enc, names::WATER_SURFACE, &colors, &tg.depth_view, query);
             // The water's visible pixels, for the reflection's update tricks.
             if query.is_some() {
                 pass.begin_occlusion_query(0);

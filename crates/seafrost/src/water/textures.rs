@@ -61,6 +61,89 @@ fn upload_half_mips(gpu: &Gpu, tex: &wgpu::Texture, levels: &[(u32, Vec<[f32; 4]
 
 /// `[nx, J, nz, h]` of the frame with a box-filtered mip chain (Rgba16Float), for the
 /// fragment shader: distant water is shaded from the filtered surface, not aliased texels.
+/// Upload an `n`×`n` Rgba32Float displacement frame ([λDx, h, λDz, J] per texel) at row
+/// `row` of `tex` (0: this frame's, `n`: the previous frame's).
+pub fn upload_displacement(gpu: &Gpu, tex: &wgpu::Texture, bytes: &[u8], n: u32, row: u32) {
+    gpu.queue.write_texture(
+        wgpu::TexelCopyTextureInfo {
+            texture: tex,
+            mip_level: 0,
+            origin: wgpu::Origin3d { x: 0, y: row, z: 0 },
+            aspect: wgpu::TextureAspect::All,
+        },
+        bytes,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(n * 16),
+            rows_per_image: Some(n),
+        },
+        wgpu::Extent3d {
+            width: n,
+            height: n,
+            depth_or_array_layers: 1,
+        },
+    );
+}
+
+/// The farthest any texel's displaced point moved between two displacement frames (m):
+/// max |(Dx, h, Dz)_b − (Dx, h, Dz)_a|. Camera blur's plan turns it into pixels.
+pub fn largest_step(a: &[[f32; 4]], b: &[[f32; 4]]) -> f32 {
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) + (q[2] - p[2]).powi(2))
+        .fold(0.0f32, f32::max)
+        .sqrt()
+}
+
+/// The mean phase velocity (m/s, world xz) of the waves' slope pattern: each wave's phase
+/// velocity ω/k along its direction, weighted by its share of the slope variance, k²S(k),
+/// over the simulation's modes. The shading follows the slopes (glints, the reflection), so
+/// this is how fast the pattern the eye sees drifts, on top of the surface's own motion.
+/// Opposite waves cancel; a spread of directions shortens it.
+pub fn pattern_drift(p: &OceanParams) -> [f32; 2] {
+    let s = seafrost_ocean::SpectrumModel::new(p);
+    let n = p.size as i64;
+    let dk = std::f64::consts::TAU / p.patch;
+    let (mut vx, mut vz, mut w) = (0.0f64, 0.0f64, 0.0f64);
+    for j in -n / 2..n / 2 {
+        for i in -n / 2..n / 2 {
+            let (kx, kz) = (i as f64 * dk, j as f64 * dk);
+            let k = kx.hypot(kz);
+            if k == 0.0 {
+                continue;
+            }
+            let e = k * k * s.density(kx, kz);
+            let c = s.omega(k) / k;
+            vx += e * c * kx / k;
+            vz += e * c * kz / k;
+            w += e;
+        }
+    }
+    if w > 0.0 {
+        [(vx / w) as f32, (vz / w) as f32]
+    } else {
+        [0.0, 0.0]
+    }
+}
+
+/// [`pattern_drift`] for a sum of sines: each wave's phase velocity weighted by its slope
+/// variance (a k)²/2.
+pub fn sines_drift(waves: &[seafrost_ocean::SineWave]) -> [f32; 2] {
+    let (mut v, mut w) = ([0.0f32; 2], 0.0f32);
+    for s in waves {
+        let e = (s.amplitude * s.k).powi(2);
+        let c = if s.k > 0.0 { s.omega / s.k } else { 0.0 };
+        v[0] += e * c * s.dir[0];
+        v[1] += e * c * s.dir[1];
+        w += e;
+    }
+    if w > 0.0 {
+        [v[0] / w, v[1] / w]
+    } else {
+        [0.0, 0.0]
+    }
+}
+
 pub fn upload_surface_mips(gpu: &Gpu, tex: &wgpu::Texture, frame: &OceanFrame) {
     let n = frame.size() as u32;
     let base: Vec<[f32; 4]> = frame
@@ -238,4 +321,58 @@ pub(super) fn estimate_max_height(p: &OceanParams) -> f32 {
         }
     }
     m.max(0.1)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn largest_step_is_the_longest_move_of_a_displaced_point() {
+        let a = [[0.0, 0.0, 0.0, 1.0], [1.0, 2.0, 3.0, 0.5]];
+        // The second point moves by (3, 4, 0) and its Jacobian changes (not a motion).
+        let b = [[0.1, 0.0, 0.0, 0.2], [4.0, 6.0, 3.0, 1.0]];
+        assert!((super::largest_step(&a, &b) - 5.0).abs() < 1e-6);
+        assert_eq!(super::largest_step(&a, &a), 0.0);
+    }
+
+    #[test]
+    fn the_slope_pattern_drifts_downwind_slower_than_its_fastest_waves() {
+        // The default Phillips spectrum has as much energy against the wind as with it
+        // (`against_wind` = 1): the pattern does not drift.
+        let p = seafrost_ocean::OceanParams {
+            wind_dir: [0.0, 1.0],
+            ..Default::default()
+        };
+        let [x, z] = super::pattern_drift(&p);
+        assert!(
+            x.abs() < 0.01 && z.abs() < 0.01,
+            "symmetric drift ({x}, {z})"
+        );
+        // JONSWAP's waves travel downwind (spreading within ±90°).
+        let p = seafrost_ocean::OceanParams {
+            spectrum: seafrost_ocean::Spectrum::jonswap(),
+            ..p
+        };
+        let [x, z] = super::pattern_drift(&p);
+        // Along the wind (+z), little across it (the spectrum is symmetric about the wind).
+        assert!(z > 0.3 && x.abs() < 0.05 * z, "drift ({x}, {z})");
+        // Slower than the longest simulated wave's phase speed √(g/k₁), k₁ = 2π/L.
+        let c1 = (p.gravity * p.patch / std::f64::consts::TAU).sqrt() as f32;
+        assert!(z < c1, "drift {z} against c₁ {c1}");
+        eprintln!("drift {z} m/s, c₁ {c1} m/s");
+        // One sine: its own phase velocity.
+        let w = seafrost_ocean::SineWave {
+            dir: [0.6, 0.8],
+            k: 0.5,
+            omega: (9.81f32 * 0.5).sqrt(),
+            amplitude: 0.3,
+            phase: 0.0,
+            ..bytemuck::Zeroable::zeroed()
+        };
+        let v = super::sines_drift(&[w]);
+        let c = w.omega / w.k;
+        assert!(
+            (v[0] - 0.6 * c).abs() < 1e-5 && (v[1] - 0.8 * c).abs() < 1e-5,
+            "{v:?}"
+        );
+    }
 }

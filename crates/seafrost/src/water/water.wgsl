@@ -14,7 +14,7 @@
 #import seafrost::medium::{camera_side, medium_apply, medium_inscatter}
 #import seafrost::waterline::wave_height
 #import seafrost::shore::{shore_wave, shore_fft_fade}
-#import seafrost::water::{water, displacement, foam_tex, repeat_sampler, interaction_at, sample_displacement,
+#import seafrost::water::{water, displacement, foam_tex, repeat_sampler, interaction_at, sample_displacement, sample_prev_displacement,
     shore0, shore1, surface_point}
 
 // (the uniform `water` and bindings 0, 1, 4, 8, 11, 12 and 13: seafrost::water,
@@ -88,6 +88,17 @@ struct WaterVsOut {
     @location(1) grid: vec2f,   // undisplaced grid point (world xz)
     @location(2) fade: f32,     // 1 where displacement is fully applied
     @location(3) wave: vec4f,   // SINES: the surface at the vertex as surface_tex has it [nx, J, nz, h]
+    // The vertex now and one frame before, both through this frame's camera: the surface's
+    // own motion (the camera's is the camera blur's reprojection of the depth).
+    @location(4) now_clip: vec4f,
+    @location(5) prev_clip: vec4f,
+};
+
+struct WaterFsOut {
+    @location(0) colour: vec4f,
+    // xy = the surface's own screen motion over the frame (uv, now − before), z = 1 (the
+    // water is what is seen here); 0 where no water is seen
+    @location(1) motion: vec4f,
 };
 
 // Grid vertex: x = angle relative to the snapped yaw (rad), y = radius (m), z = local spacing (m).
@@ -119,7 +130,32 @@ fn vs_water(@location(0) g: vec3f) -> WaterVsOut {
     o.grid = p;
     o.fade = fade;
     o.clip = frame.view_proj * vec4f(world, 1.0);
+    // The same grid point one frame before: the waves' displacement then and the swell at its
+    // phase then (the wave field's height is taken as it is now: its motion is not included).
+    var dp = d;
+    if (SINES) {
+        let sw = ocean_sines(p, water.prev.z);
+        dp = vec4f(sw.offset, sw.jacobian);
+    } else if (fade > 0.0) {
+        dp = select(d, sample_prev_displacement(p), water.prev.w > 0.5);
+    }
+    let shp = shore_wave(shore0, shore1, water.shore[0], vec4f(water.prev.xy, water.shore[1].zw), p);
+    // What the eye follows on the water is its slope pattern (glints, the sky's reflection),
+    // which travels with the waves' phase speed on top of the surface's own (orbital) motion:
+    // the shading seen here was a drift's length upwind a frame before. Both fade where the
+    // FFT's waves give way to the swell.
+    let drift = water.drift.xy * shore_fft_fade(sh.depth, water.shore[1].z);
+    let prev_world = surface_point(p, dp, fade, shp) - vec3f(drift.x, 0.0, drift.y);
+    o.now_clip = o.clip;
+    o.prev_clip = frame.view_proj * vec4f(prev_world, 1.0);
     return o;
+}
+
+// The surface's own screen motion at a fragment, uv (now − before).
+fn own_motion(in: WaterVsOut) -> vec2f {
+    let a = in.now_clip.xy / max(in.now_clip.w, 1e-6);
+    let b = in.prev_clip.xy / max(in.prev_clip.w, 1e-6);
+    return select(vec2f(0.0), (a - b) * vec2f(0.5, -0.5), water.prev.w > 0.5 && in.prev_clip.w > 1e-6);
 }
 
 fn flag(bit: u32) -> bool {
@@ -269,7 +305,14 @@ fn from_below(world: vec3f, n: vec3f, v: vec3f, uv: vec2f, water_depth: f32, e0:
 }
 
 @fragment
-fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
+fn fs_water(in: WaterVsOut, @builtin(front_facing) front: bool) -> WaterFsOut {
+    var o: WaterFsOut;
+    o.colour = water_colour(in, front);
+    o.motion = vec4f(own_motion(in), 1.0, 0.0);
+    return o;
+}
+
+fn water_colour(in: WaterVsOut, front: bool) -> vec4f {
     let cam = frame.camera_pos.xyz;
     let to_cam = cam - in.world;
     let dist = length(to_cam);

@@ -39,10 +39,22 @@ struct Water {
     // the decal map (water/decals): xy = world xz of texel (0, 0)'s corner, z = cell (m),
     // w = cells per side (0: no decals this frame)
     decals: vec4f,
+    // the surface one frame before, for its own motion (`water.surface`'s second target):
+    // xy = the swell's phase (cos, sin of ω(t − dt)), z = the sines' time then (relative to
+    // their epoch), w = 1 when the displacement's rows N..2N hold the previous frame (0: no
+    // motion)
+    prev: vec4f,
+    // xy = how far the waves' slope pattern drifts over the frame (m, world xz): their mean
+    // phase velocity × dt (`textures::pattern_drift`), zw unused
+    drift: vec4f,
 };
 
 @group(1) @binding(0) var<uniform> water: Water;
-@group(1) @binding(1) var displacement: texture_2d<f32>;   // Rgba32Float [λDx, h, λDz, J]
+// Rgba32Float [λDx, h, λDz, J], N × 2N: rows 0..N now, rows N..2N one frame before (the
+// frame at t − dt that floating objects' previous poses read; the surface's own motion).
+// Every reader wraps its rows modulo N, so only `sample_prev_displacement` sees the second.
+// (One texture, not two: GL's 16 texture units are all bound in `water.surface`.)
+@group(1) @binding(1) var displacement: texture_2d<f32>;
 @group(1) @binding(4) var foam_tex: texture_2d<f32>;       // Rgba8 mips, r = foam pattern
 @group(1) @binding(8) var repeat_sampler: sampler;
 // The wave field that floating objects push (water/interaction): [h, ∂h/∂x, ∂h/∂z] per cell,
@@ -70,6 +82,21 @@ fn interaction_at(p: vec2f) -> vec3f {
 
 fn sample_displacement(p: vec2f) -> vec4f {
     return displacement_bilinear(displacement, p, water.tile.x, water.tile.y);
+}
+
+// `sample_displacement` one frame before: the same bilinear lookup in rows N..2N.
+fn sample_prev_displacement(p: vec2f) -> vec4f {
+    let n = i32(water.tile.y);
+    let u = p / water.tile.x * water.tile.y;
+    let i0 = floor(u);
+    let f = u - i0;
+    let a = ((vec2i(i0) % n) + n) % n;
+    let b = (a + vec2i(1)) % n;
+    let t00 = textureLoad(displacement, vec2i(a.x, a.y + n), 0);
+    let t10 = textureLoad(displacement, vec2i(b.x, a.y + n), 0);
+    let t01 = textureLoad(displacement, vec2i(a.x, b.y + n), 0);
+    let t11 = textureLoad(displacement, vec2i(b.x, b.y + n), 0);
+    return mix(mix(t00, t10, f.x), mix(t01, t11, f.x), f.y);
 }
 
 // The displaced surface over the grid point `p` (world x, z): the FFT ocean's (or the sines')

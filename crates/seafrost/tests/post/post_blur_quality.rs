@@ -216,11 +216,12 @@ fn cost(
 
 /// Issue 12's rule for motion blur: on the island's default flight (30 fps, its own camera
 /// path) the blurred frame is never farther from `--motion-reference` (32 sub-frames) than the
-/// sharp frame (camera and object blur off), at 320×180, FLIP mean. Four times: a slow start
+/// sharp frame (camera and object blur off), at 320×180, FLIP mean. Six times: a slow start
 /// (7 s), the two slow stretches where the short blurs used to lose (25 and 95 s, before the
-/// gather's kernel took the bilinear taps' footprint back out) and the dive (65 s). The
-/// whole flight's table, 40 s among it, where the rule still fails by 0.9 %, is in
-/// docs/QUALITY.md.
+/// gather's kernel took the bilinear taps' footprint back out), the low pass over the
+/// shallows' foam where it lost until the water's own motion went into the velocity (40 s),
+/// the water close under the camera (55 s) and the dive (65 s). The whole flight's table is
+/// in docs/QUALITY.md.
 #[test]
 fn blur_never_moves_the_flight_away_from_the_reference() {
     let gpu = common::gpu();
@@ -229,7 +230,7 @@ fn blur_never_moves_the_flight_away_from_the_reference() {
         settings: base,
     } = seafrost::scene_file::island::island();
     let size = (320, 180);
-    for time in [7.0f32, 25.0, 65.0, 95.0] {
+    for time in [7.0f32, 25.0, 40.0, 55.0, 65.0, 95.0] {
         let shot = Shot {
             name: "flight",
             what: "the island's default flight",

@@ -170,6 +170,7 @@ fn taa_gpu_matches_the_cpu_twin() {
         id: &views[4],
         prev_velocity: &views[5],
         exposure: &exposure,
+        water_motion: None,
         history_out: &views[6],
         velocity_out: &views[7],
         output: &views[8],

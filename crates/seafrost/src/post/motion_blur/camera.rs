@@ -84,8 +84,12 @@ pub fn passes_for(len_px: f32, taps: u32, max_passes: u32) -> u32 {
 }
 
 /// Decide whether camera blur runs and how: `None` when the camera did not move (the
-/// effective previous view equals the current one) or the estimated blur is under
-/// `skip_below_px`. `proj` is the current projection, `near` the camera near plane.
+/// effective previous view equals the current one) or its estimated blur is under
+/// `skip_below_px`. When it runs, the plan's passes also cover the water's own motion,
+/// `water_px` (the longest blur it can make, [`super::effect::water_px`]; 0 without water).
+/// The water alone never starts it: with a still camera the water's motion blur moved frames
+/// away from `--motion-reference` (docs/QUALITY.md, "The water's own motion"). `proj` is the
+/// current projection, `near` the camera near plane.
 pub fn plan(
     s: &CameraBlurSettings,
     view: Mat4,
@@ -93,22 +97,24 @@ pub fn plan(
     proj: Mat4,
     near: f32,
     size: (u32, u32),
+    water_px: f32,
 ) -> Option<CameraPlan> {
-    if !s.enabled || s.shutter <= 0.0 || view == prev_view {
+    if !s.enabled || s.shutter <= 0.0 {
         return None;
     }
     let eff = effective_previous_view(view, prev_view, s.shutter);
+    let h = size.1 as f32;
+    let max_px = s.max_length * h;
     if eff == view {
         return None;
     }
-    let h = size.1 as f32;
     // Translation at the nearest depth that gets (half) blur.
     let d_min = (s.near_mask + 0.5 * s.mask_ramp).max(near * 2.0).max(1e-3);
-    let max_px = s.max_length * h;
-    let estimate_px = motion_px(view, eff, proj, h, d_min).min(max_px);
-    if !estimate_px.is_finite() || estimate_px < s.skip_below_px {
+    let camera_px = motion_px(view, eff, proj, h, d_min).min(max_px);
+    if !camera_px.is_finite() || camera_px < s.skip_below_px {
         return None;
     }
+    let estimate_px = camera_px.max(water_px.max(0.0)).min(max_px);
     let vp = proj * view;
     let reproj = proj * eff * vp.inverse();
     let passes = passes_for(estimate_px, s.samples, s.max_passes);
@@ -153,6 +159,7 @@ impl CameraBlur {
                 layout::storage(0, fs, true),
                 layout::texture(1, fs, d2, false),
                 layout::texture(2, fs, d2, false),
+                layout::texture(5, fs, d2, false),
             ],
         });
         let gather_layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -279,8 +286,14 @@ impl CameraBlur {
         near: f32,
         depth: &wgpu::TextureView,
         object_velocity: Option<&wgpu::TextureView>,
+        water_motion: Option<&wgpu::TextureView>,
     ) {
-        let u = self.uniform(s, plan, near, object_velocity.is_some(), 0);
+        let mut u = self.uniform(s, plan, near, object_velocity.is_some(), 0);
+        u.view[3] = if water_motion.is_some() {
+            s.shutter
+        } else {
+            0.0
+        };
         let buf = self.uniforms.write(gpu, 0, &u);
         let bg = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("post.camera_blur.velocity"),
@@ -298,6 +311,12 @@ impl CameraBlur {
                     binding: 2,
                     resource: wgpu::BindingResource::TextureView(
                         object_velocity.unwrap_or(&self.no_objects),
+                    ),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 5,
+                    resource: wgpu::BindingResource::TextureView(
+                        water_motion.unwrap_or(&self.no_objects),
                     ),
                 },
             ],
@@ -422,7 +441,7 @@ mod tests {
         let s = CameraBlurSettings::default();
         let proj = projection(60.0, 16.0 / 9.0, 0.1);
         let v = pose(Vec3::new(0.0, 2.0, 0.0), Vec3::new(0.0, 2.0, -10.0));
-        assert!(plan(&s, v, v, proj, 0.1, (1280, 720)).is_none());
+        assert!(plan(&s, v, v, proj, 0.1, (1280, 720), 0.0).is_none());
         // Yaw by a small, a medium and a large angle.
         let yaw = |deg: f32| {
             let d = Vec3::new(deg.to_radians().sin(), 0.0, -deg.to_radians().cos());
@@ -431,16 +450,26 @@ mod tests {
                 Vec3::new(0.0, 2.0, 0.0) + d * 10.0,
             )
         };
-        let tiny = plan(&s, v, yaw(0.001), proj, 0.1, (1280, 720));
+        let tiny = plan(&s, v, yaw(0.001), proj, 0.1, (1280, 720), 0.0);
         assert!(tiny.is_none(), "{tiny:?}");
-        let small = plan(&s, v, yaw(0.3), proj, 0.1, (1280, 720)).unwrap();
-        let medium = plan(&s, v, yaw(3.0), proj, 0.1, (1280, 720)).unwrap();
-        let large = plan(&s, v, yaw(20.0), proj, 0.1, (1280, 720)).unwrap();
+        let small = plan(&s, v, yaw(0.3), proj, 0.1, (1280, 720), 0.0).unwrap();
+        // The water's own motion never starts the blur, but when the camera's does, the
+        // passes cover the water's longer one too.
+        assert!(plan(&s, v, v, proj, 0.1, (1280, 720), 100.0).is_none());
+        assert!(plan(&s, v, yaw(0.001), proj, 0.1, (1280, 720), 100.0).is_none());
+        let with_water = plan(&s, v, yaw(0.3), proj, 0.1, (1280, 720), 100.0).unwrap();
+        assert_eq!(with_water.passes, 3, "{with_water:?}");
+        assert!(
+            (with_water.estimate_px - 100.0).abs() < 1e-3,
+            "{with_water:?}"
+        );
+        let medium = plan(&s, v, yaw(3.0), proj, 0.1, (1280, 720), 0.0).unwrap();
+        let large = plan(&s, v, yaw(20.0), proj, 0.1, (1280, 720), 0.0).unwrap();
         assert_eq!(small.passes, 1, "{small:?}");
         assert_eq!(medium.passes, 2, "{medium:?}");
         assert_eq!(large.passes, 3, "{large:?}");
         assert!(large.estimate_px <= s.max_length * 720.0 + 1e-3);
-        let clamped = plan(&s, v, yaw(80.0), proj, 0.1, (1280, 720)).unwrap();
+        let clamped = plan(&s, v, yaw(80.0), proj, 0.1, (1280, 720), 0.0).unwrap();
         assert!(
             (clamped.estimate_px - s.max_length * 720.0).abs() < 1e-3,
             "{clamped:?}"
@@ -455,6 +484,7 @@ mod tests {
             proj,
             0.1,
             (1280, 720),
+            0.0,
         )
         .unwrap();
         assert_eq!(
@@ -473,7 +503,7 @@ mod tests {
             shutter: 1.0,
             ..Default::default()
         };
-        let p = plan(&s, v, moved, proj, 0.1, (256, 256)).unwrap();
+        let p = plan(&s, v, moved, proj, 0.1, (256, 256), 0.0).unwrap();
         let c = p.reproj * glam::Vec4::new(0.3, -0.2, 0.0, 1.0);
         assert!(
             (c.x / c.w - 0.3).abs() < 1e-4 && (c.y / c.w + 0.2).abs() < 1e-4,

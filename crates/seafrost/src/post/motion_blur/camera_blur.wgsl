@@ -11,7 +11,8 @@ struct CameraBlurUniform {
     reproj: mat4x4f,
     // x near-mask distance (m), y mask ramp (m), z rotation override, w max blur length (px)
     mask: vec4f,
-    // x camera near plane (m), y 1 when object blur marks moving objects, z jitter, w unused
+    // x camera near plane (m), y 1 when object blur marks moving objects, z jitter,
+    // w the shutter when `water_motion` holds the water's own motion (0: none)
     view: vec4f,
     // x span of this pass (fraction of the blur vector), y taps, z pass index, w unused
     pass_: vec4f,
@@ -26,6 +27,9 @@ struct CameraBlurUniform {
 // Velocity pass inputs.
 @group(0) @binding(1) var depth_tex: texture_2d<f32>; // Depth32Float read as unfilterable float (GL has no textureLoad on depth)
 @group(0) @binding(2) var obj_vel: texture_2d<f32>;
+// The water surface's own screen motion over the frame (uv, now − before; water.surface's
+// second target), 0 where no water is seen.
+@group(0) @binding(5) var water_motion: texture_2d<f32>;
 // Gather inputs.
 @group(0) @binding(3) var cam_vel: texture_2d<f32>;
 @group(0) @binding(4) var src: texture_2d<f32>;
@@ -59,6 +63,9 @@ fn fs_velocity(in: FullscreenOut) -> @location(0) vec4f {
     let m = clamp((dist - near_mask) / max(cb.mask.y, 1e-4), 0.0, 1.0);
     let m_rot = select(0.0, mix(m, 1.0, cb.mask.z), beyond);
     var v = v_rot * m_rot + (v_all - v_rot) * m;
+    // The waves move the surface on their own: a shutter's worth of that motion on top of the
+    // camera's (the depth's reprojection moves the surface point as if it stood still).
+    v = v + textureLoad(water_motion, p, 0).xy * cb.view.w * select(0.0, 1.0, beyond);
     var pull = select(0.0, 1.0, beyond);
     // Moving objects get their full velocity from object blur; camera blur leaves them alone.
     if (cb.view.y > 0.5 && textureLoad(obj_vel, p, 0).w > 0.0) {

@@ -45,6 +45,32 @@ pub fn object_plan(
     Some(object::plan(os, est, h))
 }
 
+/// The water's own motion, for camera blur: `water.surface`'s motion target and how far its
+/// surface moved over the frame at most (m), at `sea_level`.
+#[derive(Clone, Copy)]
+pub struct WaterMotion<'a> {
+    pub view: &'a wgpu::TextureView,
+    pub step_m: f32,
+    pub sea_level: f32,
+}
+
+/// The longest blur (px) the water's own motion can make: its largest step over the shutter
+/// at the nearest the surface can be, the camera's height above it (at least the near plane
+/// and half a metre).
+pub fn water_px(ctx: &FrameContext, w: &WaterMotion, shutter: f32) -> f32 {
+    let v = &ctx.view;
+    let f_px = v.proj.y_axis.y * ctx.size.1 as f32 * 0.5;
+    let nearest = (v.position.y - w.sea_level).abs().max(v.near).max(0.5);
+    w.step_m * shutter * f_px / nearest
+}
+
+/// Motion blur's inputs: its two settings, and the water's motion when the frame has water.
+pub type MotionInputs<'a> = (
+    &'a CameraBlurSettings,
+    &'a ObjectBlurSettings,
+    Option<WaterMotion<'a>>,
+);
+
 /// What motion blur does this frame.
 pub struct MotionPlan {
     /// The drawables the object velocity pass draws.
@@ -53,19 +79,21 @@ pub struct MotionPlan {
     pub camera: Option<camera::CameraPlan>,
 }
 
-impl<'a> Effect<(&'a CameraBlurSettings, &'a ObjectBlurSettings)> for MotionBlur {
+impl<'a> Effect<MotionInputs<'a>> for MotionBlur {
     type Plan = MotionPlan;
 
     /// Nothing when both blurs are off, or nothing moves enough.
     fn plan(
         &mut self,
         ctx: &FrameContext,
-        &(cs, os): &(&'a CameraBlurSettings, &'a ObjectBlurSettings),
+        &(cs, os, water): &MotionInputs<'a>,
     ) -> Option<MotionPlan> {
         let moving = moving(ctx, os, cs.shutter);
         let object = object_plan(ctx, os, cs.shutter, &moving);
         let v = &ctx.view;
-        let camera = camera::plan(cs, v.view, v.prev_view, v.proj, v.near, ctx.size);
+        let water = water.filter(|_| cs.water);
+        let wpx = water.map_or(0.0, |w| water_px(ctx, &w, cs.shutter));
+        let camera = camera::plan(cs, v.view, v.prev_view, v.proj, v.near, ctx.size, wpx);
         (object.is_some() || camera.is_some()).then_some(MotionPlan {
             moving,
             object,
@@ -79,7 +107,7 @@ impl<'a> Effect<(&'a CameraBlurSettings, &'a ObjectBlurSettings)> for MotionBlur
         &mut self,
         ctx: &FrameContext,
         rec: &mut Recorder,
-        &(cs, os): &(&'a CameraBlurSettings, &'a ObjectBlurSettings),
+        &(cs, os, water): &MotionInputs<'a>,
         p: MotionPlan,
     ) {
         let g = ctx.gpu_scene;
@@ -107,6 +135,7 @@ impl<'a> Effect<(&'a CameraBlurSettings, &'a ObjectBlurSettings)> for MotionBlur
             p.object.as_ref(),
             rec.targets,
             ctx.view.near,
+            water.filter(|_| cs.water).map(|w| w.view),
         );
     }
 }

@@ -122,6 +122,11 @@ crate::settings_struct! {
         /// Per-pixel jitter of the taps, [0, 1], where they are more than a pixel apart (0 =
         /// taps at fixed offsets: banding). With a tap per pixel the taps are never jittered.
         pub jitter: f32 = 1.0 => "jitter", range(0.0, 1.0);
+        /// Blur the water by its own motion too (the waves' displacement between frames and
+        /// the drift of their slope pattern), not only by the camera's, wherever camera blur
+        /// runs. The water alone does not start it: with a still camera the water's blur
+        /// moved frames away from the reference (docs/QUALITY.md).
+        pub water: bool = true => "the water's own motion";
     }
 }
 
@@ -143,6 +148,7 @@ impl crate::schema::Panel for CameraBlurSettings {
                 "max_length",
                 "skip_below_px",
                 "jitter",
+                "water",
             ])],
         },
     ];
@@ -325,6 +331,7 @@ mod tests {
             max_length: 0.2,
             skip_below_px: 1.0,
             jitter: 0.5,
+            water: false,
         };
         let mut back = CameraBlurSettings::default();
         CameraBlurDesc::from_settings(&c).apply(&mut back);
@@ -405,6 +412,7 @@ impl MotionBlur {
         obj: Option<&object::ObjectPlan>,
         tg: &mut Targets,
         near: f32,
+        water_motion: Option<&wgpu::TextureView>,
     ) {
         let mut in_place = true;
         if let Some(cp) = cam {
@@ -419,6 +427,7 @@ impl MotionBlur {
                 near,
                 &tg.depth_view,
                 obj.map(|_| self.object.velocity_view()),
+                water_motion,
             );
             for k in 0..cp.passes {
                 let (src, dst) = tg.pair_views(Slot::Hdr).expect("the HDR pair");

@@ -13,8 +13,9 @@
 //!    colour (x / (1 + luma x), so a sun glint weighs like white and cannot smear), in YCoCg;
 //! 2. velocity dilation: the velocity of the nearest surface of the 3×3 (the largest
 //!    reversed-z depth). On objects (id ≠ 0) it is the prepass velocity (camera, objects,
-//!    skinned meshes); elsewhere (sky, water over no object) the camera's reprojection of the
-//!    depth;
+//!    skinned meshes); on the sky the camera's reprojection of the depth; on the water that
+//!    reprojection of its depth plus the waves' own screen motion (`water.surface`'s second
+//!    target, `Water::motion_view`), whatever lies under it;
 //! 3. the history, Catmull-Rom (4×4 texels) at `uv − velocity`, clipped (Playdead's clip toward the centre, not
 //!    a clamp) to the variance box mean ± `clip_gamma`·σ intersected with the min/max box;
 //! 4. history rejection: off screen, on a reset (first frame, a resize, a camera cut, TAA just
@@ -174,6 +175,8 @@ pub struct TaaViews<'a> {
     pub prev_velocity: &'a wgpu::TextureView,
     /// `post.exposure`'s state (`[multiplier, ...]`).
     pub exposure: &'a wgpu::Buffer,
+    /// The water's own motion and coverage (`Water::motion_view`), when the frame has water.
+    pub water_motion: Option<&'a wgpu::TextureView>,
     /// This resolve (linear HDR), the next frame's history.
     pub history_out: &'a wgpu::TextureView,
     pub velocity_out: &'a wgpu::TextureView,
@@ -209,6 +212,8 @@ pub struct Taa {
     /// The camera and the frame of the last resolve (a camera cut is a frame whose previous
     /// camera is not it).
     last_camera: Option<(CameraPose, u64)>,
+    /// Stand-in for the water's motion when the frame has none (zero: no water).
+    no_water: wgpu::TextureView,
 }
 
 /// The previous camera of a frame is not the camera of the last resolve: a cut (or a jump of
@@ -239,6 +244,7 @@ impl Taa {
                     util::layout::utexture(5, fs),
                     util::layout::texture(6, fs, d2, false),
                     util::layout::storage(7, fs, true),
+                    util::layout::texture(8, fs, d2, false),
                 ],
             });
         let pl = gpu
@@ -301,6 +307,12 @@ impl Taa {
             size,
             valid: false,
             last_camera: None,
+            no_water: util::solid_texture(
+                gpu,
+                "post.taa.no_water",
+                [0; 4],
+                wgpu::TextureFormat::Rgba8Unorm,
+            ),
         }
     }
 
@@ -338,6 +350,7 @@ impl Taa {
             tv(v.id),
             tv(v.prev_velocity),
             v.exposure.as_entire_binding(),
+            tv(v.water_motion.unwrap_or(&self.no_water)),
         ];
         let entries: Vec<wgpu::BindGroupEntry> = entries
             .into_iter()
@@ -408,6 +421,7 @@ impl Taa {
         rec: &mut Recorder,
         (aa, s, exposure): (&AntialiasingSettings, &TaaSettings, &ExposureSettings),
         exposure_state: &wgpu::Buffer,
+        water_motion: Option<&wgpu::TextureView>,
     ) -> bool {
         if aa.mode != Antialiasing::Taa || ctx.reference_subframe {
             self.valid = false;
@@ -436,6 +450,7 @@ impl Taa {
                 id: &tg.id_view,
                 prev_velocity: &self.velocity[old].view,
                 exposure: exposure_state,
+                water_motion,
                 history_out: &self.history[new].view,
                 velocity_out: &self.velocity[new].view,
                 output,

@@ -28,6 +28,9 @@ struct Taa {
 @group(0) @binding(5) var ids: texture_2d<u32>;
 @group(0) @binding(6) var prev_velocity: texture_2d<f32>;
 @group(0) @binding(7) var<storage, read> exposure_state: array<f32, 4>;
+// The water's own screen motion (xy, uv now − before) and coverage (z = 1 where the water is
+// seen); zero without water (water.surface's second target).
+@group(0) @binding(8) var water_motion: texture_2d<f32>;
 
 @vertex
 fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
@@ -121,9 +124,11 @@ fn resolve(n: array<vec3f, 9>, h: vec3f, alpha: f32, gamma: f32, c: vec3f) -> ve
 }
 
 // The pixel's screen motion (uv, now − before): the prepass velocity on objects, the camera's
-// reprojection of the depth elsewhere (sky, and water over no object).
+// reprojection of the depth elsewhere (sky), and on the water (which writes its depth) that
+// reprojection plus the waves' own motion, not the prepass velocity of what lies under it.
 fn motion(q: vec2i, d: f32) -> vec2f {
-    if (textureLoad(ids, q, 0).x != 0u) {
+    let wm = textureLoad(water_motion, q, 0);
+    if (textureLoad(ids, q, 0).x != 0u && wm.z < 0.5) {
         return textureLoad(velocity, q, 0).xy;
     }
     let uv = (vec2f(q) + 0.5) / u.params.xy;
@@ -132,7 +137,7 @@ fn motion(q: vec2i, d: f32) -> vec2f {
     if (pc.w <= 1e-6) {
         return vec2f(4.0); // behind the previous camera: no history
     }
-    return (ndc.xy - pc.xy / pc.w) * vec2f(0.5, -0.5);
+    return (ndc.xy - pc.xy / pc.w) * vec2f(0.5, -0.5) + wm.xy;
 }
 
 // The history at `uv`, Catmull-Rom over the 4×4 texels around it (a bilinear tap would blur
