@@ -13,9 +13,11 @@
 //!    colour (x / (1 + luma x), so a sun glint weighs like white and cannot smear), in YCoCg;
 //! 2. velocity dilation: the velocity of the nearest surface of the 3×3 (the largest
 //!    reversed-z depth). On objects (id ≠ 0) it is the prepass velocity (camera, objects,
-//!    skinned meshes); on the sky the camera's reprojection of the depth; on the water that
-//!    reprojection of its depth plus the waves' own screen motion (`water.surface`'s second
-//!    target, `Water::motion_view`), whatever lies under it;
+//!    skinned meshes), also under the water (what shows there is mostly the object,
+//!    refracted: measured nearer the reference than the water's own motion there); on the sky
+//!    the camera's reprojection of the depth; on the water over no object that reprojection
+//!    of its depth plus the waves' own screen motion (`water.surface`'s second target,
+//!    `Water::motion_view`);
 //! 3. the history, Catmull-Rom (4×4 texels) at `uv − velocity`, clipped (Playdead's clip toward the centre, not
 //!    a clamp) to the variance box mean ± `clip_gamma`·σ intersected with the min/max box;
 //! 4. history rejection: off screen, on a reset (first frame, a resize, a camera cut, TAA just

@@ -123,14 +123,15 @@ fn resolve(n: array<vec3f, 9>, h: vec3f, alpha: f32, gamma: f32, c: vec3f) -> ve
     return mix(hc, c, alpha);
 }
 
-// The pixel's screen motion (uv, now − before): the prepass velocity on objects, the camera's
-// reprojection of the depth elsewhere (sky), and on the water (which writes its depth) that
-// reprojection plus the waves' own motion, not the prepass velocity of what lies under it.
+// The pixel's screen motion (uv, now − before): the prepass velocity on objects (also under
+// the water: what shows there is mostly the object, refracted), the camera's reprojection of
+// the depth elsewhere: the sky, and the water over no object, which also moves by the waves'
+// own motion (`water_motion`, zero off the water).
 fn motion(q: vec2i, d: f32) -> vec2f {
-    let wm = textureLoad(water_motion, q, 0);
-    if (textureLoad(ids, q, 0).x != 0u && wm.z < 0.5) {
+    if (textureLoad(ids, q, 0).x != 0u) {
         return textureLoad(velocity, q, 0).xy;
     }
+    let wm = textureLoad(water_motion, q, 0);
     let uv = (vec2f(q) + 0.5) / u.params.xy;
     let ndc = vec4f(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, d, 1.0);
     let pc = u.reproject * ndc;
