@@ -52,7 +52,7 @@ impl FloorPass {
         );
         let target = texture("floor.target", U::RENDER_ATTACHMENT | U::COPY_SRC);
         let texels: Vec<u16> = (0..size.0 as u64 * size.1 as u64 * 4)
-            .map(|i| half_of((i % 1021) as f32 / 1021.0))
+            .map(|i| super::util::f32_to_half((i % 1021) as f32 / 1021.0))
             .collect();
         gpu.queue.write_texture(
             source.as_image_copy(),
@@ -197,27 +197,5 @@ impl FloorPass {
     /// The image the floor writes (a copy of the source).
     pub fn target(&self) -> &wgpu::Texture {
         &self.target
-    }
-}
-
-/// f32 to IEEE binary16 bits (truncated), for 0 and normal values in [2⁻¹⁴, 1]: the pattern.
-fn half_of(v: f32) -> u16 {
-    if v <= 0.0 {
-        return 0;
-    }
-    let b = v.to_bits();
-    let exp = ((b >> 23) & 0xff) as i32 - 127 + 15;
-    ((exp as u32) << 10 | ((b >> 13) & 0x3ff)) as u16
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn half_of_matches_the_readback_decoder() {
-        for v in [0.0f32, 1.0 / 1021.0, 0.25, 0.5, 0.999, 1.0] {
-            let h = super::half_of(v);
-            let back = super::super::readback::half_to_f32(h);
-            assert!((back - v).abs() <= v * 1e-3, "{v} -> {h:#x} -> {back}");
-        }
     }
 }

@@ -122,30 +122,9 @@ pub fn read_r32(gpu: &Gpu, texture: &wgpu::Texture) -> Result<Vec<u32>, GpuError
     Ok(bytemuck::cast_slice::<u8, u32>(&bytes).to_vec())
 }
 
-/// IEEE 754 binary16 to f32.
+/// IEEE 754 binary16 bits to f32 (the `half` crate).
 pub fn half_to_f32(h: u16) -> f32 {
-    let sign = ((h >> 15) & 1) as u32;
-    let exp = ((h >> 10) & 0x1f) as u32;
-    let mant = (h & 0x3ff) as u32;
-    let bits = if exp == 0 {
-        if mant == 0 {
-            sign << 31
-        } else {
-            // subnormal
-            let mut e = 127 - 15 + 1;
-            let mut m = mant;
-            while m & 0x400 == 0 {
-                m <<= 1;
-                e -= 1;
-            }
-            (sign << 31) | ((e as u32) << 23) | ((m & 0x3ff) << 13)
-        }
-    } else if exp == 31 {
-        (sign << 31) | (0xff << 23) | (mant << 13)
-    } else {
-        (sign << 31) | ((exp + 127 - 15) << 23) | (mant << 13)
-    };
-    f32::from_bits(bits)
+    half::f16::from_bits(h).to_f32()
 }
 
 /// Read the first `count` floats of a buffer that has `COPY_SRC` usage.

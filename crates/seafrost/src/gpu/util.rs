@@ -74,34 +74,9 @@ pub fn solid_texture(
     tex.create_view(&wgpu::TextureViewDescriptor::default())
 }
 
-/// f32 to IEEE binary16 (round to nearest even), for uploads.
+/// f32 to IEEE binary16 bits (round to nearest even, the `half` crate), for uploads.
 pub fn f32_to_half(v: f32) -> u16 {
-    let b = v.to_bits();
-    let sign = ((b >> 16) & 0x8000) as u16;
-    let exp = ((b >> 23) & 0xff) as i32;
-    let mant = b & 0x7f_ffff;
-    if exp == 255 {
-        return sign | 0x7c00 | if mant != 0 { 0x200 } else { 0 };
-    }
-    let e = exp - 127 + 15;
-    if e >= 31 {
-        return sign | 0x7c00;
-    }
-    if e <= 0 {
-        if e < -10 {
-            return sign;
-        }
-        let m = (mant | 0x80_0000) >> (1 - e);
-        let round = (m >> 12) & 1;
-        return sign | ((m >> 13) as u16 + round as u16);
-    }
-    let m = mant >> 13;
-    let rest = mant & 0x1fff;
-    let mut h = sign as u32 | ((e as u32) << 10) | m;
-    if rest > 0x1000 || (rest == 0x1000 && (m & 1) == 1) {
-        h += 1;
-    }
-    h as u16
+    half::f16::from_f32(v).to_bits()
 }
 
 /// A 2D render target.

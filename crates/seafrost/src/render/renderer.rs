@@ -291,6 +291,13 @@ impl Renderer {
         self.effects.water.as_ref()?.water.motion_texture()
     }
 
+    /// The scene object drawn with object id `id` (the id target's value: the drawable's
+    /// index + 1; 0 is the sky), if that drawable is an object.
+    pub fn object_of_id(&self, id: u32) -> Option<usize> {
+        let i = (id as usize).checked_sub(1)?;
+        self.gpu_scene.drawables.get(i)?.object
+    }
+
     /// The particle system (its live count and the spray's births, for tests).
     pub fn particles(&self) -> &crate::particles::Particles {
         &self.effects.particles

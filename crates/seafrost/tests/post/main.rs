@@ -25,3 +25,4 @@ mod post_shafts_accumulation;
 mod post_shafts_behind;
 mod scopes;
 mod taa;
+mod taa_ghost;

@@ -145,41 +145,6 @@ impl GradeUniforms {
     }
 }
 
-/// f32 to IEEE binary16, rounding to nearest even (finite inputs of LUT range).
-pub(crate) fn f32_to_f16(v: f32) -> u16 {
-    let bits = v.to_bits();
-    let sign = ((bits >> 16) & 0x8000) as u16;
-    let exp = ((bits >> 23) & 0xff) as i32;
-    let mant = bits & 0x7f_ffff;
-    if exp == 0xff {
-        return sign | 0x7c00 | if mant != 0 { 0x200 } else { 0 };
-    }
-    let e = exp - 127 + 15;
-    if e >= 0x1f {
-        return sign | 0x7c00;
-    }
-    if e <= 0 {
-        if e < -10 {
-            return sign;
-        }
-        let m = mant | 0x80_0000;
-        let shift = (14 - e) as u32;
-        let half = 1u32 << (shift - 1);
-        let rest = m & ((1u32 << shift) - 1);
-        let mut r = m >> shift;
-        if rest > half || (rest == half && (r & 1) == 1) {
-            r += 1;
-        }
-        return sign | r as u16;
-    }
-    let mut r = ((e as u32) << 10) | (mant >> 13);
-    let rest = mant & 0x1fff;
-    if rest > 0x1000 || (rest == 0x1000 && (r & 1) == 1) {
-        r += 1; // may carry into the exponent, which is right (and reaches inf at the top)
-    }
-    sign | r as u16
-}
-
 /// The grading pass. Pipelines, layouts and the uniform buffer are created once; the LUT
 /// textures when the look's LUT changes; a bind group per input view (a few are cached).
 pub struct GradePass {
@@ -510,7 +475,7 @@ fn upload_lut(gpu: &Gpu, cube: Option<&Cube>) -> (wgpu::Texture, wgpu::Texture) 
         table
             .iter()
             .flat_map(|v| [v[0], v[1], v[2], 1.0])
-            .flat_map(|x| f32_to_f16(x).to_le_bytes())
+            .flat_map(|x| crate::gpu::util::f32_to_half(x).to_le_bytes())
             .collect()
     } else {
         table
@@ -657,9 +622,9 @@ mod tests {
             0.999_9,
             1.0 / 3.0,
         ] {
-            let h = half_to_f32(f32_to_f16(v));
+            let h = half_to_f32(crate::gpu::util::f32_to_half(v));
             assert!((h - v).abs() <= v.abs() / 2048.0 + 6e-8, "{v} -> {h}");
         }
-        assert_eq!(f32_to_f16(1.0), 0x3c00);
+        assert_eq!(crate::gpu::util::f32_to_half(1.0), 0x3c00);
     }
 }
