@@ -34,6 +34,9 @@ pub enum Slot {
     WaterCopies,
     /// Object-blur velocity, mask and dilation targets.
     ObjectVelocity,
+    /// The particles' coverage of each pixel (`particles.draw`'s second target, TAA's
+    /// reactive mask).
+    ParticleCoverage,
     /// The tonemapped image before grading (ping-pong pair).
     Ldr,
     /// The display-referred output (ping-pong pair).

@@ -122,8 +122,15 @@ fn sprite_alpha(sprite: f32, q: vec2f, r: f32) -> f32 {
     return clamp(blob * (0.55 + 0.9 * n), 0.0, 1.0) * sqrt(blob);
 }
 
+struct SpriteOut {
+    @location(0) colour: vec4f,
+    // the sprite's alpha: blended as src + dst (1 − src), the union of the sprites' coverage
+    // (particles/coverage.rs, TAA's reactive mask)
+    @location(1) coverage: vec4f,
+};
+
 @fragment
-fn fs_sprite(in: VsOut) -> @location(0) vec4f {
+fn fs_sprite(in: VsOut) -> SpriteOut {
     let px = vec2i(in.clip.xy);
     let d = textureLoad(depth_tex, px, 0).r;
     let scene = linear_depth(d, frame.fog.z);
@@ -148,5 +155,8 @@ fn fs_sprite(in: VsOut) -> @location(0) vec4f {
     // goes to 0 in the blend, so the sum is the same formula).
     let f = fog_amount(in.world);
     c = mix(c, fog_color(in.world) * frame.sun_color.w * lit, f);
-    return vec4f(c * alpha, alpha);
+    var o: SpriteOut;
+    o.colour = vec4f(c * alpha, alpha);
+    o.coverage = vec4f(alpha);
+    return o;
 }

@@ -39,7 +39,10 @@
 //! when no particle can be alive (none born within a lifetime). The counter `particles_live`
 //! is the GPU's count, read back without stalling (a frame or two late).
 
+pub mod coverage;
 pub mod cpu;
+mod order;
+pub use order::draw_order;
 mod readback;
 pub mod sort;
 pub mod spray;
@@ -264,6 +267,8 @@ pub struct Particles {
     fed: Vec<(u64, Option<u64>)>,
     /// This frame's bursts of every fed emitter ([`spray::BurstGpu`], [`spray::MAX_BURSTS`]).
     burst_buf: wgpu::Buffer,
+    /// The draw's second target, the particles' coverage (TAA's reactive mask).
+    pub coverage: coverage::Coverage,
 }
 
 /// The indirect draws' arguments at the start of a frame, one per emitter: 6 vertices, no
@@ -346,18 +351,28 @@ impl Particles {
                     module: &draw_module,
                     entry_point: Some("fs_sprite"),
                     compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: HDR_FORMAT,
-                        blend: Some(wgpu::BlendState {
-                            color,
-                            alpha: wgpu::BlendComponent {
-                                src_factor: wgpu::BlendFactor::Zero,
-                                dst_factor: wgpu::BlendFactor::One,
-                                operation: wgpu::BlendOperation::Add,
-                            },
+                    targets: &[
+                        Some(wgpu::ColorTargetState {
+                            format: HDR_FORMAT,
+                            blend: Some(wgpu::BlendState {
+                                color,
+                                alpha: wgpu::BlendComponent {
+                                    src_factor: wgpu::BlendFactor::Zero,
+                                    dst_factor: wgpu::BlendFactor::One,
+                                    operation: wgpu::BlendOperation::Add,
+                                },
+                            }),
+                            write_mask: wgpu::ColorWrites::ALL,
                         }),
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
+                        Some(wgpu::ColorTargetState {
+                            format: coverage::COVERAGE_FORMAT,
+                            blend: Some(wgpu::BlendState {
+                                color: coverage::COVERAGE_BLEND,
+                                alpha: coverage::COVERAGE_BLEND,
+                            }),
+                            write_mask: wgpu::ColorWrites::ALL,
+                        }),
+                    ],
                 }),
                 multiview_mask: None,
                 cache: None,
@@ -460,6 +475,7 @@ impl Particles {
             feeds: Vec::new(),
             fed: Vec::new(),
             burst_buf,
+            coverage: Default::default(),
         }
     }
 
@@ -781,7 +797,7 @@ impl Particles {
         gpu: &Gpu,
         encoder: &mut wgpu::CommandEncoder,
         frame_bind: &wgpu::BindGroup,
-        color: &wgpu::TextureView,
+        (color, covered): (&wgpu::TextureView, &wgpu::TextureView),
         depth: &wgpu::TextureView,
         camera: glam::Vec3,
     ) -> u32 {
@@ -793,15 +809,26 @@ impl Particles {
         });
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some(names::PARTICLES_DRAW),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: color,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
+            color_attachments: &[
+                Some(wgpu::RenderPassColorAttachment {
+                    view: color,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Load,
+                        store: wgpu::StoreOp::Store,
+                    },
+                }),
+                Some(wgpu::RenderPassColorAttachment {
+                    view: covered,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        store: wgpu::StoreOp::Store,
+                    },
+                }),
+            ],
             depth_stencil_attachment: None,
             timestamp_writes: None,
             occlusion_query_set: None,
@@ -839,19 +866,23 @@ impl Particles {
         calls
     }
 
-    /// `particles.draw`: into the current HDR colour over the Depth target; false when no
-    /// particle can be alive.
-    pub fn record_draw(&self, ctx: &FrameContext, rec: &mut Recorder) -> bool {
+    /// `particles.draw`: into the current HDR colour over the Depth target, and their
+    /// coverage ([`coverage`]); false when no particle can be alive.
+    pub fn record_draw(&mut self, ctx: &FrameContext, rec: &mut Recorder) -> bool {
         if self.sized.is_none() || !self.may_draw {
+            self.coverage.skip();
             return false;
         }
         let live = self.live().unwrap_or(0) as u64;
+        let mut cov = std::mem::take(&mut self.coverage);
+        let covered = cov.begin(ctx.gpu, ctx.size);
+        let this = &*self;
         rec.scope(names::PARTICLES_DRAW, |enc, stats, tg| {
-            let calls = self.draw(
+            let calls = this.draw(
                 ctx.gpu,
                 enc,
                 ctx.gpu_scene.frame_bind(),
-                tg.hdr_current(),
+                (tg.hdr_current(), covered),
                 &tg.depth_view,
                 ctx.view.position,
             );
@@ -861,6 +892,7 @@ impl Particles {
             }
             stats.pass(names::PARTICLES_DRAW).triangles = 2 * live;
         });
+        self.coverage = cov;
         true
     }
 
@@ -868,23 +900,6 @@ impl Particles {
     pub fn after_submit(&mut self) {
         self.readback.after_submit();
     }
-}
-
-/// The order of the emitters' draws seen from `camera`: the additive ones (in scene order:
-/// their sum does not depend on it), then the alpha-blended ones back to front by the
-/// distance of their emitter's position. Each with whether it blends by alpha.
-pub fn draw_order(emitters: &[Emitter], camera: glam::Vec3) -> Vec<(usize, bool)> {
-    let mut additive: Vec<(usize, bool)> = Vec::new();
-    let mut alpha: Vec<(usize, f32)> = Vec::new();
-    for (i, e) in emitters.iter().enumerate() {
-        match e.blend {
-            Blend::Additive => additive.push((i, false)),
-            Blend::Alpha => alpha.push((i, camera.distance(glam::Vec3::from(e.position)))),
-        }
-    }
-    alpha.sort_by(|a, b| b.1.total_cmp(&a.1));
-    additive.extend(alpha.into_iter().map(|(i, _)| (i, true)));
-    additive
 }
 
 fn entry(binding: u32, resource: wgpu::BindingResource<'_>) -> wgpu::BindGroupEntry<'_> {
@@ -937,32 +952,6 @@ mod tests {
             panic!("{e}");
         }
         compose_module(names::PARTICLES_DRAW, DRAW_WGSL).unwrap();
-    }
-
-    #[test]
-    fn alpha_emitters_are_drawn_back_to_front() {
-        let at = |x: f32, blend| Emitter {
-            position: [x, 0.0, 0.0],
-            blend,
-            ..Default::default()
-        };
-        let es = [
-            at(5.0, Blend::Alpha),
-            at(50.0, Blend::Additive),
-            at(20.0, Blend::Alpha),
-            at(-40.0, Blend::Alpha),
-            at(1.0, Blend::Additive),
-        ];
-        let order = draw_order(&es, glam::Vec3::ZERO);
-        assert_eq!(
-            order,
-            vec![(1, false), (4, false), (3, true), (2, true), (0, true)]
-        );
-        let order = draw_order(&es, glam::Vec3::new(30.0, 0.0, 0.0));
-        assert_eq!(
-            order,
-            vec![(1, false), (4, false), (3, true), (0, true), (2, true)]
-        );
     }
 
     #[test]

@@ -62,16 +62,16 @@ pub const FRAME: &[Node] = &[
         |e, _, c, r| e.water.as_ref().is_some_and(|w| w.water.record_rollers(c, r))),
     node(names::WATER_VISIBILITY, &[Depth, WaterCopies], &[WaterCopies],
         |e, _, c, r| e.water.as_mut().is_some_and(|w| w.record_visibility(c, r))),
-    node(names::PARTICLES_DRAW, &[Hdr, Depth, ShadowMaps, SkyLut], &[Hdr], |e, _, c, r| e.particles.record_draw(c, r)),
+    node(names::PARTICLES_DRAW, &[Hdr, Depth, ShadowMaps, SkyLut], &[Hdr, ParticleCoverage], |e, _, c, r| e.particles.record_draw(c, r)),
     node(names::UNDERWATER, &[Hdr, Depth], &[Hdr], |e, s, c, r| e.record_underwater(c, r, &s.underwater)),
     node(names::TRANSPARENT, &[Depth, ShadowMaps, SkyLut], &[Hdr], |e, _, c, r| {
         let side = if e.water.is_some() { Side::Near } else { Side::All };
         e.transparent.as_ref().is_some_and(|t| t.record(c, r, side))
     }),
     node(names::GOD_RAYS, &[Depth], &[Hdr], |e, s, c, r| e.record_god_rays(c, r, &s.underwater)),
-    node(names::TAA, &[Hdr, Depth, Id, Velocity, WaterCopies], &[Hdr],
+    node(names::TAA, &[Hdr, Depth, Id, Velocity, WaterCopies, ParticleCoverage], &[Hdr],
         |e, s, c, r| e.taa.record(c, r, (&s.antialiasing, &s.taa, &s.exposure), e.finish.exposure.buffer(),
-            water_motion(e.water.as_ref()).map(|w| w.view))),
+            (water_motion(e.water.as_ref()).map(|w| w.view), e.particles.coverage.view()))),
     node(names::MOTION_BLUR, &[Hdr, Depth, Id, Skinned, WaterCopies], &[Hdr, ObjectVelocity],
         |e, s, c, r| effect::run(&mut e.motion_blur, c, r, &(&s.camera_blur, &s.object_blur, water_motion(e.water.as_ref())))),
     node(names::SUN_SHAFTS, &[Hdr, Depth], &[Hdr], |e, s, c, r| effect::run(&mut e.sun_shafts, c, r, &s.sun_shafts)),

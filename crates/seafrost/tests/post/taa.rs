@@ -77,7 +77,8 @@ fn upload_hdr(gpu: &Gpu, (w, h): (u32, u32), rgb: &[[f32; 3]]) -> (wgpu::Texture
 
 /// The resolve and the sharpening of a synthetic 12×8 frame (noise with a few hot pixels, a
 /// history that is partly far outside the neighbourhood; depth 0.5, ids 1, velocities 0, the
-/// auto exposure's state 0.8) match the CPU twin within 0.5 % (f16 targets).
+/// auto exposure's state 0.8, the particles' coverage 0, 0, ½, 1 in turn for the reactive
+/// mask) match the CPU twin within 0.5 % (f16 targets).
 #[test]
 fn taa_gpu_matches_the_cpu_twin() {
     let gpu = common::gpu();
@@ -122,6 +123,23 @@ fn taa_gpu_matches_the_cpu_twin() {
         },
         ids.size(),
     );
+    // The particles' coverage: none, none, half, whole (the reactive mask).
+    let cov8: Vec<u8> = (0..n).map(|i| [0u8, 0, 128, 255][i % 4]).collect();
+    let coverage = mk(
+        "coverage",
+        wgpu::TextureFormat::R8Unorm,
+        wgpu::TextureUsages::COPY_DST,
+    );
+    gpu.queue.write_texture(
+        coverage.as_image_copy(),
+        &cov8,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(w),
+            rows_per_image: Some(h),
+        },
+        coverage.size(),
+    );
     let exposure = util::storage_buffer(&gpu, "exposure", 16);
     gpu.queue
         .write_buffer(&exposure, 0, bytemuck::cast_slice(&[0.8f32, 0.0, 0.0, 0.0]));
@@ -161,6 +179,7 @@ fn taa_gpu_matches_the_cpu_twin() {
         view(&history_out),
         view(&velocity_out),
         view(&output),
+        view(&coverage),
     ];
     let tv = TaaViews {
         current: &views[0],
@@ -171,6 +190,7 @@ fn taa_gpu_matches_the_cpu_twin() {
         prev_velocity: &views[5],
         exposure: &exposure,
         water_motion: None,
+        coverage: Some(&views[9]),
         history_out: &views[6],
         velocity_out: &views[7],
         output: &views[8],
@@ -184,11 +204,16 @@ fn taa_gpu_matches_the_cpu_twin() {
     let resolved: Vec<[f32; 3]> = (0..n as i32)
         .map(|i| {
             let p = (i % w as i32, i / w as i32);
+            let cov = cov8[i as usize] as f32 / 255.0;
             cpu::resolve_still(
                 &cur_img,
                 &hist_img,
                 p,
-                (s.blend, s.clip_gamma, e),
+                (
+                    cpu::reactive_alpha(s.blend, cov, s.reactive),
+                    s.clip_gamma,
+                    e,
+                ),
                 (jitter, s.filter_k),
             )
         })

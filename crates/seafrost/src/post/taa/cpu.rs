@@ -104,6 +104,13 @@ impl Image {
     }
 }
 
+/// The current frame's weight `alpha` raised where the particles cover `coverage` of the
+/// pixel, by the reactive mask's `strength` (`taa.wgsl`, after the disocclusion test).
+pub fn reactive_alpha(alpha: f32, coverage: f32, strength: f32) -> f32 {
+    let r = (coverage * strength).clamp(0.0, 1.0);
+    alpha + (1.0 - alpha) * r
+}
+
 /// The resolve of pixel (x, y) with the history read at the same pixel (no motion, no
 /// disocclusion): linear HDR in and out, exposure `e`, this frame's `jitter` and the
 /// reconstruction's falloff `k`.

@@ -24,7 +24,9 @@
 //!    switched on), and on disocclusion — the velocity stored with the history where it is
 //!    read differs from this pixel's by more than `reject_px` + ¼ of its speed (a background
 //!    pixel uncovered behind a moving object finds the object's velocity there) — the current
-//!    frame's weight goes to 1;
+//!    frame's weight goes to 1; and the reactive mask: where the particles cover the pixel
+//!    (`particles::coverage`, they have no velocity) the weight goes toward 1 with their
+//!    coverage × `reactive`;
 //! 5. blend: the current frame weighs `blend` (0.1: an exponential history of ~10 frames).
 //!
 //! The history (linear HDR, `Rgba16Float`) and the velocity it was resolved with (`Rg16Float`)
@@ -81,6 +83,11 @@ crate::settings_struct! {
         /// Disocclusion threshold: the velocity difference (pixels), plus ¼ of the pixel's
         /// speed, above which the history is dropped, [0.1, 16].
         pub reject_px: f32 = 1.0 => "disocclusion threshold (px)", range(0.1, 16.0);
+        /// Reactive mask, [0, 1]: how far the particles' coverage of a pixel
+        /// (`particles.draw`'s second target) raises the current frame's weight toward 1.
+        /// Particles have no velocity, so their history would be smeared (Unreal's
+        /// responsive AA, FSR 2's reactive mask); 0: off.
+        pub reactive: f32 = 1.0 => "reactive mask (particles)", range(0.0, 1.0);
     }
 }
 
@@ -94,6 +101,7 @@ impl crate::schema::Panel for TaaSettings {
         "clip_gamma",
         "filter_k",
         "reject_px",
+        "reactive",
     ])];
 }
 
@@ -145,6 +153,8 @@ pub struct TaaUniform {
     pub params3: [f32; 4],
     /// Clip space now to clip space one frame before (the camera's motion).
     pub reproject: [[f32; 4]; 4],
+    /// The reactive mask's strength, then unused.
+    pub params4: [f32; 4],
 }
 
 impl TaaUniform {
@@ -160,6 +170,7 @@ impl TaaUniform {
             ],
             params3: [s.clip_gamma, 0.0, 0.0, s.filter_k],
             reproject: Mat4::IDENTITY.to_cols_array_2d(),
+            params4: [s.reactive, 0.0, 0.0, 0.0],
         }
     }
 }
@@ -179,6 +190,8 @@ pub struct TaaViews<'a> {
     pub exposure: &'a wgpu::Buffer,
     /// The water's own motion and coverage (`Water::motion_view`), when the frame has water.
     pub water_motion: Option<&'a wgpu::TextureView>,
+    /// The particles' coverage (`Particles::coverage_view`), when particles were drawn.
+    pub coverage: Option<&'a wgpu::TextureView>,
     /// This resolve (linear HDR), the next frame's history.
     pub history_out: &'a wgpu::TextureView,
     pub velocity_out: &'a wgpu::TextureView,
@@ -214,7 +227,8 @@ pub struct Taa {
     /// The camera and the frame of the last resolve (a camera cut is a frame whose previous
     /// camera is not it).
     last_camera: Option<(CameraPose, u64)>,
-    /// Stand-in for the water's motion when the frame has none (zero: no water).
+    /// Stand-in for the water's motion and the particles' coverage when the frame has none
+    /// (zero).
     no_water: wgpu::TextureView,
 }
 
@@ -247,6 +261,7 @@ impl Taa {
                     util::layout::texture(6, fs, d2, false),
                     util::layout::storage(7, fs, true),
                     util::layout::texture(8, fs, d2, false),
+                    util::layout::texture(9, fs, d2, false),
                 ],
             });
         let pl = gpu
@@ -353,6 +368,7 @@ impl Taa {
             tv(v.prev_velocity),
             v.exposure.as_entire_binding(),
             tv(v.water_motion.unwrap_or(&self.no_water)),
+            tv(v.coverage.unwrap_or(&self.no_water)),
         ];
         let entries: Vec<wgpu::BindGroupEntry> = entries
             .into_iter()
@@ -423,7 +439,7 @@ impl Taa {
         rec: &mut Recorder,
         (aa, s, exposure): (&AntialiasingSettings, &TaaSettings, &ExposureSettings),
         exposure_state: &wgpu::Buffer,
-        water_motion: Option<&wgpu::TextureView>,
+        (water_motion, coverage): (Option<&wgpu::TextureView>, Option<&wgpu::TextureView>),
     ) -> bool {
         if aa.mode != Antialiasing::Taa || ctx.reference_subframe {
             self.valid = false;
@@ -453,6 +469,7 @@ impl Taa {
                 prev_velocity: &self.velocity[old].view,
                 exposure: exposure_state,
                 water_motion,
+                coverage,
                 history_out: &self.history[new].view,
                 velocity_out: &self.velocity[new].view,
                 output,
@@ -481,7 +498,8 @@ mod tests {
             params,
             params2,
             params3,
-            reproject
+            reproject,
+            params4
         });
         if let Err(e) = check_layout(&m, "Taa", rust) {
             panic!("{e}");

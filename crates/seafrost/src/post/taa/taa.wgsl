@@ -18,6 +18,9 @@ struct Taa {
     params3: vec4f,
     // Clip space now -> clip space one frame before (the camera's motion, same jitter).
     reproject: mat4x4f,
+    // x = the reactive mask's strength (the particles' coverage raises the current frame's
+    // weight toward 1), yzw unused
+    params4: vec4f,
 };
 
 @group(0) @binding(0) var<uniform> u: Taa;
@@ -31,6 +34,9 @@ struct Taa {
 // The water's own screen motion (xy, uv now − before) and coverage (z = 1 where the water is
 // seen); zero without water (water.surface's second target).
 @group(0) @binding(8) var water_motion: texture_2d<f32>;
+// The particles' coverage of each pixel, 1 − Π(1 − α) (particles.draw's second target, r);
+// zero without particles: the reactive mask.
+@group(0) @binding(9) var coverage: texture_2d<f32>;
 
 @vertex
 fn vs_fullscreen(@builtin(vertex_index) i: u32) -> FullscreenOut {
@@ -211,6 +217,9 @@ fn fs_resolve(in: FullscreenOut) -> ResolveOut {
         let dv = length((v - pv) * sizef);
         let thr = u.params2.y + 0.25 * length(v * sizef);
         alpha = mix(alpha, 1.0, clamp((dv - thr) / thr, 0.0, 1.0));
+        // Reactive mask: particles have no velocity (their history lies where they were not),
+        // so where they cover the pixel the current frame takes over.
+        alpha = mix(alpha, 1.0, clamp(textureLoad(coverage, p, 0).r * u.params4.x, 0.0, 1.0));
     }
     let r = resolve(n, h, alpha, u.params3.x, c);
     var o: ResolveOut;
