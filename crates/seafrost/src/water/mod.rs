@@ -173,12 +173,12 @@ impl Water {
             contents: bytemuck::cast_slice(&idx),
             usage: wgpu::BufferUsages::INDEX,
         });
-        let tex = |label, format, mips| {
+        let tex = |label, format, mips, rows| {
             d.create_texture(&wgpu::TextureDescriptor {
                 label: Some(label),
                 size: wgpu::Extent3d {
                     width: n,
-                    height: n,
+                    height: rows,
                     depth_or_array_layers: 1,
                 },
                 mip_level_count: mips,
@@ -190,22 +190,14 @@ impl Water {
             })
         };
         // N × 2N: this frame's displacement in rows 0..N, the previous frame's below.
-        let displacement = d.create_texture(&wgpu::TextureDescriptor {
-            label: Some("water.displacement"),
-            size: wgpu::Extent3d {
-                width: n,
-                height: 2 * n,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba32Float,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        });
+        let displacement = tex(
+            "water.displacement",
+            wgpu::TextureFormat::Rgba32Float,
+            1,
+            2 * n,
+        );
         let mips = 32 - n.leading_zeros();
-        let surface = tex("water.surface", wgpu::TextureFormat::Rgba16Float, mips);
+        let surface = tex("water.surface", wgpu::TextureFormat::Rgba16Float, mips, n);
         let detail_view = textures::detail_normals(gpu, &settings.ocean)?;
         let foam_view = textures::foam(gpu);
         let fs = wgpu::ShaderStages::FRAGMENT;

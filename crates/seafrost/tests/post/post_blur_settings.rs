@@ -93,4 +93,5 @@ fn unknown_keys_and_wrong_types_are_located_errors() {
         "samples =",
         &[],
     );
+    expect_error("[render.camera_blur]\nwater = 1.0\n", "water =", &[]);
 }

@@ -77,6 +77,12 @@ fn bad_modes_and_values_are_located() {
         m.contains("antialiasing.subpix = 2 is out of range [0, 1]"),
         "{m}"
     );
+    let (line, m) = error("\n[render.taa]\nblend = 0.2\nreactive = 1.5\n");
+    assert_eq!(line, 4, "{m}");
+    assert!(
+        m.contains("taa.reactive = 1.5 is out of range [0, 1]"),
+        "{m}"
+    );
     let (_, m) = error("\n[render.antialiasing]\nradius = 1.0\n");
     assert!(m.contains("unknown field `radius`"), "{m}");
 }
