@@ -189,3 +189,44 @@ fn a_body_floats_on_the_water_around_its_own_hollow() {
         }
     }
 }
+
+/// The row-wise step ([`Field::step`]) gives the cell-by-cell one's floats to the bit
+/// ([`Field::step_naive`], the order interaction.wgsl sums in), with pushers near and over
+/// the edges and grid moves of 0, 1 and 9 cells (more than the kernel's radius) either way.
+#[test]
+fn the_row_wise_step_is_the_cell_by_cell_one_to_the_bit() {
+    for radius in [2u32, 6] {
+        let s = InteractionSettings {
+            cells: 48,
+            taps: radius,
+            ..Default::default()
+        };
+        let n = s.grid_cells();
+        let t = taps(s.taps);
+        let mut a = Field::new(n);
+        for (k, c) in a.cells.iter_mut().enumerate() {
+            let x = k as f32 * 0.37;
+            *c = [0.05 * x.sin(), 0.04 * (1.3 * x).cos()];
+        }
+        let mut b = a.clone();
+        let shifts = [[0, 0], [1, 0], [0, -1], [-9, 4], [3, 9], [60, 0], [0, 0]];
+        for (k, &shift) in shifts.iter().enumerate() {
+            let x = 5.0 + 7.3 * k as f32;
+            let pushers = [
+                [x, 20.0, 1.5, 12.0],
+                [-2.0, 47.5, 2.2, 12.0],
+                [30.0, x, 1.6, -3.0],
+            ];
+            let p = StepParams::new(&s, t.len(), shift, &pushers);
+            a.step(&t, &p);
+            b.step_naive(&t, &p);
+            for (i, (u, v)) in a.cells.iter().zip(&b.cells).enumerate() {
+                assert!(
+                    u[0].to_bits() == v[0].to_bits() && u[1].to_bits() == v[1].to_bits(),
+                    "radius {radius}, step {k}, cell {i}: {u:?} against {v:?}"
+                );
+            }
+        }
+        assert!(a.max_abs() > 1e-3, "the field is not trivially zero");
+    }
+}

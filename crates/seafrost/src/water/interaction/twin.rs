@@ -107,12 +107,23 @@ pub fn mean_correction(pushers: &[[f32; 4]], n: i32) -> f32 {
 }
 
 /// The field: two time levels of `n`² heights (row-major, x fastest), m.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Field {
     pub n: usize,
     /// [h, h one step before] per cell: the GPU buffer's layout.
     pub cells: Vec<[f32; 2]>,
     scratch: Vec<[f32; 2]>,
+    /// The step's work buffers: the old heights padded by the kernel's radius on every side
+    /// (zeros outside the old grid), and the convolution and force per cell.
+    padded: Vec<f32>,
+    conv: Vec<f32>,
+    force: Vec<f32>,
+}
+
+impl PartialEq for Field {
+    fn eq(&self, o: &Field) -> bool {
+        self.n == o.n && self.cells == o.cells
+    }
 }
 
 impl Field {
@@ -121,6 +132,9 @@ impl Field {
             n,
             cells: vec![[0.0; 2]; n * n],
             scratch: vec![[0.0; 2]; n * n],
+            padded: vec![],
+            conv: vec![],
+            force: vec![],
         }
     }
 
@@ -174,8 +188,100 @@ impl Field {
         v
     }
 
-    /// One fixed step (the module doc), exactly as interaction.wgsl's `step_field`.
+    /// One fixed step (the module doc), exactly as interaction.wgsl's `step_field`: the same
+    /// sums in the same order, so the same floats as [`Field::step_naive`] (tested to the bit).
+    ///
+    /// Laid out for the CPU rather than cell by cell: the old heights are copied once, shifted,
+    /// into a grid padded by the kernel's radius (zeros where the old grid has no cell), so the
+    /// convolution is one multiply-add over whole rows per tap, in tap order, with no bounds
+    /// checks; each pusher adds its force over its own 6σ box, in pusher order (elsewhere it
+    /// adds exactly 0); the taper's exp runs on the border cells only (elsewhere it is
+    /// exactly 1). About 7× faster than the cell-by-cell form (docs/PERFORMANCE.md).
     pub fn step(&mut self, taps: &[Tap], s: &StepParams) {
+        let n = self.n;
+        let ni = n as i32;
+        let r = taps
+            .iter()
+            .map(|t| t.di.abs().max(t.dj.abs()))
+            .max()
+            .unwrap_or(0);
+        let w = n + 2 * r as usize;
+        let (si, sj) = (s.grid[1], s.grid[2]);
+        let pushers = &s.pushers[..(s.grid[3].clamp(0, MAX_PUSHERS as i32) as usize)];
+        let [a, g, dt2, _] = s.coef;
+        let [border, bdt, mean, _] = s.border;
+        // The old level 0 at (i + si, j + sj) for i, j in −r..n + r.
+        self.padded.clear();
+        self.padded.resize(w * w, 0.0);
+        for pj in 0..w {
+            let oj = pj as i32 - r + sj;
+            if oj < 0 || oj >= ni {
+                continue;
+            }
+            let i0 = (r - si).max(0);
+            let i1 = (ni + r - si).min(w as i32);
+            if i0 >= i1 {
+                continue;
+            }
+            let row = &self.cells[oj as usize * n..(oj as usize + 1) * n];
+            let dst = &mut self.padded[pj * w + i0 as usize..pj * w + i1 as usize];
+            let src = &row[(i0 - r + si) as usize..(i1 - r + si) as usize];
+            for (d, c) in dst.iter_mut().zip(src) {
+                *d = c[0];
+            }
+        }
+        // G ∗ h, tap by tap over whole rows.
+        self.conv.clear();
+        self.conv.resize(n * n, 0.0);
+        for t in taps {
+            let off = |j: usize| ((j as i32 + r + t.dj) as usize) * w + (r + t.di) as usize;
+            for j in 0..n {
+                let src = &self.padded[off(j)..off(j) + n];
+                let dst = &mut self.conv[j * n..(j + 1) * n];
+                for (d, h) in dst.iter_mut().zip(src) {
+                    *d += t.w * h;
+                }
+            }
+        }
+        // The force: the uniform term, less each pusher's patch over its box.
+        self.force.clear();
+        self.force.resize(n * n, mean);
+        for p in pushers {
+            let reach = (6.0 * p[2]).ceil() as i32 + 1;
+            let (ci, cj) = (p[0].round() as i32, p[1].round() as i32);
+            for j in (cj - reach).max(0)..(cj + reach + 1).min(ni) {
+                for i in (ci - reach).max(0)..(ci + reach + 1).min(ni) {
+                    self.force[(j * ni + i) as usize] -= p[3] * push_weight(*p, i, j);
+                }
+            }
+        }
+        let (sx, sy) = (si, sj);
+        for j in 0..ni {
+            for i in 0..ni {
+                let c = (j * ni + i) as usize;
+                let here = [self.padded[((j + r) as usize) * w + (i + r) as usize], {
+                    let (oi, oj) = (i + sx, j + sy);
+                    if oi >= 0 && oj >= 0 && oi < ni && oj < ni {
+                        self.cells[(oj * ni + oi) as usize][1]
+                    } else {
+                        0.0
+                    }
+                }];
+                let next = (2.0 * here[0] - (1.0 - a) * here[1] - g * self.conv[c]
+                    + dt2 * self.force[c])
+                    / (1.0 + a);
+                let d = i.min(ni - 1 - i).min(j).min(ni - 1 - j);
+                let e = (1.0 - d as f32 / border).max(0.0);
+                let taper = if e > 0.0 { (-bdt * e * e).exp() } else { 1.0 };
+                self.scratch[c] = [next * taper, here[0] * taper];
+            }
+        }
+        std::mem::swap(&mut self.cells, &mut self.scratch);
+    }
+
+    /// The step cell by cell, as interaction.wgsl runs it (the reference [`Field::step`] is
+    /// tested against, bit for bit).
+    pub fn step_naive(&mut self, taps: &[Tap], s: &StepParams) {
         let n = self.n as i32;
         let (si, sj) = (s.grid[1], s.grid[2]);
         let pushers = &s.pushers[..(s.grid[3].clamp(0, MAX_PUSHERS as i32) as usize)];
