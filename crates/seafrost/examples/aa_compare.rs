@@ -7,7 +7,8 @@
 //! prints the FLIP mean (NVIDIA FLIP, 67 pixels per degree, as the tests) of each image
 //! against REF and its share of pixels over 0.1 (the image tests' `PIXEL_ERROR`), and with `--crop` writes A, B, ..., REF side by side: the crop, zoomed ZOOM×
 //! (nearest), with a 2-pixel gap. With `AA_COMPARE_MAPS=1`, each image's FLIP error map is
-//! written beside it (`A.flip.png`, magma colours).
+//! written beside it (`A.flip.png`, magma colours); with `AA_COMPARE_RAW=1`, its values
+//! (`A.flip.f32`, little-endian f32, row by row) for analysis by region.
 
 use std::process::ExitCode;
 
@@ -49,6 +50,11 @@ fn run() -> Result<(), String> {
             v.iter().sum::<f32>() / v.len() as f32,
             over * 100.0
         );
+        if std::env::var_os("AA_COMPARE_RAW").is_some() {
+            let out = format!("{}.flip.f32", t.trim_end_matches(".png"));
+            let bytes: Vec<u8> = v.iter().flat_map(|e| e.to_le_bytes()).collect();
+            std::fs::write(&out, bytes).map_err(|e| format!("{out}: {e}"))?;
+        }
         if std::env::var_os("AA_COMPARE_MAPS").is_some() {
             let m = map.apply_color_lut(&nv_flip::magma_lut()).to_vec();
             let out = format!("{}.flip.png", t.trim_end_matches(".png"));

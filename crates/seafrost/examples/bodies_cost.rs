@@ -11,7 +11,8 @@
 //! plane fit, the exact submerged volume, the integration); the ocean's evaluation; a frame of
 //! the renderer at 30 fps (`Bodies::prepare`: 4 steps of each body, the next run warming up
 //! beside the shown one after 30 s, one ocean frame); and a cold jump to t = 90 s (the
-//! bounded warm-up: 60 s of simulation), of the 64 crates and of the island's four bodies.
+//! bounded warm-up: 60 s of simulation), of the 64 crates and of the island's four bodies,
+//! without and with the wave field (`water::float::wake`), and the island's frame with it.
 
 use glam::Vec3;
 use seafrost::scene::{Buoyant, Floating, Follow, Object, Scene};
@@ -127,6 +128,52 @@ fn main() {
             1.0 / 30.0,
         );
     });
+    // The island with the wave field (docs/INTERACTION.md): a frame at 30 fps while playing,
+    // and the cold jump (the fields of two epochs: 60 s and 30 s of steps).
+    let worlds = |tau: f32| seafrost::render::prepare::object_worlds(&island.scene, tau, None);
+    let wake = Some((&island.settings.interaction, &worlds as _));
+    let island_cold_field = min_ms(3, || {
+        let mut fresh = Bodies::new();
+        fresh.prepare_with_wake(
+            &island.scene,
+            Some(&island.settings.water),
+            wake,
+            level,
+            90.0,
+            1.0 / 30.0,
+        );
+    });
+    let mut played = Bodies::new();
+    let mut play_t = 40.0f32;
+    let s = &island.settings;
+    played.prepare_with_wake(
+        &island.scene,
+        Some(&s.water),
+        wake,
+        level,
+        play_t,
+        1.0 / 30.0,
+    );
+    let mut field_steps = 0;
+    let island_frame_field = min_ms(120, || {
+        play_t += 1.0 / 30.0;
+        played.prepare_with_wake(
+            &island.scene,
+            Some(&s.water),
+            wake,
+            level,
+            play_t,
+            1.0 / 30.0,
+        );
+        field_steps = field_steps.max(played.field_steps_last_frame);
+    });
+    let mut played0 = Bodies::new();
+    let mut play0_t = 40.0f32;
+    played0.prepare(&island.scene, Some(&s.water), level, play0_t, 1.0 / 30.0);
+    let island_frame = min_ms(120, || {
+        play0_t += 1.0 / 30.0;
+        played0.prepare(&island.scene, Some(&s.water), level, play0_t, 1.0 / 30.0);
+    });
     println!("64 bodies, one fixed step (1/120 s) on one ocean frame: {step64:.3} ms");
     println!("64² FFT ocean evaluation: {fft:.3} ms");
     println!(
@@ -134,4 +181,8 @@ fn main() {
     );
     println!("cold jump to t = 90 s (60 s warm-up, 64 bodies): {cold:.1} ms");
     println!("cold jump to t = 90 s, the island (boat and 3 floats): {island_cold:.1} ms");
+    println!("cold jump to t = 90 s, the island with the wave field: {island_cold_field:.1} ms");
+    println!(
+        "island frame at 30 fps from 40 s, minimum: {island_frame:.3} ms without the field, {island_frame_field:.3} ms with it (up to {field_steps} field steps a frame)"
+    );
 }

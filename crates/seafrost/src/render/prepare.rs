@@ -514,7 +514,7 @@ pub fn frame<'a>(
         w.water
             .prepare_swash(gpu, &s.swash, scene.sea.level, normals);
     }
-    super::bodies::prepare(effects, scene, (t, dt), stats);
+    super::bodies::prepare(effects, scene, &s.interaction, (t, dt), stats);
     let water = effects.water.as_ref();
     let (mut draws, worlds, prev_worlds) = objects(
         gpu,

@@ -10,6 +10,7 @@ mod transparent_water;
 mod underwater;
 mod underwater_images;
 mod water_bodies;
+mod water_bodies_wake;
 mod water_clock;
 mod water_decals;
 mod water_interaction;

@@ -404,9 +404,11 @@ fn the_renderer_draws_the_boat_where_the_simulation_puts_it() {
         let (now, prev) = r.bodies().pose(boat);
         let (now, prev) = (now.expect("simulated"), prev.expect("simulated"));
         let mut fresh = Bodies::new();
-        fresh.prepare(
+        let kinematic = |tau: f32| seafrost::render::prepare::object_worlds(&scene, tau, None);
+        fresh.prepare_with_wake(
             &scene,
             Some(&settings.water),
+            Some((&settings.interaction, &kinematic)),
             scene.sea.level,
             input.time,
             input.dt,

@@ -57,7 +57,9 @@
 //! `seafrost_ocean::interaction::Disturbed` around the ocean) composes there.
 
 use super::blend::Blend;
+use super::wake::{EpochField, WakeConfig, Worlds};
 use crate::scene::{Buoyant, Follow, Scene};
+use crate::water::interaction::InteractionSettings;
 use crate::water::{WaterSettings, WaveModel};
 use glam::{DQuat, DVec3, Mat4, Quat, Vec3};
 use seafrost_ocean::{BodyState, BuoyancyParams, FloatingBody, Ocean, OceanFrame, WaterSurface};
@@ -303,6 +305,9 @@ pub struct Impact {
 #[derive(Default)]
 pub struct Bodies {
     twin: Option<(TwinKey, Twin)>,
+    /// The wave field the runs feel, if any ([`super::wake`]), and its epochs' fields.
+    wake: Option<WakeConfig>,
+    fields: Vec<(i64, EpochField)>,
     /// What the tracks were built from: (object, body, its animated matrix at 0).
     signature: Vec<(usize, Buoyant, Mat4)>,
     tracks: Vec<Track>,
@@ -314,6 +319,8 @@ pub struct Bodies {
     impacts: Vec<Impact>,
     /// Steps taken this frame (all bodies and runs).
     pub steps_last_frame: u64,
+    /// Wave-field steps taken this frame (all runs' fields).
+    pub field_steps_last_frame: u64,
     /// The last error of a step (a body the water cannot take: it holds its animated pose).
     pub error: Option<String>,
 }
@@ -400,6 +407,15 @@ impl Bodies {
         Some((d, angle))
     }
 
+    /// The wave field object `i`'s shown run feels at its newest step ([`super::wake`];
+    /// None: no field, flat, or not dynamic).
+    pub fn field_of(&self, i: usize) -> Option<&crate::water::interaction::Snapshot> {
+        let tr = self.tracks.iter().find(|t| t.object == i)?;
+        let run = tr.runs.iter().min_by_key(|r| r.index)?;
+        let e = epoch_run(run.step);
+        self.fields.iter().find(|(fe, _)| *fe == e)?.1.snapshot()
+    }
+
     /// Bodies that struck the water this frame.
     pub fn impacts(&self) -> &[Impact] {
         &self.impacts
@@ -429,6 +445,18 @@ impl Bodies {
         }
     }
 
+    /// Rebuild the field's configuration (and restart every body) if its settings changed.
+    fn sync_wake(&mut self, s: Option<&InteractionSettings>) {
+        if self.wake.as_ref().map(|c| &c.settings) == s {
+            return;
+        }
+        self.wake = s.map(WakeConfig::new);
+        self.fields.clear();
+        for tr in &mut self.tracks {
+            tr.runs.clear();
+        }
+    }
+
     fn sync_water(&mut self, key: TwinKey) {
         if self.twin.as_ref().map(|(k, _)| k) == Some(&key) {
             return;
@@ -448,7 +476,7 @@ impl Bodies {
 
     /// Simulate every dynamic object of `scene` to scene times `t − dt` and `t` on the water
     /// of `water` (None: the scene has no water; the objects hold their animated poses) with
-    /// its surface at `sea_level`.
+    /// its surface at `sea_level`, with no wave field.
     pub fn prepare(
         &mut self,
         scene: &Scene,
@@ -457,7 +485,24 @@ impl Bodies {
         t: f32,
         dt: f32,
     ) {
+        self.prepare_with_wake(scene, water, None, sea_level, t, dt);
+    }
+
+    /// [`Bodies::prepare`], the bodies also feeling the wave field of `wake` (the
+    /// interaction's settings, and the scene objects' kinematic matrices at a time): every
+    /// run runs a field of its own ([`super::wake`]). None, or settings with the field
+    /// disabled: the ocean alone.
+    pub fn prepare_with_wake(
+        &mut self,
+        scene: &Scene,
+        water: Option<&WaterSettings>,
+        wake: Option<(&InteractionSettings, Worlds)>,
+        sea_level: f32,
+        t: f32,
+        dt: f32,
+    ) {
         self.steps_last_frame = 0;
+        self.field_steps_last_frame = 0;
         self.impacts.clear();
         self.sync_scene(scene);
         let n = scene.objects.len();
@@ -478,6 +523,9 @@ impl Bodies {
             level: sea_level,
         };
         self.sync_water(key);
+        let wake = wake.filter(|(s, _)| s.enabled);
+        self.sync_wake(wake.map(|(s, _)| s));
+        let worlds = wake.map(|(_, w)| w);
         let tp = if dt.is_finite() && dt > 0.0 {
             t - dt
         } else {
@@ -525,7 +573,7 @@ impl Bodies {
                 }
             }
         }
-        self.advance(scene, jn + 1);
+        self.advance(scene, worlds, jn + 1);
         // Poses, and the history kept.
         for tr in &mut self.tracks {
             let i = tr.object;
@@ -597,8 +645,9 @@ impl Bodies {
         })
     }
 
-    /// Step every run, all on the same water frames, until each has reached `hi`.
-    fn advance(&mut self, scene: &Scene, hi: i64) {
+    /// Step every run, all on the same water frames (each with its own wave field, stepped
+    /// first to the body step's time, when `worlds` is given), until each has reached `hi`.
+    fn advance(&mut self, scene: &Scene, worlds: Option<Worlds>, hi: i64) {
         let Some((key, twin)) = self.twin.as_mut() else {
             return;
         };
@@ -614,7 +663,13 @@ impl Bodies {
         let level = key.level;
         let params = BuoyancyParams::default();
         let mut steps = 0u64;
+        let mut field_steps = 0u64;
         let mut error = None;
+        let dynamic: Vec<usize> = self.tracks.iter().map(|t| t.object).collect();
+        let cfg = self.wake.as_ref();
+        let fields = &mut self.fields;
+        // Epochs' fields no run needs any more.
+        fields.retain(|(e, _)| *e + 1 >= epoch_run(j0));
         for j in j0..hi {
             if !self
                 .tracks
@@ -624,10 +679,38 @@ impl Bodies {
                 continue;
             }
             twin.prepare_step(j, k);
+            // The field of step j's epoch, at step j's time (restarted if it is past it).
+            let field = match (cfg, worlds) {
+                (Some(c), Some(worlds)) => {
+                    let e = epoch_run(j);
+                    let kj = c.step_of(j as f64 * STEP_S);
+                    let start = c.step_of((e * EPOCH_STEPS) as f64 * STEP_S);
+                    let i = match fields.iter().position(|(fe, _)| *fe == e) {
+                        Some(i) if fields[i].1.step_index() <= kj => i,
+                        Some(i) => {
+                            fields[i].1 = EpochField::new(c, start);
+                            i
+                        }
+                        None => {
+                            fields.push((e, EpochField::new(c, start)));
+                            fields.len() - 1
+                        }
+                    };
+                    field_steps += fields[i].1.advance_to(c, scene, worlds, &dynamic, kj);
+                    fields[i].1.snapshot()
+                }
+                _ => None,
+            };
             twin.with_surface(j, k, level, |w| {
                 for tr in &mut self.tracks {
                     for run in tr.runs.iter_mut().filter(|r| r.step == j) {
-                        if let Err(e) = run.body.step(w, &params) {
+                        let stepped = match field {
+                            Some(f) => run
+                                .body
+                                .step(&seafrost_ocean::Disturbed { base: w, field: f }, &params),
+                            None => run.body.step(w, &params),
+                        };
+                        if let Err(e) = stepped {
                             error = Some(format!(
                                 "floating body {}: {e}",
                                 scene.objects[tr.object].name
@@ -648,6 +731,7 @@ impl Bodies {
             self.error = error;
         }
         self.steps_last_frame += steps;
+        self.field_steps_last_frame += field_steps;
     }
 
     /// The object's world matrix at `t` from the run shown then; its animated pose where it

@@ -4,6 +4,7 @@
 
 pub mod blend;
 pub mod bodies;
+pub mod wake;
 
 use glam::Vec3;
 
