@@ -153,6 +153,8 @@ pub struct ShoreSample {
     pub breaking: f32,
     /// Local wavenumber, rad/m (0 on land).
     pub wavenumber: f32,
+    /// The water's depth there, metres (bilinear, as the shader's; 10⁶ outside the grid).
+    pub depth: f32,
 }
 
 /// The swell's field over a bathymetry: phase, amplitude, direction and breaking per cell.
@@ -422,6 +424,7 @@ impl ShoreWaves {
                 slope: [0.0; 2],
                 breaking: 0.0,
                 wavenumber: 0.0,
+                depth: 1e6,
             };
         }
         let (i0, j0) = (
@@ -458,6 +461,7 @@ impl ShoreWaves {
             slope: [-b[2] * im * dir[0], -b[2] * im * dir[1]],
             breaking: b[3],
             wavenumber: b[2],
+            depth: a[3],
         }
     }
 }

@@ -457,16 +457,25 @@ impl Water {
     }
 
     /// The surface that physics samples at the current time (after [`Water::prepare`]): the
-    /// FFT frame or the sum of sines, the very waves that are drawn.
+    /// FFT frame or the sum of sines, near the shore faded and with the swell, and the wave
+    /// field: the very surface that is drawn.
     pub fn surface_now(&self) -> WaterNow<'_> {
         let sines = self.sines.as_ref().map(|o| o.surface(self.time));
         WaterNow::of(sines, self.ocean.frame(), self.interaction.now())
+            .with_shore(self.shore_at(self.time))
     }
 
     /// The surface at the previous frame's time.
     pub fn surface_prev(&self) -> WaterNow<'_> {
         let sines = self.sines.as_ref().map(|o| o.surface(self.time - self.dt));
         WaterNow::of(sines, &self.prev, self.interaction.prev())
+            .with_shore(self.shore_at(self.time - self.dt))
+    }
+
+    /// The shore's swell at the water's time `t`, for the physics (None: no shore field).
+    fn shore_at(&self, t: f32) -> Option<interaction::surface::ShoreAt<'_>> {
+        let f = self.shore.field.as_ref()?;
+        Some((&f.waves, f.settings.fft_depth, t as f64))
     }
 
     /// Step the simulation to `t` (and `t − dt` for previous transforms) and upload.

@@ -198,3 +198,96 @@ fn no_water_stands_on_the_dry_beach() {
     assert!(near_dry > 1000, "{near_dry}");
     assert_eq!(over, 0, "water above the dry sand by up to {worst} m");
 }
+
+/// The surface the physics reads near the shore (`WaterNow` with the shore,
+/// `water::shore::surface::Shored`) is the one the water pass draws there: over the island's
+/// shallows (grid points 0.3–12 m deep, where the waves fade and the swell runs) at 4 instants,
+/// each drawn point (the vertex stage on the CPU: the waves' displacement faded toward the
+/// waterline, plus the swell) queried back by its world x, z gives the drawn height within
+/// 2 mm (measured: see docs/INTERACTION.md), where the deep-water waves alone (the physics
+/// before) were off by decimetres; in deep water the query is the waves' own, to the bit.
+#[test]
+fn the_physics_surface_at_the_shore_is_the_drawn_one() {
+    use seafrost::water::WaterNow;
+    use seafrost_ocean::WaterSurface;
+    let gpu = common::gpu();
+    let loaded = seafrost::scene_file::island::island();
+    let (scene, s) = (loaded.scene, loaded.settings);
+    let field = ShoreField::new(&gpu, &s.shore, &scene.terrains, scene.sea.level).expect("a field");
+    let w = &field.waves;
+    let fft_depth = s.shore.fft_depth;
+    let mut ocean = seafrost_ocean::Ocean::new(s.water.ocean.clone()).expect("the ocean");
+    let smooth = |a: f32, b: f32, x: f32| {
+        let t = ((x - a) / (b - a)).clamp(0.0, 1.0);
+        t * t * (3.0 - 2.0 * t)
+    };
+    let (mut shallow, mut deep) = (vec![], vec![]);
+    for j in (0..w.nz).step_by(3) {
+        for i in (0..w.nx).step_by(3) {
+            let d = w.depth[i + j * w.nx];
+            let p = [
+                w.origin[0] + (i as f32 + 0.37) * w.dx,
+                w.origin[1] + (j as f32 + 0.61) * w.dx,
+            ];
+            if (0.3..12.0).contains(&d) {
+                shallow.push(p);
+            } else if d > 12.5 && deep.len() < 2000 {
+                deep.push(p);
+            }
+        }
+    }
+    // And beyond the field's grid.
+    for k in 0..200 {
+        let a = k as f32 * 0.1;
+        let r = 0.8 * (w.nx as f32 * w.dx);
+        let c = [
+            w.origin[0] + 0.5 * w.nx as f32 * w.dx,
+            w.origin[1] + 0.5 * w.nz as f32 * w.dx,
+        ];
+        deep.push([c[0] + r * a.cos(), c[1] + r * a.sin()]);
+    }
+    let (mut errs, mut errs_before) = (vec![], vec![]);
+    for k in 0..4 {
+        let t = 3.0 + k as f64 * 2.3;
+        let frame = ocean.step(t).clone();
+        let now = WaterNow::of(None, &frame, None).with_shore(Some((w, fft_depth, t)));
+        for p in &shallow {
+            let fft = frame.sample_grid(p[0], p[1]);
+            let sw = w.sample(p[0], p[1], t);
+            let ff = smooth(0.0, fft_depth, sw.depth);
+            let x = p[0] + fft[0] * ff + sw.displacement[0];
+            let z = p[1] + fft[2] * ff + sw.displacement[1];
+            let h = fft[1] * ff + sw.height;
+            errs.push((now.height_at(x, z) - h).abs());
+            errs_before.push((frame.height_at(x, z) - h).abs());
+        }
+        for p in &deep {
+            assert_eq!(
+                now.sample(p[0], p[1]),
+                frame.sample(p[0], p[1]),
+                "deep water at {p:?} changed"
+            );
+        }
+    }
+    let pct = |v: &mut Vec<f32>, q: f64| {
+        v.sort_by(f32::total_cmp);
+        v[((v.len() - 1) as f64 * q) as usize]
+    };
+    let (p50, p99, max) = (
+        pct(&mut errs, 0.5),
+        pct(&mut errs, 0.99),
+        pct(&mut errs, 1.0),
+    );
+    let (b50, b99) = (pct(&mut errs_before, 0.5), pct(&mut errs_before, 0.99));
+    eprintln!(
+        "{} shallow points × 4 instants: the physics' height − the drawn: median {p50:.2e} m, p99 {p99:.2e} m, max {max:.2e} m (the deep-water waves alone: median {b50:.3} m, p99 {b99:.3} m); {} deep or outside points unchanged",
+        shallow.len(),
+        deep.len()
+    );
+    assert!(shallow.len() > 1000 && deep.len() > 200);
+    assert!(p99 < 2e-3, "p99 {p99} m");
+    assert!(
+        b99 > 10.0 * p99,
+        "the shore changes nothing measurable: {b99} against {p99}"
+    );
+}

@@ -20,6 +20,8 @@
 //! `ω t` moves, on the water's clock. Not built: swash running up the sand and the wet sand
 //! behind it.
 
+pub mod surface;
+
 use crate::gpu::Gpu;
 use crate::scene::terrain::TerrainParams;
 use seafrost_ocean::shore::{Bathymetry, ShoreWaves, Swell};
