@@ -19,6 +19,8 @@ pub fn prepare(
     stats: &mut crate::frame::FrameStats,
 ) {
     let start = std::time::Instant::now();
+    let shore = effects.water.as_ref().and_then(|w| w.water.shore_waves());
+    effects.bodies.set_shore(shore);
     let settings = effects.water.as_ref().map(|w| &w.water.settings);
     let kinematic = |tau: f32| super::prepare::object_worlds(scene, tau, None);
     effects.bodies.prepare_with_wake(

@@ -398,7 +398,7 @@ impl Water {
         let crests = shore.as_ref().map(|f| rollers::cpu::Crests::new(&f.waves));
         let layouts = (frame_layout, &layout, hdr, depth);
         let rollers = rollers::Rollers::new(gpu, layouts, sines.is_some(), crests);
-        let waves = shore.as_ref().map(|f| (&f.waves, f.settings.period));
+        let waves = shore.as_ref().map(|f| (&*f.waves, f.settings.period));
         let swash = swash::Swash::new(
             gpu,
             (frame_layout, hdr),
@@ -472,10 +472,17 @@ impl Water {
             .with_shore(self.shore_at(self.time - self.dt))
     }
 
+    /// The shore's swell and its hand-over depth, for the dynamic bodies' twin (None: no shore
+    /// field).
+    pub fn shore_waves(&self) -> Option<(std::sync::Arc<seafrost_ocean::shore::ShoreWaves>, f32)> {
+        let f = self.shore.field.as_ref()?;
+        Some((f.waves.clone(), f.settings.fft_depth))
+    }
+
     /// The shore's swell at the water's time `t`, for the physics (None: no shore field).
     fn shore_at(&self, t: f32) -> Option<interaction::surface::ShoreAt<'_>> {
         let f = self.shore.field.as_ref()?;
-        Some((&f.waves, f.settings.fft_depth, t as f64))
+        Some((&*f.waves, f.settings.fft_depth, t as f64))
     }
 
     /// Step the simulation to `t` (and `t − dt` for previous transforms) and upload.

@@ -397,6 +397,15 @@ fn the_renderer_draws_the_boat_where_the_simulation_puts_it() {
     let seafrost::scene_file::Loaded { scene, settings } = seafrost::scene_file::island::island();
     let boat = scene.objects.iter().position(|o| o.name == "boat").unwrap();
     let mut r = seafrost::render::Renderer::new(&gpu, &scene, (64, 36), settings.clone()).unwrap();
+    // The same shore as the renderer's (its twin's waves near the beach; the same solve).
+    let shore = seafrost::water::shore::ShoreField::new(
+        &gpu,
+        &settings.shore,
+        &scene.terrains,
+        scene.sea.level,
+    )
+    .map(|f| (f.waves.clone(), settings.shore.fft_depth));
+    assert!(shore.is_some(), "the island has shore waves");
     let mut last: Option<glam::Vec4> = None;
     for i in 0..4 {
         let input = FrameInput::from_scene(&scene, 61.0, i, 30.0, false);
@@ -404,6 +413,7 @@ fn the_renderer_draws_the_boat_where_the_simulation_puts_it() {
         let (now, prev) = r.bodies().pose(boat);
         let (now, prev) = (now.expect("simulated"), prev.expect("simulated"));
         let mut fresh = Bodies::new();
+        fresh.set_shore(shore.clone());
         let kinematic = |tau: f32| seafrost::render::prepare::object_worlds(&scene, tau, None);
         fresh.prepare_with_wake(
             &scene,

@@ -291,3 +291,110 @@ fn the_physics_surface_at_the_shore_is_the_drawn_one() {
         "the shore changes nothing measurable: {b99} against {p99}"
     );
 }
+
+/// A crate moored in the island's shallows (about 4 m deep, where the waves fade and the swell
+/// runs) floats on the surface drawn there once its twin takes the shore
+/// (`Bodies::set_shore`): its centre stays 0.097 m above the drawn surface under it (0.1 at
+/// rest) within 0.027 m RMS from 8 s to 20 s, against 0.21 m RMS when it rides the deep-water
+/// waves alone (measured; limits: the rest height within 3 cm, 6 cm RMS, a third of the
+/// deep-water figure).
+#[test]
+fn a_crate_in_the_shallows_floats_on_the_drawn_surface() {
+    use seafrost::scene::{Buoyant, Floating, Follow, Object, Scene};
+    use seafrost::water::WaterNow;
+    use seafrost::water::float::bodies::Bodies;
+    use seafrost_ocean::WaterSurface;
+    let gpu = common::gpu();
+    let loaded = seafrost::scene_file::island::island();
+    let (island, s) = (loaded.scene, loaded.settings);
+    let sea = island.sea.level;
+    let field = ShoreField::new(&gpu, &s.shore, &island.terrains, sea).expect("a field");
+    let w = &field.waves;
+    // A point about 4 m deep with its neighbours 3–5 m deep.
+    let at = (10..w.nz - 10)
+        .flat_map(|j| (10..w.nx - 10).map(move |i| (i, j)))
+        .find(|&(i, j)| {
+            (-3..=3).all(|dj: i32| {
+                (-3..=3).all(|di: i32| {
+                    let d = w.depth[(i as i32 + di) as usize + (j as i32 + dj) as usize * w.nx];
+                    (3.0..5.0).contains(&d)
+                })
+            })
+        })
+        .map(|(i, j)| [w.origin[0] + i as f32 * w.dx, w.origin[1] + j as f32 * w.dx])
+        .expect("a spot 4 m deep");
+    let b = Buoyant {
+        half_extents: [0.6, 0.3, 0.6],
+        centre: [0.0; 3],
+        centre_of_mass: [0.0; 3],
+        mass: 300.0,
+        drag: seafrost_ocean::Drag::default(),
+        follow: Follow::Animation,
+        release: 0.0,
+    };
+    let mut scene = Scene::default();
+    let mut o = Object {
+        name: "crate".into(),
+        ..Object::default()
+    };
+    o.transform.translation = glam::Vec3::new(at[0], sea, at[1]);
+    o.floating = Some(Floating {
+        half_extents: [0.6, 0.6],
+        draft: b.waterline(),
+        tilt: 1.0,
+        dynamic: Some(b),
+    });
+    scene.objects.push(o);
+    scene.sea = island.sea.clone();
+    let k = s.water.time_scale as f64;
+    let mut ocean = seafrost_ocean::Ocean::new(s.water.ocean.clone()).expect("the ocean");
+    let mut run = |shore: bool| {
+        let mut bodies = Bodies::new();
+        if shore {
+            bodies.set_shore(Some((field.waves.clone(), s.shore.fft_depth)));
+        }
+        let mut above = vec![];
+        for f in 0..=(20 * 30) {
+            let t = f as f32 / 30.0;
+            bodies.prepare(&scene, Some(&s.water), sea, t, 1.0 / 30.0);
+            assert!(bodies.error.is_none(), "{:?}", bodies.error);
+            if t < 8.0 {
+                continue;
+            }
+            let c = bodies.pose(0).0.unwrap().w_axis;
+            let frame = ocean.step(t as f64 * k).clone();
+            let drawn = WaterNow::of(None, &frame, None).with_shore(Some((
+                w,
+                s.shore.fft_depth,
+                t as f64 * k,
+            )));
+            above.push(c.y - sea - drawn.height_at(c.x, c.z));
+        }
+        let n = above.len() as f32;
+        let mean = above.iter().sum::<f32>() / n;
+        let rms = (above.iter().map(|a| (a - mean).powi(2)).sum::<f32>() / n).sqrt();
+        (mean, rms)
+    };
+    let (with, without) = (run(true), run(false));
+    eprintln!(
+        "crate at {at:?} ({:.1} m deep): its centre above the drawn surface {:.3} m ± {:.3} m RMS with the shore, {:.3} ± {:.3} m on the deep-water waves",
+        w.sample(at[0], at[1], 0.0).depth,
+        with.0,
+        with.1,
+        without.0,
+        without.1
+    );
+    // At rest its centre (the object's origin) lies above the water by minus its waterline.
+    let rest = -b.waterline();
+    assert!(
+        (with.0 - rest).abs() < 0.03,
+        "mean {} against {rest}",
+        with.0
+    );
+    assert!(
+        with.1 < 0.06,
+        "it follows the drawn surface within {} m RMS",
+        with.1
+    );
+    assert!(without.1 > 3.0 * with.1, "{without:?} against {with:?}");
+}

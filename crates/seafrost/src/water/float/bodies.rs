@@ -113,6 +113,27 @@ struct TwinKey {
     level: f32,
 }
 
+/// The shore the twin's waves are drawn with near the beach.
+pub type ShoreKey = (std::sync::Arc<seafrost_ocean::shore::ShoreWaves>, f32);
+
+/// The twin's surface at `t` (the water's time) with the shore, if any.
+fn shored<R>(
+    w: &dyn WaterSurface,
+    shore: Option<&ShoreKey>,
+    t: f64,
+    f: impl FnOnce(&dyn WaterSurface) -> R,
+) -> R {
+    match shore {
+        Some((waves, fft_depth)) => f(&crate::water::shore::surface::Shored {
+            base: w,
+            shore: waves,
+            fft_depth: *fft_depth,
+            t,
+        }),
+        None => f(w),
+    }
+}
+
 struct FlatSea;
 
 impl WaterSurface for FlatSea {
@@ -200,14 +221,24 @@ impl Twin {
         }
     }
 
-    /// The water at step `j` (after [`Twin::prepare_step`]), world heights (`level` added).
+    /// The water at step `j` (after [`Twin::prepare_step`]), world heights (`level` added),
+    /// near the beach as drawn there (`shore`).
     fn with_surface<R>(
         &self,
         j: i64,
         time_scale: f64,
         level: f32,
+        shore: Option<&ShoreKey>,
         f: impl FnOnce(&dyn WaterSurface) -> R,
     ) -> R {
+        let t = j as f64 * STEP_S * time_scale;
+        self.with_waves(j, time_scale, |w| {
+            shored(w, shore, t, |w| f(&Raised { w, level }))
+        })
+    }
+
+    /// The waves at step `j`, in the ocean's frame.
+    fn with_waves<R>(&self, j: i64, time_scale: f64, f: impl FnOnce(&dyn WaterSurface) -> R) -> R {
         match self {
             Twin::Fft { frames, .. } => {
                 let n0 = j.div_euclid(WATER_EVERY);
@@ -221,21 +252,21 @@ impl Twin {
                 };
                 let a = get(n0);
                 if r == 0 {
-                    f(&Raised { w: a, level })
+                    f(a)
                 } else {
                     let blend = Blend {
                         a,
                         b: get(n0 + 1),
                         w: r as f32 / WATER_EVERY as f32,
                     };
-                    f(&Raised { w: &blend, level })
+                    f(&blend)
                 }
             }
             Twin::Sines(o) => {
                 let s = o.surface((j as f64 * STEP_S * time_scale) as f32);
-                f(&Raised { w: &s, level })
+                f(&s)
             }
-            Twin::Flat => f(&Raised { w: &FlatSea, level }),
+            Twin::Flat => f(&FlatSea),
         }
     }
 }
@@ -307,6 +338,9 @@ pub struct Bodies {
     twin: Option<(TwinKey, Twin)>,
     /// The wave field the runs feel, if any ([`super::wake`]), and its epochs' fields.
     wake: Option<WakeConfig>,
+    /// The shore's swell and hand-over depth the twin's waves take near the beach, if any
+    /// (`crate::water::shore::surface`).
+    shore: Option<ShoreKey>,
     fields: Vec<(i64, EpochField)>,
     /// What the tracks were built from: (object, body, its animated matrix at 0).
     signature: Vec<(usize, Buoyant, Mat4)>,
@@ -442,6 +476,23 @@ impl Bodies {
                 })
                 .collect();
             self.signature = sig;
+        }
+    }
+
+    /// Near the beach, let the twin's waves be the drawn ones: faded toward the waterline, with
+    /// the shore's swell (`shore`: the renderer's `ShoreField` waves and hand-over depth; None:
+    /// the deep-water waves everywhere). A change restarts every body.
+    pub fn set_shore(&mut self, shore: Option<ShoreKey>) {
+        let same = match (&self.shore, &shore) {
+            (None, None) => true,
+            (Some(a), Some(b)) => std::sync::Arc::ptr_eq(&a.0, &b.0) && a.1 == b.1,
+            _ => false,
+        };
+        if !same {
+            self.shore = shore;
+            for tr in &mut self.tracks {
+                tr.runs.clear();
+            }
         }
     }
 
@@ -618,9 +669,11 @@ impl Bodies {
                     twist(rot.as_dquat()).as_quat(),
                     m.w_axis.truncate(),
                 );
-                let posed = twin.with_surface(start, key.time_scale as f64, key.level, |w| {
-                    super::float_pose(w, flat, &f, 0.0)
-                });
+                let shore = self.shore.as_ref();
+                let posed =
+                    twin.with_surface(start, key.time_scale as f64, key.level, shore, |w| {
+                        super::float_pose(w, flat, &f, 0.0)
+                    });
                 let (_, q, _) = posed.to_scale_rotation_translation();
                 (
                     posed.transform_point3(Vec3::from(b.centre)).as_dvec3(),
@@ -667,6 +720,7 @@ impl Bodies {
         let mut error = None;
         let dynamic: Vec<usize> = self.tracks.iter().map(|t| t.object).collect();
         let cfg = self.wake.as_ref();
+        let shore = self.shore.as_ref();
         let fields = &mut self.fields;
         // Epochs' fields no run needs any more.
         fields.retain(|(e, _)| *e + 1 >= epoch_run(j0));
@@ -701,7 +755,7 @@ impl Bodies {
                 }
                 _ => None,
             };
-            twin.with_surface(j, k, level, |w| {
+            twin.with_surface(j, k, level, shore, |w| {
                 for tr in &mut self.tracks {
                     for run in tr.runs.iter_mut().filter(|r| r.step == j) {
                         let stepped = match field {
@@ -818,9 +872,10 @@ impl Bodies {
             let (jp, _) = step_of(tp);
             let (jn, _) = step_of(t);
             twin.prepare_step(jp, k);
-            let above = twin.with_surface(jp, k, level, |w| a.y > w.height_at(a.x, a.z));
+            let shore = self.shore.as_ref();
+            let above = twin.with_surface(jp, k, level, shore, |w| a.y > w.height_at(a.x, a.z));
             twin.prepare_step(jn, k);
-            let h = twin.with_surface(jn, k, level, |w| w.height_at(b.x, b.z));
+            let h = twin.with_surface(jn, k, level, shore, |w| w.height_at(b.x, b.z));
             if above && b.y <= h {
                 self.impacts.push(Impact {
                     object: i,

@@ -78,8 +78,8 @@ pub(crate) fn smoothstep(a: f32, b: f32, x: f32) -> f32 {
 
 /// The swell over the scene's terrain, on the CPU and the GPU.
 pub struct ShoreField {
-    /// The solved field (also the physics' surface, [`ShoreField::waves`]).
-    pub waves: ShoreWaves,
+    /// The solved field (also the physics' surface; shared with the dynamic bodies' twin).
+    pub waves: std::sync::Arc<ShoreWaves>,
     /// The settings it was solved for.
     pub settings: ShoreSettings,
     /// `[Re A, Im A, λ, depth]` and `[direction x, direction z, k, breaking]`.
@@ -147,7 +147,7 @@ impl ShoreField {
         let make = |label, data: &[[f32; 4]]| rgba32f(gpu, label, (waves.nx, waves.nz), data);
         let textures = [make("water.shore.0", &t0), make("water.shore.1", &t1)];
         Some(ShoreField {
-            waves,
+            waves: std::sync::Arc::new(waves),
             settings: *s,
             textures,
         })
