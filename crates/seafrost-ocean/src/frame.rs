@@ -164,7 +164,8 @@ impl OceanFrame {
     fn cell(&self, u: f64, v: f64) -> ([usize; 4], f32, f32) {
         let n = self.n;
         let m = n as i64 - 1;
-        let (uf, vf) = (u.floor(), v.floor());
+        // (`trig::floor`: no library call on baseline x86-64, which has no `roundsd`.)
+        let (uf, vf) = (crate::trig::floor(u), crate::trig::floor(v));
         // `as` saturates (NaN → 0), and the mask keeps every index in range.
         let (i0, j0) = (uf as i64, vf as i64);
         let (fx, fz) = ((u - uf) as f32, (v - vf) as f32);
