@@ -410,6 +410,34 @@ impl ShoreWaves {
         (t0, t1)
     }
 
+    /// The still-water depth at world (x, z) alone, bilinear on the grid (1e6 off it): the
+    /// same number as [`ShoreWaves::sample`]'s `depth`, to the bit, without the swell's phase
+    /// (its sine and cosine) and the other fields.
+    pub fn depth(&self, x: f32, z: f32) -> f32 {
+        let fx = (x - self.origin[0]) / self.dx;
+        let fz = (z - self.origin[1]) / self.dx;
+        if !(fx >= 0.0 && fz >= 0.0) || fx > (self.nx - 1) as f32 || fz > (self.nz - 1) as f32 {
+            return 1e6;
+        }
+        let (i0, j0) = (
+            (fx as usize).min(self.nx - 2),
+            (fz as usize).min(self.nz - 2),
+        );
+        let (u, v) = (fx - i0 as f32, fz - j0 as f32);
+        let c = j0 * self.nx + i0;
+        let t0 = &self.texels.0;
+        let mut d = 0.0f32;
+        for (c, w) in [
+            (c, (1.0 - u) * (1.0 - v)),
+            (c + 1, u * (1.0 - v)),
+            (c + self.nx, (1.0 - u) * v),
+            (c + self.nx + 1, u * v),
+        ] {
+            d += w * t0[c][3];
+        }
+        d
+    }
+
     /// The surface at world (x, z) and time `t`: the [`ShoreWaves::texels`] sampled
     /// bilinearly (clamped to the grid's edge cells; still water outside the grid), then
     /// `h = Re(A e^{−iωt})`, a horizontal displacement `−λ Im(A e^{−iωt})` along the direction
@@ -548,6 +576,25 @@ mod tests {
     fn beach(dx: f32) -> Bathymetry {
         let n = (520.0 / dx) as usize;
         Bathymetry::from_fn((n, 8), dx, [-100.0, 0.0], |x, _| 20.0 - 0.05 * x.max(0.0))
+    }
+
+    /// The depth-only lookup is the sample's depth to the bit, on the grid, at its edges and
+    /// off it.
+    #[test]
+    fn depth_is_the_samples_depth() {
+        let w = ShoreWaves::new(&beach(1.0), &Swell::default()).unwrap();
+        let mut n = 0;
+        for i in -20..560 {
+            for j in -3..12 {
+                let (x, z) = (-100.0 + i as f32 * 1.07, j as f32 * 0.93 - 0.5);
+                for t in [0.0, 3.7] {
+                    let s = w.sample(x, z, t).depth;
+                    assert_eq!(w.depth(x, z).to_bits(), s.to_bits(), "at ({x}, {z})");
+                    n += 1;
+                }
+            }
+        }
+        assert_eq!(n, 580 * 15 * 2);
     }
 
     /// The phase speed of the wave train, measured on the surface: a zero crossing of the

@@ -10,7 +10,9 @@
 //! and the amplitudes (`ShoreWaves::new`: fast sweeping, then shoaling and refraction), the
 //! hand-over to the FFT ocean (`scale_amplitude`) and the two textures' texels. Each step's
 //! minimum and median over 7 repeats; the GPU upload is not timed. Then the rollers' CPU side:
-//! finding the breaking cells once, and the crest segments of a frame.
+//! finding the breaking cells once, and the crest segments of a frame. Last, the physics
+//! queries on the drawn surface (`water::shore::surface::Shored`, as `WaterNow` and the bodies'
+//! twin make them): in deep water (the waves' own sample), and in the shallows (the solve).
 
 use seafrost::water::rollers::{MAX_SEGMENTS, cpu::Crests};
 use seafrost::water::shore::{bathymetry, hand_over};
@@ -88,11 +90,61 @@ fn main() {
         count += segs.len();
     }
     per_frame.sort_by(f64::total_cmp);
+    queries(&loaded.settings.water.ocean, &waves, s.fft_depth);
     println!(
         "rollers: Crests::new {made:.2} ms ({} breaking cells); segments per frame min / median {:.3} / {:.3} ms, {} segments on average",
         crests.cells(),
         per_frame[0],
         per_frame[per_frame.len() / 2],
         count / 120
+    );
+}
+
+/// ns per `height_at` on the shored surface of the island at 10 s: deep-water points (beyond
+/// twice `fft_depth`), shallow ones, and the deep ones on the waves alone; minimum of 5
+/// repeats of each set.
+fn queries(ocean: &seafrost_ocean::OceanParams, waves: &ShoreWaves, fft_depth: f32) {
+    use seafrost::water::shore::surface::Shored;
+    use seafrost_ocean::WaterSurface;
+    let mut o = seafrost_ocean::Ocean::new(ocean.clone()).expect("the island's ocean");
+    let frame = o.step(10.0);
+    let shored = Shored {
+        base: frame,
+        shore: waves,
+        fft_depth,
+        t: 10.0,
+    };
+    let (mut deep, mut shallow) = (vec![], vec![]);
+    for j in 0..400 {
+        for i in 0..400 {
+            let (x, z) = (-300.0 + i as f32 * 1.5, -300.0 + j as f32 * 1.5);
+            let d = waves.depth(x, z);
+            if d >= 2.0 * fft_depth && d < 1e5 && deep.len() < 20_000 {
+                deep.push((x, z));
+            } else if d > 0.5 && d < fft_depth && shallow.len() < 20_000 {
+                shallow.push((x, z));
+            }
+        }
+    }
+    let time = |pts: &[(f32, f32)], w: &dyn WaterSurface| {
+        (0..5)
+            .map(|_| {
+                let t = Instant::now();
+                let mut sum = 0.0f32;
+                for &(x, z) in pts {
+                    sum += w.height_at(x, z);
+                }
+                std::hint::black_box(sum);
+                t.elapsed().as_secs_f64() * 1e9 / pts.len() as f64
+            })
+            .fold(f64::MAX, f64::min)
+    };
+    println!(
+        "height_at, ns a query (min of 5): deep water {:.0} (the waves alone {:.0}), {} points; shallows {:.0}, {} points",
+        time(&deep, &shored),
+        time(&deep, frame),
+        deep.len(),
+        time(&shallow, &shored),
+        shallow.len()
     );
 }

@@ -323,15 +323,7 @@ fn a_crate_in_the_shallows_floats_on_the_drawn_surface() {
         })
         .map(|(i, j)| [w.origin[0] + i as f32 * w.dx, w.origin[1] + j as f32 * w.dx])
         .expect("a spot 4 m deep");
-    let b = Buoyant {
-        half_extents: [0.6, 0.3, 0.6],
-        centre: [0.0; 3],
-        centre_of_mass: [0.0; 3],
-        mass: 300.0,
-        drag: seafrost_ocean::Drag::default(),
-        follow: Follow::Animation,
-        release: 0.0,
-    };
+    let b = Buoyant::crate_box(Follow::Animation, 0.0);
     let mut scene = Scene::default();
     let mut o = Object {
         name: "crate".into(),

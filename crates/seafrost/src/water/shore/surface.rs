@@ -43,7 +43,7 @@ fn smoothstep(a: f32, b: f32, x: f32) -> f32 {
 impl Shored<'_> {
     /// Whether the shore changes nothing at x (deep water, or outside its grid).
     fn untouched(&self, x: f32, z: f32) -> bool {
-        self.shore.sample(x, z, self.t).depth >= 2.0 * self.fft_depth
+        self.shore.depth(x, z) >= 2.0 * self.fft_depth
     }
 
     /// The drawn surface over the world point (x, z): its height, the waves' sample at the
