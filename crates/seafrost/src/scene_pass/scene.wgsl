@@ -176,16 +176,36 @@ fn lit_surface(in: VsOut, front: bool) -> FrostedSurface {
     return o;
 }
 
-fn batch_lights(fs: FrostedSurface, world: vec3f, v: vec3f) -> vec3f {
-    let s = fs.s;
-    var sum = vec3f(0.0);
+// The lights of the current batch whose sphere holds `world`, one bit each. The light loops
+// below run over these bits, not over the batch: a loop ends when none of its SIMD lanes has a
+// light left, so pixels that no light reaches (most of the island's) skip the shading and the
+// shadow lookups. A loop over the batch with `continue` for the lights out of reach gave the
+// same image, but a CPU rasteriser runs a branch's body for all lanes (masked), so every pixel
+// paid for every light of its batch: `scene.opaque` on the island 231 ms at 1280×720, 93 ms
+// with no point lights (docs/PERFORMANCE.md).
+fn reaching(world: vec3f) -> u32 {
+    var m = 0u;
     let count = min(batch.count.x, 4u);
     for (var i = 0u; i < count; i = i + 1u) {
         let pl = batch.lights[i];
         let d = pl.pos_radius.xyz - world;
+        let r = pl.pos_radius.w;
+        m = m | select(0u, 1u << i, dot(d, d) < r * r);
+    }
+    return m;
+}
+
+fn batch_lights(fs: FrostedSurface, world: vec3f, v: vec3f) -> vec3f {
+    let s = fs.s;
+    var sum = vec3f(0.0);
+    var m = reaching(world);
+    while (m != 0u) {
+        let i = firstTrailingBit(m);
+        m = m & (m - 1u);
+        let pl = batch.lights[i];
+        let d = pl.pos_radius.xyz - world;
         let d2 = dot(d, d);
         let r = pl.pos_radius.w;
-        if (d2 >= r * r) { continue; }
         let l = d * inverseSqrt(max(d2, 1e-8));
         let atten = point_falloff(d2, r);
         let sh = point_shadow_factor(i32(pl.color_shadow.w), pl.pos_radius.xyz, world, s.normal);
@@ -279,13 +299,14 @@ fn shade_specular(s: Surface, v: vec3f, l: vec3f) -> vec3f {
 fn batch_lights_split(s: Surface, world: vec3f, v: vec3f) -> array<vec3f, 2> {
     var diffuse = vec3f(0.0);
     var specular = vec3f(0.0);
-    let count = min(batch.count.x, 4u);
-    for (var i = 0u; i < count; i = i + 1u) {
+    var m = reaching(world);
+    while (m != 0u) {
+        let i = firstTrailingBit(m);
+        m = m & (m - 1u);
         let pl = batch.lights[i];
         let d = pl.pos_radius.xyz - world;
         let d2 = dot(d, d);
         let r = pl.pos_radius.w;
-        if (d2 >= r * r) { continue; }
         let l = d * inverseSqrt(max(d2, 1e-8));
         let k = pl.color_shadow.rgb * point_falloff(d2, r)
             * point_shadow_factor(i32(pl.color_shadow.w), pl.pos_radius.xyz, world, s.normal);
