@@ -22,15 +22,7 @@ use seafrost_ocean::{BuoyancyParams, FloatingBody, Ocean};
 use std::time::Instant;
 
 fn crate_body() -> Buoyant {
-    Buoyant {
-        half_extents: [0.6, 0.3, 0.6],
-        centre: [0.0; 3],
-        centre_of_mass: [0.0; 3],
-        mass: 300.0,
-        drag: seafrost_ocean::Drag::default(),
-        follow: Follow::Animation,
-        release: 0.0,
-    }
+    Buoyant::crate_box(Follow::Animation, 0.0)
 }
 
 fn min_ms(repeats: usize, mut f: impl FnMut()) -> f64 {

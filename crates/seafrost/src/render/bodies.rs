@@ -1,5 +1,6 @@
-//! The dynamic floating bodies' step in the frame's prepare step (after the water's, before
-//! the objects are placed): `crate::water::float::bodies` on the water's live settings, with
+//! The dynamic floating bodies' step in the frame's prepare step (after the water's live
+//! settings, before the wave field, which free bodies push where they are, and before the
+//! objects are placed): `crate::water::float::bodies` on the water's live settings, with
 //! the `floating_bodies` and `floating_field_steps` counters and the `water.bodies` CPU time
 //! for `seafrost bench`.
 
@@ -9,8 +10,9 @@ use crate::scene::Scene;
 /// (`crate::water::float::wake`).
 pub const FIELD_COUNTER: &str = "floating_field_steps";
 
-/// The frame's step of the bodies (in the prepare step, after the water's, before the objects
-/// are placed): the counter [`crate::water::float::bodies::COUNTER`] and the CPU time `water.bodies`.
+/// The frame's step of the bodies (in the prepare step, before the water's, so that the wave
+/// field can be pushed by the free bodies' poses; before the objects are placed): the counter
+/// [`crate::water::float::bodies::COUNTER`] and the CPU time `water.bodies`.
 pub fn prepare(
     effects: &mut crate::render::effects::Effects,
     scene: &Scene,

@@ -486,12 +486,23 @@ pub fn frame<'a>(
     let sun = sun(scene, &s.sky, t);
     let frames = f.frames_rendered;
     if let Some(w) = &mut effects.water {
+        // Live water settings (the viewer's panel) first: the bodies simulate on them. A change
+        // of simulation or grid needs a new renderer (`WaterSettings::needs_rebuild`) and is
+        // left to the caller.
+        w.water.set_live_settings(&s.water);
+    }
+    // The bodies before the wave field: they feel fields of their own (`water::float::wake`),
+    // and the drawn field is pushed by the free ones (the dropped crate) where they are.
+    super::bodies::prepare(effects, scene, &s.interaction, (t, dt), stats);
+    let bodies = &effects.bodies;
+    if let Some(w) = &mut effects.water {
         let cam = (view.position, view.forward);
         // The wave field and the decals first: the water's uniform (written by `w.prepare`)
         // carries their windows of this frame, where this frame's steps and draws put them.
         let kinematic = |tau: f32| object_worlds(scene, tau, None);
+        let pushing = |tau: f32| bodies.pushing(kinematic(tau), tau);
         let i = &mut w.water.interaction;
-        i.prepare(gpu, &s.interaction, scene, &kinematic, (t, dt), cam);
+        i.prepare(gpu, &s.interaction, scene, &pushing, (t, dt), cam);
         let at = [view.position.x, view.position.z];
         let max = crate::scene::water_decal::MAX_WATER_DECALS;
         let trails =
@@ -514,7 +525,6 @@ pub fn frame<'a>(
         w.water
             .prepare_swash(gpu, &s.swash, scene.sea.level, normals);
     }
-    super::bodies::prepare(effects, scene, &s.interaction, (t, dt), stats);
     let water = effects.water.as_ref();
     let (mut draws, worlds, prev_worlds) = objects(
         gpu,

@@ -35,6 +35,22 @@ pub struct Buoyant {
 }
 
 impl Buoyant {
+    /// The wooden crate the viewer drops and the tests float: [`CRATE_HALF_EXTENTS`] of
+    /// [`CRATE_MASS`], its centre of mass at its middle, the default drag. It floats 0.2 m deep,
+    /// upright (its metacentre 0.69 m above its bottom, its centre of mass 0.3 m); a cube of this
+    /// density would float tilted, one of several ways, and two runs need not agree on which.
+    pub fn crate_box(follow: Follow, release: f32) -> Buoyant {
+        Buoyant {
+            half_extents: CRATE_HALF_EXTENTS,
+            centre: [0.0; 3],
+            centre_of_mass: [0.0; 3],
+            mass: CRATE_MASS,
+            drag: seafrost_ocean::Drag::default(),
+            follow,
+            release,
+        }
+    }
+
     /// How deep the box floats at rest on a calm sea, `m / (ρ · 4 x z)`, metres (unscaled).
     pub fn equilibrium_draft(&self) -> f32 {
         let [x, _, z] = self.half_extents;
@@ -79,15 +95,7 @@ pub fn add_dropped_crate(
         roughness: 0.8,
         ..Default::default()
     });
-    let b = Buoyant {
-        half_extents: CRATE_HALF_EXTENTS,
-        centre: [0.0; 3],
-        centre_of_mass: [0.0; 3],
-        mass: CRATE_MASS,
-        drag: seafrost_ocean::Drag::default(),
-        follow: Follow::Free,
-        release: release.max(0.0),
-    };
+    let b = Buoyant::crate_box(Follow::Free, release.max(0.0));
     let mut o = crate::scene::Object {
         name: format!("dropped_crate.{n}"),
         mesh,

@@ -35,8 +35,10 @@ impl WaterEffect {
         }
     }
 
-    /// Before the objects are placed (floating ones sample the water): apply live settings,
-    /// decide the reflection's update, step the simulation and size the refraction copies.
+    /// Before the objects are placed (floating ones sample the water), after the live settings
+    /// were applied (`Water::set_live_settings`, by the frame's prepare step before the
+    /// bodies'): decide the reflection's update, step the simulation and size the refraction
+    /// copies.
     #[allow(clippy::too_many_arguments)]
     pub fn prepare(
         &mut self,
@@ -49,9 +51,6 @@ impl WaterEffect {
         sea_level: f32,
         stats: &mut FrameStats,
     ) {
-        // Live water settings (the viewer's panel); a change of simulation or grid needs a
-        // new renderer (`WaterSettings::needs_rebuild`) and is left to the caller.
-        self.water.set_live_settings(settings);
         let size = targets.size;
         let (update, available) = reflection_pass::decide(
             gpu,

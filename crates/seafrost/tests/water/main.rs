@@ -13,6 +13,7 @@ mod water_bodies;
 mod water_bodies_wake;
 mod water_clock;
 mod water_decals;
+mod water_dropped_crate;
 mod water_interaction;
 mod water_motion;
 mod water_reflection;

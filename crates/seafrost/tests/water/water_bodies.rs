@@ -27,19 +27,10 @@ fn scene_with(b: Buoyant, at: Vec3) -> Scene {
     s
 }
 
-/// A crate 1.2 m × 0.6 m × 1.2 m of 300 kg: it floats 0.2 m deep, upright (its metacentre
-/// 0.69 m above its bottom, its centre of mass 0.3 m); a cube of this density would float
-/// tilted, one of several ways, and two runs from one start need not agree on which.
+/// The crate 1.2 m × 0.6 m × 1.2 m of 300 kg (`Buoyant::crate_box`: it floats 0.2 m deep,
+/// upright).
 fn crate_body(follow: Follow, release: f32) -> Buoyant {
-    Buoyant {
-        half_extents: [0.6, 0.3, 0.6],
-        centre: [0.0; 3],
-        centre_of_mass: [0.0; 3],
-        mass: 300.0,
-        drag: seafrost_ocean::Drag::default(),
-        follow,
-        release,
-    }
+    Buoyant::crate_box(follow, release)
 }
 
 /// The renderer's default water (the FFT ocean, 64², 9 m/s wind), or a calmer one.

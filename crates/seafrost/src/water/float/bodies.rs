@@ -57,9 +57,9 @@
 //! `seafrost_ocean::interaction::Disturbed` around the ocean) composes there.
 
 use super::blend::Blend;
-use super::wake::{EpochField, WakeConfig, Worlds};
+use super::wake::{EpochField, PushTrack, WakeConfig, Worlds, push_pressure};
 use crate::scene::{Buoyant, Follow, Scene};
-use crate::water::interaction::InteractionSettings;
+use crate::water::interaction::{InteractionSettings, Pushing};
 use crate::water::{WaterSettings, WaveModel};
 use glam::{DQuat, DVec3, Mat4, Quat, Vec3};
 use seafrost_ocean::{BodyState, BuoyancyParams, FloatingBody, Ocean, OceanFrame, WaterSurface};
@@ -75,6 +75,9 @@ pub const EPOCH_STEPS: i64 = 3600;
 pub const FADE_STEPS: i64 = 240;
 /// States each run keeps behind its newest (2 s at 1/120 s).
 pub const HISTORY_STEPS: i64 = 240;
+/// Steps of a free body's pushes kept ([`super::wake::PushTrack`], 130 s): more than the
+/// bodies' fields look back (two epochs) and the renderer's longest warm-up (120 s).
+pub const PUSH_STEPS: i64 = 15_600;
 /// Downward speed of a body's bottom, m/s, above which its entry into the water is a splash
 /// ([`Bodies::impacts`]).
 pub const SPLASH_SPEED: f64 = 1.5;
@@ -280,6 +283,8 @@ struct Run {
     step: i64,
     /// (step, state), oldest first, the newest being `body.state`.
     history: VecDeque<(i64, BodyState)>,
+    /// A free body's pushes on the water ([`super::wake`]); empty for an animated one.
+    pushes: PushTrack,
 }
 
 impl Run {
@@ -296,6 +301,8 @@ impl Run {
 struct Track {
     object: usize,
     b: Buoyant,
+    /// The object's scale (its animated matrix's at t = 0).
+    scale: Vec3,
     runs: Vec<Run>,
 }
 
@@ -469,13 +476,16 @@ impl Bodies {
         if sig != self.signature {
             self.tracks = sig
                 .iter()
-                .map(|&(object, b, _)| Track {
+                .map(|&(object, b, m)| Track {
                     object,
                     b,
+                    scale: m.to_scale_rotation_translation().0,
                     runs: Vec::new(),
                 })
                 .collect();
             self.signature = sig;
+            // (a free body's pushes are in the fields)
+            self.fields.clear();
         }
     }
 
@@ -634,6 +644,7 @@ impl Bodies {
                 while run.history.len() as i64 > HISTORY_STEPS + (jn - jp).max(0) + 2 {
                     run.history.pop_front();
                 }
+                run.pushes.forget_before(jn.min(jp) - PUSH_STEPS);
             }
         }
         self.find_impacts(tp, t);
@@ -695,6 +706,7 @@ impl Bodies {
             body,
             step: start,
             history,
+            pushes: PushTrack::default(),
         })
     }
 
@@ -750,7 +762,9 @@ impl Bodies {
                             fields.len() - 1
                         }
                     };
-                    field_steps += fields[i].1.advance_to(c, scene, worlds, &dynamic, kj);
+                    let tracks = &self.tracks;
+                    let pushing = |tau: f32| Self::pushing_of(tracks, worlds(tau), tau);
+                    field_steps += fields[i].1.advance_to(c, scene, &pushing, &dynamic, kj);
                     fields[i].1.snapshot()
                 }
                 _ => None,
@@ -758,18 +772,31 @@ impl Bodies {
             twin.with_surface(j, k, level, shore, |w| {
                 for tr in &mut self.tracks {
                     for run in tr.runs.iter_mut().filter(|r| r.step == j) {
+                        let before = run.body.state;
                         let stepped = match field {
                             Some(f) => run
                                 .body
                                 .step(&seafrost_ocean::Disturbed { base: w, field: f }, &params),
                             None => run.body.step(w, &params),
                         };
-                        if let Err(e) = stepped {
-                            error = Some(format!(
-                                "floating body {}: {e}",
-                                scene.objects[tr.object].name
-                            ));
-                            continue;
+                        let info = match stepped {
+                            Ok(info) => info,
+                            Err(e) => {
+                                error = Some(format!(
+                                    "floating body {}: {e}",
+                                    scene.objects[tr.object].name
+                                ));
+                                continue;
+                            }
+                        };
+                        if tr.b.follow == Follow::Free {
+                            let world = Self::world_of(tr.scale, &tr.b, &before);
+                            let p = push_pressure(
+                                info.submerged,
+                                run.body.half_extents,
+                                params.gravity,
+                            );
+                            run.pushes.record(j, world, p);
                         }
                         run.step += 1;
                         if tr.b.follow == Follow::Animation {
@@ -816,6 +843,39 @@ impl Bodies {
             Mat4::from_scale_rotation_translation(scale, q.as_quat(), p.as_vec3())
                 * Mat4::from_translation(-c),
         )
+    }
+
+    /// The world matrix of a body in `state`.
+    fn world_of(scale: Vec3, b: &Buoyant, state: &BodyState) -> Mat4 {
+        let p = DVec3::from_array(state.position).as_vec3();
+        let q = dquat(state.rotation).as_quat();
+        Mat4::from_scale_rotation_translation(scale, q, p) * Mat4::from_translation(-com_local(b))
+    }
+
+    /// Where the scene's objects push the water at scene time `tau` ([`super::wake`]): at
+    /// `kinematic` (their kinematic matrices then), free bodies at their simulated poses and
+    /// pressures (none before their release, or where no state is kept). The bodies must
+    /// have been prepared to `tau` or past it.
+    pub fn pushing(&self, kinematic: Vec<Mat4>, tau: f32) -> Pushing {
+        Self::pushing_of(&self.tracks, kinematic, tau)
+    }
+
+    fn pushing_of(tracks: &[Track], kinematic: Vec<Mat4>, tau: f32) -> Pushing {
+        let mut p = Pushing::kinematic(kinematic);
+        for tr in tracks.iter().filter(|t| t.b.follow == Follow::Free) {
+            if tr.object >= p.worlds.len() {
+                continue;
+            }
+            if p.pressure.is_empty() {
+                p.pressure = vec![None; p.worlds.len()];
+            }
+            let run = tr.runs.iter().find(|r| r.index == 0);
+            match run.and_then(|r| r.pushes.at(f64::from(tau), STEP_S)) {
+                Some((m, q)) => (p.worlds[tr.object], p.pressure[tr.object]) = (m, Some(q)),
+                None => p.pressure[tr.object] = Some(0.0),
+            }
+        }
+        p
     }
 
     /// Run `r`'s centre of mass and orientation at step `j` plus `frac` of a step.

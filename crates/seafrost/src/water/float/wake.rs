@@ -23,6 +23,18 @@
 //!   ([`crate::water::interaction::fill_hollows`]: a body floats on the water around the hollow
 //!   it presses, not in it).
 //!
+//! **Free bodies** (the dropped crate) have no kinematic pose that says where they are: they
+//! push at their simulated poses ([`PushTrack`]), with the pressure of their buoyancy's
+//! reaction ([`push_pressure`]: g · V_submerged over the footprint, 0 in the air, g · draft
+//! afloat at rest, more while a plunge carries them under): a crate held in the air pushes
+//! nothing, and its entry launches a ring. (The settings' `strength`, 12 m/s², is the
+//! animated bodies' artistic push, six times a 300 kg crate's at rest: with it, and with its
+//! weight following the submerged fraction, the crate and its own field fed each other and
+//! it bobbed ±0.3 m for ever.) The field's step at time τ takes the body's state of step
+//! ⌊τ / h⌋ − 1, whose depth its step has already measured, so stepping stays causal (the
+//! field, then the bodies, one step at a time) and one field still serves every run (a free
+//! body has one run).
+//!
 //! So the field a body feels at T is a function of T and of the scene alone. Where both grids
 //! cover the water and both fields started together it is the drawn field within 3 % of its
 //! RMS near the boat (the grids' borders lie elsewhere); the renderer's 12 s warm-up draws a
@@ -35,12 +47,58 @@
 use crate::scene::Scene;
 use crate::water::interaction::kernel::{self, Tap};
 use crate::water::interaction::twin::{Field, StepParams};
-use crate::water::interaction::{InteractionSettings, Snapshot, fill_hollows, pushers};
+use crate::water::interaction::{
+    InteractionSettings, Snapshot, Worlds as Pushes, fill_hollows, pushers,
+};
 use glam::Mat4;
+use std::collections::VecDeque;
 
 /// Kinematic world matrices of the scene's objects at a time (floating ones not yet placed
 /// on the water), as the renderer's field is pushed with.
 pub type Worlds<'a> = &'a dyn Fn(f32) -> Vec<Mat4>;
+
+/// Where the water feels a free body: its world matrix and pressure at each of its steps
+/// (see the module's notes).
+#[derive(Default)]
+pub struct PushTrack {
+    /// (body step, world matrix, pressure), consecutive steps, oldest first.
+    entries: VecDeque<(i64, Mat4, f32)>,
+}
+
+/// The pressure a body pushes the water with, m/s² (pressure over the water's density): the
+/// buoyancy's reaction spread over its footprint, g · V_submerged / A, for a box of half
+/// extents `he` with the fraction `submerged` of its volume under water (g · draft when it
+/// floats upright: 2.0 m/s² for the 300 kg crate at rest, 5.9 fully under), `gravity` m/s².
+pub fn push_pressure(submerged: f32, he: [f32; 3], gravity: f32) -> f32 {
+    gravity * submerged.clamp(0.0, 1.0) * 2.0 * he[1]
+}
+
+impl PushTrack {
+    /// The state of body step `j` (its world matrix, and the pressure its step measured); a
+    /// gap or a step back starts the track again from it.
+    pub fn record(&mut self, j: i64, world: Mat4, pressure: f32) {
+        if self.entries.back().is_some_and(|e| e.0 + 1 != j) {
+            self.entries.clear();
+        }
+        self.entries.push_back((j, world, pressure));
+    }
+
+    /// The push (world matrix, pressure) at scene time `tau` (body steps of `step_s`): the
+    /// state of step ⌊τ / h⌋ − 1. None: not recorded (before the release, or forgotten).
+    pub fn at(&self, tau: f64, step_s: f64) -> Option<(Mat4, f32)> {
+        let j = (tau / step_s).floor() as i64 - 1;
+        let first = self.entries.front()?.0;
+        let e = self.entries.get(usize::try_from(j - first).ok()?)?;
+        Some((e.1, e.2))
+    }
+
+    /// Forget the steps before `j`.
+    pub fn forget_before(&mut self, j: i64) {
+        while self.entries.front().is_some_and(|e| e.0 < j) {
+            self.entries.pop_front();
+        }
+    }
+}
 
 /// What the bodies' fields are run with: the renderer's settings and their kernel.
 pub struct WakeConfig {
@@ -113,13 +171,14 @@ impl EpochField {
     }
 
     /// Step the field to field step `k` (nothing if it is there or past it): at each step's
-    /// time the scene's floating objects push at their kinematic poses (`worlds`), the grid
-    /// centred on the dynamic objects `bodies`. Returns the steps taken.
+    /// time the scene's floating objects push where `worlds` puts them (their kinematic poses,
+    /// free bodies' simulated ones), the grid centred on the dynamic objects `bodies`.
+    /// Returns the steps taken.
     pub fn advance_to(
         &mut self,
         cfg: &WakeConfig,
         scene: &Scene,
-        worlds: Worlds,
+        worlds: Pushes,
         bodies: &[usize],
         k: i64,
     ) -> u64 {
@@ -130,7 +189,7 @@ impl EpochField {
         while self.k < k {
             let kk = self.k + 1;
             let w = worlds((kk as f64 * dt) as f32);
-            let origin = Self::target_origin(s, &w, bodies);
+            let origin = Self::target_origin(s, &w.worlds, bodies);
             let at = [
                 origin[0] as f32 * s.cell_size,
                 origin[1] as f32 * s.cell_size,

@@ -32,6 +32,7 @@
 pub mod gpu;
 pub mod kernel;
 pub mod pushers;
+pub use pushers::Pushing;
 pub mod surface;
 pub mod twin;
 
@@ -41,7 +42,7 @@ mod tests;
 use crate::frame::{FrameContext, Recorder, names};
 use crate::gpu::Gpu;
 use crate::scene::Scene;
-use glam::{Mat4, Vec3};
+use glam::Vec3;
 use kernel::Tap;
 use twin::{Field, StepParams};
 
@@ -137,9 +138,11 @@ pub struct Interaction {
     last_pushers: Vec<[f32; 4]>,
 }
 
-/// Kinematic world matrices of the scene's objects at a time (floating ones not yet placed
-/// on the water): `render::prepare::object_worlds(scene, t, None)`.
-pub type Worlds<'a> = &'a dyn Fn(f32) -> Vec<Mat4>;
+/// Where the scene's objects push the water at a time: their kinematic world matrices
+/// (floating ones not yet placed on the water: `render::prepare::object_worlds(scene, t,
+/// None)`), free dynamic bodies at their simulated poses and weights
+/// (`crate::water::float::bodies::Bodies::pushing`).
+pub type Worlds<'a> = &'a dyn Fn(f32) -> Pushing;
 
 impl Interaction {
     pub fn new(gpu: &Gpu) -> Interaction {
@@ -175,7 +178,7 @@ impl Interaction {
         &self,
         s: &InteractionSettings,
         scene: &Scene,
-        worlds: &[Mat4],
+        worlds: &Pushing,
         origin: [i64; 2],
     ) -> StepParams {
         let shift = [
