@@ -365,6 +365,15 @@ impl Renderer {
         self.effects.keep_ldr = on;
     }
 
+    /// The viewer's moving preview: from the next frame on, lighter geometry where its cost
+    /// does not shrink with the render scale (the water's grid: [`crate::water::Water::set_preview`]).
+    /// Off by default; `render`, `bench` and the tests never set it.
+    pub fn set_preview(&mut self, on: bool) {
+        if let Some(w) = &mut self.effects.water {
+            w.water.set_preview(on);
+        }
+    }
+
     /// Render one frame into [`Renderer::output`] and submit it.
     pub fn render(
         &mut self,

@@ -103,6 +103,62 @@ impl GridShape {
     }
 }
 
+/// One grid on the GPU: its shape (for the snap) and its vertex and index buffers.
+pub struct GridMesh {
+    pub shape: GridShape,
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+}
+
+impl GridMesh {
+    pub fn new(device: &wgpu::Device, shape: GridShape) -> GridMesh {
+        use wgpu::util::DeviceExt;
+        let (verts, idx) = shape.build();
+        let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("water.grid"),
+            contents: bytemuck::cast_slice(&verts),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("water.grid.indices"),
+            contents: bytemuck::cast_slice(&idx),
+            usage: wgpu::BufferUsages::INDEX,
+        });
+        GridMesh {
+            shape,
+            vertices,
+            indices,
+            index_count: idx.len() as u32,
+        }
+    }
+
+    /// Binds the buffers and draws the grid (the pipeline and bind groups are set); returns
+    /// the triangle count.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) -> u64 {
+        pass.set_vertex_buffer(0, self.vertices.slice(..));
+        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..self.index_count, 0, 0..1);
+        self.index_count as u64 / 3
+    }
+}
+
+impl GridShape {
+    /// The viewer's preview grid while the camera moves at a small render scale
+    /// ([`super::Water::set_preview`]): half the columns and half the rings, over the same
+    /// front bias and far radius, its innermost spacing doubled, so a quarter of the
+    /// triangles. Its vertices carry their own (coarser) spacing, so the displacement fades
+    /// out where this grid can no longer carry it, as on the full grid.
+    pub fn preview(&self) -> GridShape {
+        GridShape {
+            columns: (self.columns / 2).max(8),
+            rings: (self.rings / 2).max(8),
+            inner_spacing: self.inner_spacing * 2.0,
+            ..self.clone()
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -167,5 +223,20 @@ mod tests {
             glam::Vec3::new(0.0, -0.9, -1.0),
         );
         assert_eq!(y0, y1);
+    }
+
+    #[test]
+    fn the_preview_grid_has_a_quarter_of_the_triangles_and_the_same_reach() {
+        let g = GridShape::default();
+        let p = g.preview();
+        let (_, full) = g.build();
+        let (_, coarse) = p.build();
+        assert_eq!(full.len(), 4 * coarse.len());
+        assert!((p.ring_radius(p.rings) - g.far_radius).abs() / g.far_radius < 1e-3);
+        assert!((p.ring_radius(1) - 2.0 * g.inner_spacing).abs() < 1e-4);
+        // The same angular layout at half the columns: every preview column is a full one.
+        for c in 0..=p.columns {
+            assert!((p.column_angle(c) - g.column_angle(2 * c)).abs() < 1e-5);
+        }
     }
 }

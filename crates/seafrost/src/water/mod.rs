@@ -33,7 +33,6 @@ use crate::gpu::Gpu;
 use crate::gpu::util::{self, layout};
 use glam::Vec3;
 use seafrost_ocean::{Ocean, OceanFrame};
-use wgpu::util::DeviceExt;
 
 pub use float::float_pose;
 
@@ -97,10 +96,9 @@ pub struct Water {
     /// The waves' slope pattern's mean phase velocity (m/s, world xz).
     drift: [f32; 2],
     max_height: f32,
-    grid_vertices: wgpu::Buffer,
-    grid_indices: wgpu::Buffer,
-    grid_index_count: u32,
-    grid_shape: grid::GridShape,
+    /// The grid, and its coarser twin for the viewer's moving preview ([`Water::set_preview`]).
+    grids: [grid::GridMesh; 2],
+    preview: bool,
     displacement: wgpu::Texture,
     surface: wgpu::Texture,
     uniform: wgpu::Buffer,
@@ -162,17 +160,10 @@ impl Water {
         let ocean = Ocean::new(settings.ocean.clone()).map_err(|e| ocean_error(&e))?;
         let d = &gpu.device;
         let n = settings.ocean.size as u32;
-        let (verts, idx) = settings.grid.build();
-        let grid_vertices = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("water.grid"),
-            contents: bytemuck::cast_slice(&verts),
-            usage: wgpu::BufferUsages::VERTEX,
-        });
-        let grid_indices = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("water.grid.indices"),
-            contents: bytemuck::cast_slice(&idx),
-            usage: wgpu::BufferUsages::INDEX,
-        });
+        let grids = [
+            grid::GridMesh::new(d, settings.grid.clone()),
+            grid::GridMesh::new(d, settings.grid.preview()),
+        ];
         let tex = |label, format, mips, rows| {
             d.create_texture(&wgpu::TextureDescriptor {
                 label: Some(label),
@@ -394,7 +385,6 @@ impl Water {
             // the surface (caustics, the refraction's height test).
             textures::upload_flat_surface(gpu, &surface, n);
         }
-        let grid_shape = settings.grid.clone();
         let crests = shore.as_ref().map(|f| rollers::cpu::Crests::new(&f.waves));
         let layouts = (frame_layout, &layout, hdr, depth);
         let rollers = rollers::Rollers::new(gpu, layouts, sines.is_some(), crests);
@@ -417,10 +407,8 @@ impl Water {
             sea_level: 0.0,
             drift,
             max_height,
-            grid_vertices,
-            grid_indices,
-            grid_index_count: idx.len() as u32,
-            grid_shape,
+            grids,
+            preview: false,
             displacement,
             surface,
             uniform,
@@ -532,7 +520,7 @@ impl Water {
             textures::upload_surface_mips(gpu, &self.surface, frame);
         }
         let s = &self.settings;
-        let (c, yaw) = self.grid_shape.snap(camera, forward);
+        let (c, yaw) = self.grid().shape.snap(camera, forward);
         let mut layers = [[0.0f32; 4]; 4];
         for (i, l) in s.detail_layers.iter().enumerate() {
             layers[i] = [l.velocity[0], l.velocity[1], l.scale, l.weight];
@@ -888,10 +876,20 @@ impl Water {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, frame_bind, &[]);
         pass.set_bind_group(1, &s.bind, &[]);
-        pass.set_vertex_buffer(0, self.grid_vertices.slice(..));
-        pass.set_index_buffer(self.grid_indices.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed(0..self.grid_index_count, 0, 0..1);
-        self.grid_index_count as u64 / 3
+        self.grid().draw(pass)
+    }
+
+    /// The grid drawn now: the full one, or the preview's.
+    fn grid(&self) -> &grid::GridMesh {
+        &self.grids[self.preview as usize]
+    }
+
+    /// The viewer's moving preview at a small render scale: draw the grid with a quarter of
+    /// the triangles ([`grid::GridShape::preview`]) from the next prepared frame on. The
+    /// water's vertex work does not shrink with the pixels (a CPU rasteriser spends about a
+    /// fifth of the island's 160×90 frame on it); `render` and the tests never set it.
+    pub fn set_preview(&mut self, on: bool) {
+        self.preview = on;
     }
 
     /// The swash's uniform and bind group for this frame ([`swash::Swash::prepare`]), at the

@@ -29,6 +29,9 @@ pub const STEP: f32 = 1.0 / 32.0;
 /// Still frames rendered at the ceiling before the viewer holds the picture (eye adaptation
 /// and the water's temporal state settle over them, as `render`'s warm-up does).
 pub const SETTLE_FRAMES: u32 = 8;
+/// Moving frames rendered below this scale use the renderer's preview geometry
+/// ([`AdaptiveScale::preview`]).
+pub const PREVIEW_BELOW: f32 = 0.5;
 /// The default target frame rate while something moves.
 pub const DEFAULT_TARGET_FPS: f32 = 8.0;
 
@@ -80,6 +83,15 @@ impl AdaptiveScale {
         self.still > SETTLE_FRAMES
     }
 
+    /// Whether the frame about to be rendered is a moving one below [`PREVIEW_BELOW`], which
+    /// draws the renderer's lighter preview geometry (`Renderer::set_preview`: the water's
+    /// grid with a quarter of the triangles). At a small scale a CPU rasteriser's frame is
+    /// mostly work that does not shrink with the pixels, so the scale alone cannot hold the
+    /// target there. A still frame (the refinement at the ceiling) never does.
+    pub fn preview(&self) -> bool {
+        self.enabled && self.still == 0 && self.current < PREVIEW_BELOW
+    }
+
     /// Pick the scale of the next frame. `moving`: something changed since the last frame;
     /// `last_frame_ms`: how long the last frame took (wall clock) at [`AdaptiveScale::current`]
     /// (None when unknown, e.g. the first frame or a held one); `ceiling`: the panel's render
@@ -118,6 +130,30 @@ mod tests {
     /// work and `full` ms of per-pixel work at scale 1.
     fn cost(s: f32, fixed: f64, full: f64) -> f64 {
         fixed + full * f64::from(s * s)
+    }
+
+    #[test]
+    fn preview_geometry_only_while_moving_at_a_small_scale() {
+        let mut a = AdaptiveScale::default();
+        for _ in 0..3 {
+            a.update(true, Some(1800.0), 1.0);
+        }
+        assert!(a.current() < PREVIEW_BELOW && a.preview());
+        a.update(false, None, 1.0);
+        assert!(
+            !a.preview(),
+            "the still frame at the ceiling is the full picture"
+        );
+        a.update(true, Some(10.0), 1.0);
+        assert!(a.current() >= PREVIEW_BELOW && !a.preview());
+        let mut off = AdaptiveScale {
+            enabled: false,
+            ..Default::default()
+        };
+        for _ in 0..3 {
+            off.update(true, Some(1800.0), 0.25);
+        }
+        assert!(!off.preview(), "--no-adaptive renders as render does");
     }
 
     #[test]

@@ -141,6 +141,8 @@ impl Viewer {
             }
         }
         self.last_valid = self.renderer.settings.clone();
+        self.renderer
+            .set_preview(self.adaptive.preview() && !full_res);
 
         // ---- render the scene
         if !hold {
