@@ -189,6 +189,27 @@ pub struct ShoreWaves {
 const MIN_DEPTH: f64 = 0.05;
 
 impl ShoreWaves {
+    /// Whether `other` holds the same field to the bit (NaN phases on land included): a
+    /// field solved again from the same bathymetry and settings is.
+    pub fn identical(&self, other: &ShoreWaves) -> bool {
+        fn bits<T: Copy, B: PartialEq>(a: &[T], b: &[T], f: impl Fn(T) -> B) -> bool {
+            a.len() == b.len() && a.iter().zip(b).all(|(&x, &y)| f(x) == f(y))
+        }
+        let pair = |v: [f32; 2]| v.map(f32::to_bits);
+        (self.nx, self.nz) == (other.nx, other.nz)
+            && self.dx.to_bits() == other.dx.to_bits()
+            && pair(self.origin) == pair(other.origin)
+            && self.omega.to_bits() == other.omega.to_bits()
+            && self.k0.to_bits() == other.k0.to_bits()
+            && self.choppiness.to_bits() == other.choppiness.to_bits()
+            && bits(&self.phase, &other.phase, f64::to_bits)
+            && bits(&self.amplitude, &other.amplitude, f32::to_bits)
+            && bits(&self.direction, &other.direction, pair)
+            && bits(&self.k, &other.k, f32::to_bits)
+            && bits(&self.breaking, &other.breaking, f32::to_bits)
+            && bits(&self.depth, &other.depth, f32::to_bits)
+    }
+
     /// Solve the field of `swell` over `bathy`. Errors name the parameter out of range.
     pub fn new(bathy: &Bathymetry, swell: &Swell) -> Result<ShoreWaves, OceanError> {
         check(
@@ -576,6 +597,21 @@ mod tests {
     fn beach(dx: f32) -> Bathymetry {
         let n = (520.0 / dx) as usize;
         Bathymetry::from_fn((n, 8), dx, [-100.0, 0.0], |x, _| 20.0 - 0.05 * x.max(0.0))
+    }
+
+    /// A field solved again from the same bathymetry and swell is identical; another swell's
+    /// or another bathymetry's is not.
+    #[test]
+    fn a_field_solved_twice_is_identical() {
+        let a = ShoreWaves::new(&beach(1.0), &Swell::default()).unwrap();
+        let b = ShoreWaves::new(&beach(1.0), &Swell::default()).unwrap();
+        assert!(a.identical(&b) && b.identical(&a));
+        let swell = Swell {
+            period: Swell::default().period * 1.1,
+            ..Swell::default()
+        };
+        assert!(!a.identical(&ShoreWaves::new(&beach(1.0), &swell).unwrap()));
+        assert!(!a.identical(&ShoreWaves::new(&beach(0.5), &Swell::default()).unwrap()));
     }
 
     /// The depth-only lookup is the sample's depth to the bit, on the grid, at its edges and

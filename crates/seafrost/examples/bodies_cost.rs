@@ -159,6 +159,36 @@ fn main() {
         );
         field_steps = field_steps.max(played.field_steps_last_frame);
     });
+    // The viewer's dropped crate (key C) into the played island with the field: its first
+    // frame with the bodies carried on (`Renderer::carry_bodies_from`) and from cold.
+    let mut dropped = island.scene.clone();
+    let at = glam::Vec3::new(140.0, level + 3.5, 10.0);
+    let release = play_t + seafrost::water::float::bodies::STEP_S as f32;
+    seafrost::scene::buoyant::add_dropped_crate(&mut dropped, at, 0.3, release);
+    let worlds_dropped = |tau: f32| seafrost::render::prepare::object_worlds(&dropped, tau, None);
+    let wake_dropped = Some((&s.interaction, &worlds_dropped as _));
+    let drop_t = play_t + 1.0 / 30.0;
+    let start = std::time::Instant::now();
+    played.prepare_with_wake(
+        &dropped,
+        Some(&s.water),
+        wake_dropped,
+        level,
+        drop_t,
+        1.0 / 30.0,
+    );
+    let drop_carried = start.elapsed().as_secs_f64() * 1e3;
+    let drop_cold = min_ms(3, || {
+        let mut fresh = Bodies::new();
+        fresh.prepare_with_wake(
+            &dropped,
+            Some(&s.water),
+            wake_dropped,
+            level,
+            drop_t,
+            1.0 / 30.0,
+        );
+    });
     let mut played0 = Bodies::new();
     let mut play0_t = 40.0f32;
     played0.prepare(&island.scene, Some(&s.water), level, play0_t, 1.0 / 30.0);
@@ -176,5 +206,8 @@ fn main() {
     println!("cold jump to t = 90 s, the island with the wave field: {island_cold_field:.1} ms");
     println!(
         "island frame at 30 fps from 40 s, minimum: {island_frame:.3} ms without the field, {island_frame_field:.3} ms with it (up to {field_steps} field steps a frame)"
+    );
+    println!(
+        "a crate dropped into the played island at {drop_t:.2} s, its first frame: {drop_carried:.2} ms carried on (one run), {drop_cold:.1} ms from cold"
     );
 }

@@ -365,6 +365,17 @@ impl Renderer {
         self.effects.keep_ldr = on;
     }
 
+    /// Carry the floating bodies' simulation over from `old`, a renderer of the same scene
+    /// before free bodies were added to it (the viewer's dropped crate): the bodies already
+    /// there go on from where they are, and their wave fields with them, instead of
+    /// re-simulating up to a minute of scene time; only the new ones start. Where that would
+    /// not be what a fresh renderer computes (other bodies changed, a new body released
+    /// before the time simulated so far, other water), the bodies restart as in a fresh one
+    /// (`water::float::bodies`).
+    pub fn carry_bodies_from(&mut self, old: &mut Renderer) {
+        self.effects.bodies = std::mem::take(&mut old.effects.bodies);
+    }
+
     /// The viewer's moving preview: from the next frame on, lighter geometry where its cost
     /// does not shrink with the render scale (the water's grid: [`crate::water::Water::set_preview`]).
     /// Off by default; `render`, `bench` and the tests never set it.

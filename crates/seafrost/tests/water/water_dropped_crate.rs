@@ -201,3 +201,90 @@ fn the_drawn_field_rings_where_the_dropped_crate_falls() {
     }
     crate::common::assert_no_gpu_errors(&gpu);
 }
+
+/// The viewer drops a crate into a scene whose bodies are already running
+/// (`Renderer::carry_bodies_from`): the same `Bodies` goes on with the crate added, taking a
+/// few steps where a cold start on the new scene re-simulates from the epoch's start. The two
+/// are not the same to the bit: the bodies' field grid is centred on all the free bodies, so
+/// in the cold start the hanging crate moved the grid from the start (whole cells: the same
+/// water, other cells at the absorbing border). Measured: every pose within 5.2e-6 (of a
+/// world matrix's elements: metres, and rotation) of the cold start's over the 4 s after the
+/// drop; limit 1e-4. The shore's swell comes from a rebuilt renderer as a second, identical
+/// field (another `Arc`): that keeps the runs as well. A crate released before the time
+/// already simulated restarts every body: then the poses are the cold start's to the bit.
+#[test]
+fn a_crate_dropped_into_running_bodies_carries_them_on() {
+    use seafrost_ocean::shore::{Bathymetry, ShoreWaves, Swell};
+    let (scene, settings) = carried_crate();
+    let (w, s) = (settings.water, InteractionSettings::default());
+    let beach = || {
+        let b = Bathymetry::from_fn((260, 40), 2.0, [-100.0, -40.0], |x, _| {
+            30.0 - 0.05 * x.max(0.0)
+        });
+        std::sync::Arc::new(ShoreWaves::new(&b, &Swell::default()).expect("a shore"))
+    };
+    let (shore_a, shore_b) = (beach(), beach());
+    assert!(!std::sync::Arc::ptr_eq(&shore_a, &shore_b) && shore_a.identical(&shore_b));
+    let dt = 1.0 / 30.0;
+    for (drop_at, release_after, carried) in [(6.0f32, 1.0 / 120.0, true), (6.0, -0.5, false)] {
+        let kin_a = |tau: f32| seafrost::render::prepare::object_worlds(&scene, tau, None);
+        let mut a = Bodies::new();
+        a.set_shore(Some((shore_a.clone(), 30.0)));
+        let mut f = 0;
+        while (f as f32) * dt < drop_at {
+            let t = f as f32 * dt;
+            a.prepare_with_wake(&scene, Some(&w), Some((&s, &kin_a)), 0.0, t, dt);
+            f += 1;
+        }
+        let t0 = f as f32 * dt;
+        let mut dropped = scene.clone();
+        let centre = Vec3::new(4.0, 2.3, 3.0);
+        seafrost::scene::buoyant::add_dropped_crate(&mut dropped, centre, 0.3, t0 + release_after);
+        let kin = |tau: f32| seafrost::render::prepare::object_worlds(&dropped, tau, None);
+        let mut cold = Bodies::new();
+        let (mut carried_steps, mut cold_steps, mut worst) = (0, 0, 0.0f32);
+        for k in 0..120 {
+            let t = (f + k) as f32 * dt;
+            a.set_shore(Some((shore_b.clone(), 30.0)));
+            cold.set_shore(Some((shore_b.clone(), 30.0)));
+            a.prepare_with_wake(&dropped, Some(&w), Some((&s, &kin)), 0.0, t, dt);
+            cold.prepare_with_wake(&dropped, Some(&w), Some((&s, &kin)), 0.0, t, dt);
+            assert!(a.error.is_none() && cold.error.is_none());
+            if k == 0 {
+                carried_steps = a.steps_last_frame + a.field_steps_last_frame;
+                cold_steps = cold.steps_last_frame + cold.field_steps_last_frame;
+            }
+            for i in 0..dropped.objects.len() {
+                for (p, q) in [(a.pose(i).0, cold.pose(i).0), (a.pose(i).1, cold.pose(i).1)] {
+                    let (p, q) = (p.expect("a pose"), q.expect("a pose"));
+                    let d = (0..4).map(|c| (p.col(c) - q.col(c)).abs().max_element());
+                    worst = worst.max(d.fold(0.0f32, f32::max));
+                }
+            }
+        }
+        let m = a.pose(1).0.expect("the dropped crate is simulated").w_axis;
+        eprintln!(
+            "dropped at {t0:.3} s (release {:+} s): first frame {carried_steps} steps \
+             (body and field) carried on, {cold_steps} from cold; the crate at y = {:.2} after 4 s; \
+             the poses at most {worst:.2e} off the cold start's",
+            release_after, m.y
+        );
+        assert!(m.y < 1.0, "the crate fell into the water: y = {}", m.y);
+        if carried {
+            assert!(
+                carried_steps * 20 < cold_steps,
+                "{carried_steps} steps carried on against {cold_steps} from cold"
+            );
+            assert!(
+                worst < 1e-4,
+                "the carried poses are {worst} off the cold start's"
+            );
+        } else {
+            assert_eq!(
+                carried_steps, cold_steps,
+                "a crate released in the past restarts"
+            );
+            assert_eq!(worst, 0.0, "a restart is the cold start");
+        }
+    }
+}

@@ -3,12 +3,14 @@
 //! camera with its bottom 2 m above the water there and falls at the clock's current time; the
 //! renderer simulates it as a free buoyant body (`seafrost::water::float::bodies`), so it
 //! splashes, bobs and settles. The scene is rebuilt with it (as a reload is), the camera and
-//! the clock kept. Before its release (the clock taken back) it hangs where it was dropped.
+//! the clock kept, and the other bodies' simulation carried over. Before its release (the
+//! clock taken back) it hangs where it was dropped.
 
 use super::Viewer;
 use glam::Vec3;
 use seafrost::render::Renderer;
 use seafrost::scene::buoyant::{CRATE_HALF_EXTENTS, add_dropped_crate};
+use seafrost::water::float::bodies;
 use seafrost_ocean::WaterSurface;
 
 /// How far in front of the camera the crate appears, m.
@@ -31,10 +33,14 @@ impl Viewer {
         let centre = Vec3::new(at.x, water + DROP_HEIGHT + CRATE_HALF_EXTENTS[1], at.z);
         let yaw = flat.x.atan2(flat.z);
         let mut scene = self.scene.clone();
-        let i = add_dropped_crate(&mut scene, centre, yaw, self.clock.time);
+        // Released one body step from now, after every step the bodies have taken, so that
+        // the new renderer carries their runs on ([`Renderer::carry_bodies_from`]).
+        let release = self.clock.time + bodies::STEP_S as f32;
+        let i = add_dropped_crate(&mut scene, centre, yaw, release);
         let settings = self.renderer.settings.clone();
         match Renderer::new(&self.gpu, &scene, self.renderer.size(), settings) {
-            Ok(r) => {
+            Ok(mut r) => {
+                r.carry_bodies_from(&mut self.renderer);
                 self.renderer = r;
                 self.scene = scene;
                 self.blit.set_source(&self.gpu, self.renderer.output());

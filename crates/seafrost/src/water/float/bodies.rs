@@ -473,33 +473,60 @@ impl Bodies {
                 Some((i, b, animated(scene, i, 0.0)))
             })
             .collect();
-        if sig != self.signature {
-            self.tracks = sig
-                .iter()
-                .map(|&(object, b, m)| Track {
-                    object,
-                    b,
-                    scale: m.to_scale_rotation_translation().0,
-                    runs: Vec::new(),
-                })
-                .collect();
-            self.signature = sig;
+        if sig == self.signature {
+            return;
+        }
+        let track = |&(object, b, m): &(usize, Buoyant, Mat4)| Track {
+            object,
+            b,
+            scale: m.to_scale_rotation_translation().0,
+            runs: Vec::new(),
+        };
+        // Free bodies added to the same scene (the viewer's dropped crate), none released
+        // before the step the runs have reached: nothing simulated so far felt them (a free
+        // body pushes nothing before its release), so the runs and fields go on, as a cold
+        // start would have simulated them, and only the new bodies start.
+        let reached = self
+            .tracks
+            .iter()
+            .flat_map(|t| &t.runs)
+            .map(|r| r.step)
+            .max();
+        let n = self.signature.len();
+        let added = sig.len() > n && sig[..n] == self.signature[..];
+        let new: Vec<Track> = sig[n.min(sig.len())..].iter().map(track).collect();
+        if added
+            && new.iter().all(|t| {
+                t.b.follow == Follow::Free && reached.is_none_or(|j| t.release_step() >= j)
+            })
+        {
+            self.tracks.extend(new);
+        } else {
+            self.tracks = sig.iter().map(track).collect();
             // (a free body's pushes are in the fields)
             self.fields.clear();
         }
+        self.signature = sig;
     }
 
     /// Near the beach, let the twin's waves be the drawn ones: faded toward the waterline, with
     /// the shore's swell (`shore`: the renderer's `ShoreField` waves and hand-over depth; None:
     /// the deep-water waves everywhere). A change restarts every body.
     pub fn set_shore(&mut self, shore: Option<ShoreKey>) {
-        let same = match (&self.shore, &shore) {
-            (None, None) => true,
-            (Some(a), Some(b)) => std::sync::Arc::ptr_eq(&a.0, &b.0) && a.1 == b.1,
-            _ => false,
+        let (same, identical) = match (&self.shore, &shore) {
+            (None, None) => (true, true),
+            (Some(a), Some(b)) if a.1 == b.1 => {
+                let same = std::sync::Arc::ptr_eq(&a.0, &b.0);
+                // (a rebuilt renderer's shore, made from the same terrain and settings)
+                (same, same || a.0.identical(&b.0))
+            }
+            _ => (false, false),
         };
-        if !same {
-            self.shore = shore;
+        if same {
+            return;
+        }
+        self.shore = shore;
+        if !identical {
             for tr in &mut self.tracks {
                 tr.runs.clear();
             }
