@@ -168,27 +168,20 @@ fn main() {
     let worlds_dropped = |tau: f32| seafrost::render::prepare::object_worlds(&dropped, tau, None);
     let wake_dropped = Some((&s.interaction, &worlds_dropped as _));
     let drop_t = play_t + 1.0 / 30.0;
-    let start = std::time::Instant::now();
-    played.prepare_with_wake(
-        &dropped,
-        Some(&s.water),
-        wake_dropped,
-        level,
-        drop_t,
-        1.0 / 30.0,
-    );
-    let drop_carried = start.elapsed().as_secs_f64() * 1e3;
-    let drop_cold = min_ms(3, || {
-        let mut fresh = Bodies::new();
-        fresh.prepare_with_wake(
+    let drop_frame = |b: &mut Bodies| {
+        b.prepare_with_wake(
             &dropped,
             Some(&s.water),
             wake_dropped,
             level,
             drop_t,
             1.0 / 30.0,
-        );
-    });
+        )
+    };
+    let start = std::time::Instant::now();
+    drop_frame(&mut played);
+    let drop_carried = start.elapsed().as_secs_f64() * 1e3;
+    let drop_cold = min_ms(3, || drop_frame(&mut Bodies::new()));
     let mut played0 = Bodies::new();
     let mut play0_t = 40.0f32;
     played0.prepare(&island.scene, Some(&s.water), level, play0_t, 1.0 / 30.0);
