@@ -71,7 +71,7 @@ pub const FRAME: &[Node] = &[
     node(names::GOD_RAYS, &[Depth], &[Hdr], |e, s, c, r| e.record_god_rays(c, r, &s.underwater)),
     node(names::TAA, &[Hdr, Depth, Id, Velocity, WaterCopies, ParticleCoverage], &[Hdr],
         |e, s, c, r| e.taa.record(c, r, (&s.antialiasing, &s.taa, &s.exposure), e.finish.exposure.buffer(),
-            (water_motion(e.water.as_ref()).map(|w| w.view), e.particles.coverage.view()))),
+            (water_motion(e.water.as_ref()).map(|w| w.view), e.particles.coverage.view()), s.water.time_scale)),
     node(names::MOTION_BLUR, &[Hdr, Depth, Id, Skinned, WaterCopies], &[Hdr, ObjectVelocity],
         |e, s, c, r| effect::run(&mut e.motion_blur, c, r, &(&s.camera_blur, &s.object_blur, water_motion(e.water.as_ref())))),
     node(names::SUN_SHAFTS, &[Hdr, Depth], &[Hdr], |e, s, c, r| effect::run(&mut e.sun_shafts, c, r, &s.sun_shafts)),

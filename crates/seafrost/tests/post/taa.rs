@@ -78,7 +78,8 @@ fn upload_hdr(gpu: &Gpu, (w, h): (u32, u32), rgb: &[[f32; 3]]) -> (wgpu::Texture
 /// The resolve and the sharpening of a synthetic 12×8 frame (noise with a few hot pixels, a
 /// history that is partly far outside the neighbourhood; depth 0.5, ids 1, velocities 0, the
 /// auto exposure's state 0.8, the particles' coverage 0, 0, ½, 1 in turn for the reactive
-/// mask) match the CPU twin within 0.5 % (f16 targets).
+/// mask, the water's coverage 0, 1, 0 in turn with no motion of its own) match the CPU twin
+/// within 0.5 % (f16 targets).
 #[test]
 fn taa_gpu_matches_the_cpu_twin() {
     let gpu = common::gpu();
@@ -140,6 +141,10 @@ fn taa_gpu_matches_the_cpu_twin() {
         },
         coverage.size(),
     );
+    // The water's coverage (z of its motion target): none, whole, none.
+    let water_z = |i: usize| [0.0f32, 1.0, 0.0][i % 3];
+    let water_rgb: Vec<[f32; 3]> = (0..n).map(|i| [0.0, 0.0, water_z(i)]).collect();
+    let (water_t, _) = upload_hdr(&gpu, (w, h), &water_rgb);
     let exposure = util::storage_buffer(&gpu, "exposure", 16);
     gpu.queue
         .write_buffer(&exposure, 0, bytemuck::cast_slice(&[0.8f32, 0.0, 0.0, 0.0]));
@@ -180,6 +185,7 @@ fn taa_gpu_matches_the_cpu_twin() {
         view(&velocity_out),
         view(&output),
         view(&coverage),
+        view(&water_t),
     ];
     let tv = TaaViews {
         current: &views[0],
@@ -189,7 +195,7 @@ fn taa_gpu_matches_the_cpu_twin() {
         id: &views[4],
         prev_velocity: &views[5],
         exposure: &exposure,
-        water_motion: None,
+        water_motion: Some(&views[10]),
         coverage: Some(&views[9]),
         history_out: &views[6],
         velocity_out: &views[7],
@@ -210,7 +216,11 @@ fn taa_gpu_matches_the_cpu_twin() {
                 &hist_img,
                 p,
                 (
-                    cpu::reactive_alpha(s.blend, cov, s.reactive),
+                    cpu::reactive_alpha(
+                        cpu::reactive_alpha(s.blend, cov, s.reactive),
+                        water_z(i as usize),
+                        s.water_reactive,
+                    ),
                     s.clip_gamma,
                     e,
                 ),

@@ -105,7 +105,8 @@ impl Image {
 }
 
 /// The current frame's weight `alpha` raised where the particles cover `coverage` of the
-/// pixel, by the reactive mask's `strength` (`taa.wgsl`, after the disocclusion test).
+/// pixel, by the reactive mask's `strength` (`taa.wgsl`, after the disocclusion test); the
+/// water's coverage and `water_reactive` go through it once more after that.
 pub fn reactive_alpha(alpha: f32, coverage: f32, strength: f32) -> f32 {
     let r = (coverage * strength).clamp(0.0, 1.0);
     alpha + (1.0 - alpha) * r

@@ -26,7 +26,8 @@
 //!    pixel uncovered behind a moving object finds the object's velocity there) — the current
 //!    frame's weight goes to 1; and the reactive mask: where the particles cover the pixel
 //!    (`particles::coverage`, they have no velocity) the weight goes toward 1 with their
-//!    coverage × `reactive`;
+//!    coverage × `reactive`, and where the water is seen by `water_reactive` (its shading
+//!    changes faster than its surface moves: each wavelength has its own phase speed);
 //! 5. blend: the current frame weighs `blend` (0.1: an exponential history of ~10 frames).
 //!
 //! The history (linear HDR, `Rgba16Float`) and the velocity it was resolved with (`Rg16Float`)
@@ -88,6 +89,13 @@ crate::settings_struct! {
         /// Particles have no velocity, so their history would be smeared (Unreal's
         /// responsive AA, FSR 2's reactive mask); 0: off.
         pub reactive: f32 = 1.0 => "reactive mask (particles)", range(0.0, 1.0);
+        /// The water's reactive weight, [0, 1]: how far the current frame's weight is raised
+        /// toward 1 where the water is seen (`water.surface`'s coverage). Its shading changes
+        /// faster than its surface moves (every wavelength at its own phase speed), so a long
+        /// history there lags and is clipped; 0.5 (a weight of 0.55 at the default blend) was
+        /// nearest the supersampled image on the island's shots (docs/QUALITY.md, "TAA").
+        /// It scales with `[render.water] time_scale` up to 1 (none with the water held).
+        pub water_reactive: f32 = 0.5 => "reactive (water)", range(0.0, 1.0);
     }
 }
 
@@ -102,6 +110,7 @@ impl crate::schema::Panel for TaaSettings {
         "filter_k",
         "reject_px",
         "reactive",
+        "water_reactive",
     ])];
 }
 
@@ -140,6 +149,13 @@ pub fn jitter_clip(frame: u64, samples: u32, (w, h): (u32, u32)) -> Mat4 {
     ))
 }
 
+/// The water's reactive weight at the water's pace (`[render.water] time_scale`): it is for
+/// the change of the water's shading from frame to frame, which goes with the pace of its
+/// waves, so it scales with the pace up to 1, and is 0 with the water held.
+pub fn water_weight(s: &TaaSettings, water_pace: f32) -> f32 {
+    s.water_reactive * water_pace.clamp(0.0, 1.0)
+}
+
 /// The uniform block of `taa.wgsl`. Keep in sync with taa.wgsl (`struct Taa`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
@@ -153,7 +169,7 @@ pub struct TaaUniform {
     pub params3: [f32; 4],
     /// Clip space now to clip space one frame before (the camera's motion).
     pub reproject: [[f32; 4]; 4],
-    /// The reactive mask's strength, then unused.
+    /// The reactive mask's strength (particles), the water's, then unused.
     pub params4: [f32; 4],
 }
 
@@ -170,7 +186,7 @@ impl TaaUniform {
             ],
             params3: [s.clip_gamma, 0.0, 0.0, s.filter_k],
             reproject: Mat4::IDENTITY.to_cols_array_2d(),
-            params4: [s.reactive, 0.0, 0.0, 0.0],
+            params4: [s.reactive, s.water_reactive, 0.0, 0.0],
         }
     }
 }
@@ -433,6 +449,7 @@ impl Taa {
 
     /// `post.taa` (skipped unless the mode is TAA, and in `--motion-reference` sub-frames):
     /// resolve into the effect's history, sharpen into the HDR pair's other texture.
+    /// `water_pace` is the water's `time_scale` (its reactive weight scales with it, up to 1).
     pub fn record(
         &mut self,
         ctx: &FrameContext,
@@ -440,6 +457,7 @@ impl Taa {
         (aa, s, exposure): (&AntialiasingSettings, &TaaSettings, &ExposureSettings),
         exposure_state: &wgpu::Buffer,
         (water_motion, coverage): (Option<&wgpu::TextureView>, Option<&wgpu::TextureView>),
+        water_pace: f32,
     ) -> bool {
         if aa.mode != Antialiasing::Taa || ctx.reference_subframe {
             self.valid = false;
@@ -452,6 +470,7 @@ impl Taa {
         let reset = !self.valid || frame == 0 || !continues || ctx.size != self.size;
         let fixed = ev100_to_exposure(exposure.fixed_ev) * 2f32.powf(exposure.compensation);
         let mut u = TaaUniform::new(ctx.size, s, reset, (fixed, exposure.auto));
+        u.params4[1] = water_weight(s, water_pace);
         let v = &ctx.view;
         u.reproject = (v.prev_view_proj * v.view_proj.inverse()).to_cols_array_2d();
         let j = jitter_px(frame, s.samples);
@@ -504,6 +523,18 @@ mod tests {
         if let Err(e) = check_layout(&m, "Taa", rust) {
             panic!("{e}");
         }
+    }
+
+    /// The water's reactive weight: the setting at the normal pace and faster, half of it at
+    /// half the pace, none with the water held.
+    #[test]
+    fn water_weight_follows_the_waters_pace() {
+        let s = TaaSettings::default();
+        assert_eq!(water_weight(&s, 1.0), s.water_reactive);
+        assert_eq!(water_weight(&s, 4.0), s.water_reactive);
+        assert_eq!(water_weight(&s, 0.5), 0.5 * s.water_reactive);
+        assert_eq!(water_weight(&s, 0.0), 0.0);
+        assert!(s.water_reactive > 0.0);
     }
 
     /// The jitter is sub-pixel, its mean over a cycle is the pixel centre, and its points are

@@ -19,7 +19,7 @@ struct Taa {
     // Clip space now -> clip space one frame before (the camera's motion, same jitter).
     reproject: mat4x4f,
     // x = the reactive mask's strength (the particles' coverage raises the current frame's
-    // weight toward 1), yzw unused
+    // weight toward 1), y = the same for the water's coverage, zw unused
     params4: vec4f,
 };
 
@@ -220,6 +220,10 @@ fn fs_resolve(in: FullscreenOut) -> ResolveOut {
         // Reactive mask: particles have no velocity (their history lies where they were not),
         // so where they cover the pixel the current frame takes over.
         alpha = mix(alpha, 1.0, clamp(textureLoad(coverage, p, 0).r * u.params4.x, 0.0, 1.0));
+        // The water's shading changes faster than its surface moves (each wavelength at its
+        // own phase speed, the reflection re-rendered): where it is seen, the current frame
+        // weighs more by `water_reactive`.
+        alpha = mix(alpha, 1.0, clamp(textureLoad(water_motion, p, 0).z * u.params4.y, 0.0, 1.0));
     }
     let r = resolve(n, h, alpha, u.params3.x, c);
     var o: ResolveOut;
