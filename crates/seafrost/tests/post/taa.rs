@@ -8,13 +8,18 @@ use seafrost::post::fxaa::Antialiasing;
 use seafrost::post::taa::{Taa, TaaSettings, TaaUniform, TaaViews, cpu};
 use seafrost::render::{FrameInput, RenderSettings, Renderer, Supersampled};
 
-fn clear(v: &wgpu::TextureView) -> Option<wgpu::RenderPassColorAttachment<'_>> {
+fn clear_to(v: &wgpu::TextureView, r: f64) -> Option<wgpu::RenderPassColorAttachment<'_>> {
     Some(wgpu::RenderPassColorAttachment {
         view: v,
         depth_slice: None,
         resolve_target: None,
         ops: wgpu::Operations {
-            load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+            load: wgpu::LoadOp::Clear(wgpu::Color {
+                r,
+                g: 0.0,
+                b: 0.0,
+                a: 0.0,
+            }),
             store: wgpu::StoreOp::Store,
         },
     })
@@ -79,11 +84,19 @@ fn upload_hdr(gpu: &Gpu, (w, h): (u32, u32), rgb: &[[f32; 3]]) -> (wgpu::Texture
 /// history that is partly far outside the neighbourhood; depth 0.5, ids 1, velocities 0, the
 /// auto exposure's state 0.8, the particles' coverage 0, 0, ½, 1 in turn for the reactive
 /// mask, the water's coverage 0, 1, 0 in turn with no motion of its own) match the CPU twin
-/// within 0.5 % (f16 targets).
+/// within 0.5 % (f16 targets), still and with every surface moving 2 px a frame.
 #[test]
 fn taa_gpu_matches_the_cpu_twin() {
     let gpu = common::gpu();
-    let (w, h) = (12u32, 8u32);
+    // Still, and every surface moving 2 px right (the history read 2 px left; the first two
+    // columns' history is off screen; the weight raised by the speed).
+    for shift in [0u32, 2] {
+        twin(&gpu, shift);
+    }
+}
+
+fn twin(gpu: &seafrost::gpu::Gpu, shift: u32) {
+    let (w, h) = (16u32, 8u32);
     let n = (w * h) as usize;
     let cur: Vec<[f32; 3]> = (0..n as u32)
         .map(|i| {
@@ -97,11 +110,11 @@ fn taa_gpu_matches_the_cpu_twin() {
             [rnd(7 * i + 100) * far, rnd(7 * i + 101), rnd(7 * i + 102)]
         })
         .collect();
-    let (cur_t, cur_img) = upload_hdr(&gpu, (w, h), &cur);
-    let (hist_t, hist_img) = upload_hdr(&gpu, (w, h), &hist);
+    let (cur_t, cur_img) = upload_hdr(gpu, (w, h), &cur);
+    let (hist_t, hist_img) = upload_hdr(gpu, (w, h), &hist);
     let hdr = wgpu::TextureFormat::Rgba16Float;
     let vel = wgpu::TextureFormat::Rg16Float;
-    let mk = |label, format, extra| util::render_target(&gpu, label, (w, h), format, extra);
+    let mk = |label, format, extra| util::render_target(gpu, label, (w, h), format, extra);
     let src = wgpu::TextureUsages::COPY_SRC;
     let depth = mk("depth", wgpu::TextureFormat::Depth32Float, src);
     let ids = mk(
@@ -144,23 +157,25 @@ fn taa_gpu_matches_the_cpu_twin() {
     // The water's coverage (z of its motion target): none, whole, none.
     let water_z = |i: usize| [0.0f32, 1.0, 0.0][i % 3];
     let water_rgb: Vec<[f32; 3]> = (0..n).map(|i| [0.0, 0.0, water_z(i)]).collect();
-    let (water_t, _) = upload_hdr(&gpu, (w, h), &water_rgb);
-    let exposure = util::storage_buffer(&gpu, "exposure", 16);
+    let (water_t, _) = upload_hdr(gpu, (w, h), &water_rgb);
+    let exposure = util::storage_buffer(gpu, "exposure", 16);
     gpu.queue
         .write_buffer(&exposure, 0, bytemuck::cast_slice(&[0.8f32, 0.0, 0.0, 0.0]));
-    let taa = Taa::new(&gpu, (w, h));
+    let taa = Taa::new(gpu, (w, h));
     let s = TaaSettings::default();
     let mut u = TaaUniform::new((w, h), &s, false, (0.3, true));
     let jitter = [0.3f32, -0.2];
     (u.params3[1], u.params3[2]) = (jitter[0], jitter[1]);
     let mut enc = gpu.device.create_command_encoder(&Default::default());
     {
-        // depth 0.5 everywhere, velocities 0
+        // depth 0.5 everywhere, velocities `shift` px right, now and with the history (exact
+        // in f16: 2/16)
         let dv = view(&depth);
         let (v1, v2) = (view(&velocity), view(&prev_velocity));
+        let vx = shift as f64 / w as f64;
         enc.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("clear"),
-            color_attachments: &[clear(&v1), clear(&v2)],
+            color_attachments: &[clear_to(&v1, vx), clear_to(&v2, vx)],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &dv,
                 depth_ops: Some(wgpu::Operations {
@@ -201,29 +216,47 @@ fn taa_gpu_matches_the_cpu_twin() {
         velocity_out: &views[7],
         output: &views[8],
     };
-    taa.record_views(&gpu, &mut enc, &tv, &u);
+    taa.record_views(gpu, &mut enc, &tv, &u);
     gpu.queue.submit([enc.finish()]);
-    let got_hist = readback::read_rgba_f32(&gpu, &history_out).unwrap();
-    let got_out = readback::read_rgba_f32(&gpu, &output).unwrap();
-    common::assert_no_gpu_errors(&gpu);
+    let got_hist = readback::read_rgba_f32(gpu, &history_out).unwrap();
+    let got_out = readback::read_rgba_f32(gpu, &output).unwrap();
+    common::assert_no_gpu_errors(gpu);
     let e = 0.8;
+    // The history as the GPU reads it: `shift` px to the left (a whole texel: Catmull-Rom
+    // returns it exactly).
+    let hist_img = cpu::Image {
+        width: w,
+        height: h,
+        rgb: (0..n)
+            .map(|i| {
+                hist_img.rgb[if i as u32 % w >= shift {
+                    i - shift as usize
+                } else {
+                    i
+                }]
+            })
+            .collect(),
+    };
     let resolved: Vec<[f32; 3]> = (0..n as i32)
         .map(|i| {
             let p = (i % w as i32, i / w as i32);
             let cov = cov8[i as usize] as f32 / 255.0;
+            let reactive = cpu::reactive_alpha(
+                cpu::reactive_alpha(s.blend, cov, s.reactive),
+                water_z(i as usize),
+                s.water_reactive,
+            );
+            let speed = shift as f32;
+            let alpha = if (p.0 as u32) < shift {
+                1.0 // the history is off screen
+            } else {
+                cpu::motion_alpha(reactive, s.blend, s.motion_response, speed)
+            };
             cpu::resolve_still(
                 &cur_img,
                 &hist_img,
                 p,
-                (
-                    cpu::reactive_alpha(
-                        cpu::reactive_alpha(s.blend, cov, s.reactive),
-                        water_z(i as usize),
-                        s.water_reactive,
-                    ),
-                    s.clip_gamma,
-                    e,
-                ),
+                (alpha, s.clip_gamma, e),
                 (jitter, s.filter_k),
             )
         })
@@ -258,7 +291,9 @@ fn taa_gpu_matches_the_cpu_twin() {
             clipped += 1;
         }
     }
-    eprintln!("taa twin: worst relative difference {worst:.2e}; {clipped} of {n} pixels clipped");
+    eprintln!(
+        "taa twin, {shift} px: worst relative difference {worst:.2e}; {clipped} of {n} pixels clipped"
+    );
     // The input exercises the clip: most pixels' history is outside the variance box.
     assert!(clipped > n / 4, "only {clipped} of {n} pixels were clipped");
 }

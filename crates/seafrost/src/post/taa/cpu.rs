@@ -112,6 +112,15 @@ pub fn reactive_alpha(alpha: f32, coverage: f32, strength: f32) -> f32 {
     alpha + (1.0 - alpha) * r
 }
 
+/// The most [`motion_alpha`] raises the current frame's weight to (`taa.wgsl`).
+pub const MOTION_WEIGHT_MAX: f32 = 0.6;
+
+/// The current frame's weight `alpha` (after the reactive masks) raised with the pixel's
+/// speed (pixels a frame): at least `blend + response · speed`, up to [`MOTION_WEIGHT_MAX`].
+pub fn motion_alpha(alpha: f32, blend: f32, response: f32, speed_px: f32) -> f32 {
+    alpha.max((blend + response * speed_px).min(MOTION_WEIGHT_MAX))
+}
+
 /// The resolve of pixel (x, y) with the history read at the same pixel (no motion, no
 /// disocclusion): linear HDR in and out, exposure `e`, this frame's `jitter` and the
 /// reconstruction's falloff `k`.

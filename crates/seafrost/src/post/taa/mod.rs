@@ -28,7 +28,8 @@
 //!    (`particles::coverage`, they have no velocity) the weight goes toward 1 with their
 //!    coverage × `reactive`, and where the water is seen by `water_reactive` (its shading
 //!    changes faster than its surface moves: each wavelength has its own phase speed);
-//! 5. blend: the current frame weighs `blend` (0.1: an exponential history of ~10 frames).
+//! 5. blend: the current frame weighs `blend` (0.1: an exponential history of ~10 frames),
+//!    more in motion: at least `blend + motion_response · speed` (pixels a frame), up to 0.6.
 //!
 //! The history (linear HDR, `Rgba16Float`) and the velocity it was resolved with (`Rg16Float`)
 //! are two ping-pong pairs owned by the effect, re-made on resize. A second full-screen pass
@@ -96,6 +97,11 @@ crate::settings_struct! {
         /// nearest the supersampled image on the island's shots (docs/QUALITY.md, "TAA").
         /// It scales with `[render.water] time_scale` up to 1 (none with the water held).
         pub water_reactive: f32 = 0.5 => "reactive (water)", range(0.0, 1.0);
+        /// The current frame's weight added per pixel of screen motion a frame, [0, 0.2], up
+        /// to a weight of 0.6 ([`cpu::MOTION_WEIGHT_MAX`]): a moving image's history is
+        /// resampled every frame and softens (engines raise the weight with the speed too).
+        /// 0.05 was nearest the supersampled image on the island's flight (docs/QUALITY.md).
+        pub motion_response: f32 = 0.05 => "weight per px of motion", range(0.0, 0.2);
     }
 }
 
@@ -111,6 +117,7 @@ impl crate::schema::Panel for TaaSettings {
         "reject_px",
         "reactive",
         "water_reactive",
+        "motion_response",
     ])];
 }
 
@@ -169,7 +176,8 @@ pub struct TaaUniform {
     pub params3: [f32; 4],
     /// Clip space now to clip space one frame before (the camera's motion).
     pub reproject: [[f32; 4]; 4],
-    /// The reactive mask's strength (particles), the water's, then unused.
+    /// The reactive mask's strength (particles), the water's, the weight per pixel of motion,
+    /// then unused.
     pub params4: [f32; 4],
 }
 
@@ -186,7 +194,7 @@ impl TaaUniform {
             ],
             params3: [s.clip_gamma, 0.0, 0.0, s.filter_k],
             reproject: Mat4::IDENTITY.to_cols_array_2d(),
-            params4: [s.reactive, s.water_reactive, 0.0, 0.0],
+            params4: [s.reactive, s.water_reactive, s.motion_response, 0.0],
         }
     }
 }

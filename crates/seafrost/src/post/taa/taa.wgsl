@@ -19,7 +19,8 @@ struct Taa {
     // Clip space now -> clip space one frame before (the camera's motion, same jitter).
     reproject: mat4x4f,
     // x = the reactive mask's strength (the particles' coverage raises the current frame's
-    // weight toward 1), y = the same for the water's coverage, zw unused
+    // weight toward 1), y = the same for the water's coverage, z = the weight added per pixel
+    // of motion a frame, w unused
     params4: vec4f,
 };
 
@@ -224,6 +225,9 @@ fn fs_resolve(in: FullscreenOut) -> ResolveOut {
         // own phase speed, the reflection re-rendered): where it is seen, the current frame
         // weighs more by `water_reactive`.
         alpha = mix(alpha, 1.0, clamp(textureLoad(water_motion, p, 0).z * u.params4.y, 0.0, 1.0));
+        // In motion the history is resampled every frame and softens: the current frame's
+        // weight grows with the speed (pixels a frame) by `motion_response`, up to 0.6.
+        alpha = max(alpha, min(u.params.z + u.params4.z * length(v * sizef), 0.6));
     }
     let r = resolve(n, h, alpha, u.params3.x, c);
     var o: ResolveOut;
