@@ -97,11 +97,12 @@ crate::settings_struct! {
         /// nearest the supersampled image on the island's shots (docs/QUALITY.md, "TAA").
         /// It scales with `[render.water] time_scale` up to 1 (none with the water held).
         pub water_reactive: f32 = 0.5 => "reactive (water)", range(0.0, 1.0);
-        /// The current frame's weight added per pixel of screen motion a frame, [0, 0.2], up
-        /// to a weight of 0.6 ([`cpu::MOTION_WEIGHT_MAX`]): a moving image's history is
+        /// The current frame's weight added per pixel of screen motion a frame, [0, 1], up to
+        /// a weight of 0.6 ([`cpu::MOTION_WEIGHT_MAX`]): a moving image's history is
         /// resampled every frame and softens (engines raise the weight with the speed too).
-        /// 0.05 was nearest the supersampled image on the island's flight (docs/QUALITY.md).
-        pub motion_response: f32 = 0.05 => "weight per px of motion", range(0.0, 0.2);
+        /// 0.2 was nearest the supersampled image on the island's flight, with no more
+        /// flicker against it than 0.05 (docs/QUALITY.md, "The weight in motion").
+        pub motion_response: f32 = 0.2 => "weight per px of motion", range(0.0, 1.0);
     }
 }
 
