@@ -28,7 +28,7 @@
 //!    (`particles::coverage`, they have no velocity) the weight goes toward 1 with their
 //!    coverage × `reactive`, and where the water is seen by `water_reactive` (its shading
 //!    changes faster than its surface moves: each wavelength has its own phase speed);
-//! 5. blend: the current frame weighs `blend` (0.1: an exponential history of ~10 frames),
+//! 5. blend: the current frame weighs `blend` (0.08 by default: an exponential history of ~12 frames),
 //!    more in motion: at least `blend + motion_response · speed` (pixels a frame), up to 0.6.
 //!
 //! The history (linear HDR, `Rgba16Float`) and the velocity it was resolved with (`Rg16Float`)
@@ -70,13 +70,13 @@ crate::settings_struct! {
     pub struct TaaSettings in "taa" {
         /// The current frame's weight in the blend, [0.02, 1] (0.1: ~10 frames of history;
         /// 1: no history).
-        pub blend: f32 = 0.1 => "current frame weight", range(0.02, 1.0);
+        pub blend: f32 = 0.08 => "current frame weight", range(0.02, 1.0);
         /// Unsharp mask of the resolved image, [0, 1] (0: none).
-        pub sharpen: f32 = 0.5 => "sharpening", range(0.0, 1.0);
+        pub sharpen: f32 = 0.25 => "sharpening", range(0.0, 1.0);
         /// Points of the Halton (2, 3) jitter cycle, [2, 16] (8 or 16 are usual).
         pub samples: u32 = 8 => "jitter samples", range(2, 16);
         /// Width of the variance box the history is clipped to, in σ, [0.5, 4].
-        pub clip_gamma: f32 = 1.0 => "variance clip (σ)", range(0.5, 4.0);
+        pub clip_gamma: f32 = 1.25 => "variance clip (σ)", range(0.5, 4.0);
         /// Falloff k of the reconstruction filter of the current frame, exp(−k d²) over the
         /// 3×3 samples at their jittered positions, [1, 8] (2.29 is Karis' fit of a
         /// Blackman-Harris; 4, the default, is sharper and nearer the supersampled image:
@@ -93,7 +93,7 @@ crate::settings_struct! {
         /// The water's reactive weight, [0, 1]: how far the current frame's weight is raised
         /// toward 1 where the water is seen (`water.surface`'s coverage). Its shading changes
         /// faster than its surface moves (every wavelength at its own phase speed), so a long
-        /// history there lags and is clipped; 0.5 (a weight of 0.55 at the default blend) was
+        /// history there lags and is clipped; 0.5 (a weight of 0.54 at the default blend) was
         /// nearest the supersampled image on the island's shots (docs/QUALITY.md, "TAA").
         /// It scales with `[render.water] time_scale` up to 1 (none with the water held).
         pub water_reactive: f32 = 0.5 => "reactive (water)", range(0.0, 1.0);
