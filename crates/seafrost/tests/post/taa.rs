@@ -80,8 +80,8 @@ fn upload_hdr(gpu: &Gpu, (w, h): (u32, u32), rgb: &[[f32; 3]]) -> (wgpu::Texture
     )
 }
 
-/// The resolve and the sharpening of a synthetic 12×8 frame (noise with a few hot pixels, a
-/// history that is partly far outside the neighbourhood; depth 0.5, ids 1, velocities 0, the
+/// The resolve and the sharpening of a synthetic 16×8 frame (noise with a few hot pixels, a
+/// history that is partly far outside the neighbourhood; depth 0.5, ids 1, velocities 0 or 2 px, the
 /// auto exposure's state 0.8, the particles' coverage 0, 0, ½, 1 in turn for the reactive
 /// mask, the water's coverage 0, 1, 0 in turn with no motion of its own) match the CPU twin
 /// within 0.5 % (f16 targets), still and with every surface moving 2 px a frame.
