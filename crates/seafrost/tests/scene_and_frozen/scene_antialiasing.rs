@@ -83,6 +83,15 @@ fn bad_modes_and_values_are_located() {
         m.contains("taa.reactive = 1.5 is out of range [0, 1]"),
         "{m}"
     );
+    for (key, v) in [("water_reactive", "-0.5"), ("motion_response", "1.5")] {
+        let (line, m) = error(&format!("\n[render.taa]\nblend = 0.2\n{key} = {v}\n"));
+        assert_eq!(line, 4, "{m}");
+        let want = format!(
+            "taa.{key} = {} is out of range [0, 1]",
+            v.parse::<f32>().unwrap()
+        );
+        assert!(m.contains(&want), "{m}");
+    }
     let (_, m) = error("\n[render.antialiasing]\nradius = 1.0\n");
     assert!(m.contains("unknown field `radius`"), "{m}");
 }

@@ -183,7 +183,8 @@ pub struct TaaUniform {
 }
 
 impl TaaUniform {
-    /// The uniform of a frame; set `params3[1..3]` to its jitter (zero here).
+    /// The uniform of a frame; set `params3[1..3]` to its jitter (zero here). The water's
+    /// weight is the one at the normal pace ([`water_weight`] at 1; `record` scales it).
     pub fn new(size: (u32, u32), s: &TaaSettings, reset: bool, exposure: (f32, bool)) -> Self {
         TaaUniform {
             params: [size.0 as f32, size.1 as f32, s.blend, s.sharpen],

@@ -226,7 +226,8 @@ fn fs_resolve(in: FullscreenOut) -> ResolveOut {
         // weighs more by `water_reactive`.
         alpha = mix(alpha, 1.0, clamp(textureLoad(water_motion, p, 0).z * u.params4.y, 0.0, 1.0));
         // In motion the history is resampled every frame and softens: the current frame's
-        // weight grows with the speed (pixels a frame) by `motion_response`, up to 0.6.
+        // weight grows with the speed (pixels a frame) by `motion_response`, up to 0.6
+        // (`cpu::MOTION_WEIGHT_MAX`: keep in sync).
         alpha = max(alpha, min(u.params.z + u.params4.z * length(v * sizef), 0.6));
     }
     let r = resolve(n, h, alpha, u.params3.x, c);
