@@ -194,8 +194,8 @@ fn bench_json_has_the_documented_shape() {
             assert!(p["ns_per_pixel"].is_f64(), "{p}");
         }
     }
-    // 9 lights in the courtyard: when all are visible, 3 passes.
-    assert!(v["counters"]["light_passes"].as_f64().unwrap() >= 3.0);
+    // 9 lights in the courtyard: when all are visible, 2 passes (7 and 2).
+    assert!(v["counters"]["light_passes"].as_f64().unwrap() >= 2.0);
     // Per frame: the totals over the measured frames divided by their number.
     let frames = v["frames"].as_f64().expect("frames");
     for (k, total) in v["counters"].as_object().expect("counters") {

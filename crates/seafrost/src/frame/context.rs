@@ -167,7 +167,8 @@ pub struct FrameContext<'a> {
     pub lights: Vec<LightNow>,
     /// Shadow-casting lights: (index into `lights`, its six face matrices), one per slot.
     pub shadow_slots: Vec<(usize, [Mat4; 6])>,
-    /// Light batches of [`crate::frame::uniforms::LIGHTS_PER_PASS`] (at least 1).
+    /// Light batches of [`crate::frame::uniforms::LIGHTS_PER_PASS`] (at least 1); the
+    /// reflection's batch follows them ([`Self::reflection_batch`]).
     pub light_batches: usize,
     /// The mirrored camera, when the reflection is re-rendered this frame.
     pub mirror: Option<MirrorView>,
@@ -180,6 +181,11 @@ pub struct FrameContext<'a> {
 }
 
 impl FrameContext<'_> {
+    /// The dynamic offset of the planar reflection's light batch: the first
+    /// [`crate::frame::uniforms::REFLECTION_LIGHTS`] lights, after the main view's batches.
+    pub fn reflection_batch(&self) -> u32 {
+        crate::frame::gpu_scene::UniformArray::offset(self.light_batches)
+    }
     /// The drawables visible in the main view (frustum-culled, reflection-only ones left out).
     pub fn visible(&self) -> impl Iterator<Item = usize> + '_ {
         self.draws

@@ -111,7 +111,7 @@ pub struct SceneGpu {
     pub drawables: Vec<Drawable>,
     /// One [`ObjectUniform`] per drawable, at dynamic offsets.
     pub objects: UniformArray,
-    /// One [`LightBatchUniform`] per batch of 4 point lights.
+    /// One [`LightBatchUniform`] per batch of [`LIGHTS_PER_PASS`] point lights.
     pub batches: UniformArray,
     /// Sun cascades (0..4) and point-light faces (4..) view-projections.
     pub shadow_views: UniformArray,
@@ -211,7 +211,8 @@ impl SceneGpu {
         let skinned = skinned_instances(gpu, scene, &mut drawables, &meshes, skin_layout);
 
         let objects = UniformArray::new(gpu, "objects", drawables.len());
-        let max_batches = scene.point_lights.len().div_ceil(LIGHTS_PER_PASS).max(1);
+        // The main view's batches and the reflection's one.
+        let max_batches = scene.point_lights.len().div_ceil(LIGHTS_PER_PASS).max(1) + 1;
         let batches = UniformArray::storage(gpu, "light_batches", max_batches);
         let shadow_views = UniformArray::new(gpu, "shadow_views", 4 + MAX_POINT_SHADOWS * 6);
         let frame_buf = util::uniform_buffer(gpu, "frame", std::mem::size_of::<FrameUniform>());

@@ -74,16 +74,28 @@ pub struct PointLightGpu {
     pub color_shadow: [f32; 4],
 }
 
-/// Keep in sync with `struct LightBatch` in scene.wgsl: up to 4 lights drawn in one pass.
+/// Keep in sync with `struct LightBatch` in scene.wgsl: up to [`LIGHTS_PER_PASS`] lights
+/// drawn in one pass.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable, Default)]
 pub struct LightBatchUniform {
     pub count: [u32; 4],
-    pub lights: [PointLightGpu; 4],
+    pub lights: [PointLightGpu; LIGHTS_PER_PASS],
 }
 
-/// Lights per forward pass (the seed: "up to 4 point light sources per-pass").
-pub const LIGHTS_PER_PASS: usize = 4;
+/// Lights per forward pass. The seed drew "up to 4 point light sources per-pass", the most a
+/// Shader Model 3 pixel shader's instruction budget held. Here a pixel loops only over the
+/// lights whose sphere holds it (`reaching` in scene.wgsl), so a light that does not reach it
+/// costs one distance test, while each further pass draws and shades every object its lights
+/// reach once more. So the batch is as large as one [`UNIFORM_STRIDE`] record holds:
+/// 16 + 7 × 32 = 240 bytes. The island's 7 lights take one pass instead of two, and
+/// `scene.opaque` takes about a quarter less time on lavapipe (docs/PERFORMANCE.md).
+pub const LIGHTS_PER_PASS: usize = 7;
+/// The planar reflection's lights: the first 4 of the main view's, in a batch record of its
+/// own after the main view's ([`crate::frame::FrameContext::reflection_batch`]). It draws one
+/// batch only (no additive passes), and kept the 4 it had when batches were of 4: all 7 would
+/// be a change of the reflection's look, left for its own evaluation.
+pub const REFLECTION_LIGHTS: usize = 4;
 /// Stride of dynamic-offset uniform records.
 pub const UNIFORM_STRIDE: u64 = 256;
 

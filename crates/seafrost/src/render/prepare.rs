@@ -295,12 +295,16 @@ pub fn lights(
     gpu.queue
         .write_buffer(&g.point_faces_buf, 0, bytemuck::cast_slice(&face_mats));
     let nbatches = lights.len().div_ceil(LIGHTS_PER_PASS).max(1);
-    for b in 0..nbatches {
+    // The main view's batches, then the planar reflection's one (its first
+    // REFLECTION_LIGHTS lights) at index `nbatches`.
+    for b in 0..=nbatches {
         let mut u = LightBatchUniform::default();
-        let chunk = lights
-            .iter()
-            .skip(b * LIGHTS_PER_PASS)
-            .take(LIGHTS_PER_PASS);
+        let (skip, take) = if b < nbatches {
+            (b * LIGHTS_PER_PASS, LIGHTS_PER_PASS)
+        } else {
+            (0, REFLECTION_LIGHTS)
+        };
+        let chunk = lights.iter().skip(skip).take(take);
         let mut n = 0;
         for (k, l) in chunk.enumerate() {
             u.lights[k] = PointLightGpu {
@@ -312,7 +316,7 @@ pub fn lights(
         u.count = [n, 0, 0, 0];
         g.batches.set(b, &u);
     }
-    g.batches.upload(gpu, nbatches);
+    g.batches.upload(gpu, nbatches + 1);
     (lights, slots, nbatches)
 }
 

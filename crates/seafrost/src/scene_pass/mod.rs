@@ -1,8 +1,9 @@
 //! The scene's own passes: `scene.prepass` (depth, normal + roughness, object id, velocity)
 //! and `scene.opaque` (forward lighting against the prepass depth: the base pass adds
-//! emissive, sky ambient, the sun with cascaded shadows and the first 4 point lights; each
-//! further group of 4 lights is one additive pass over the objects those lights reach). The
-//! seed: "Up to 4 point light sources per-pass", "Deferred mix with multi-pass rendering".
+//! emissive, sky ambient, the sun with cascaded shadows and the first 7 point lights; each
+//! further group of 7 lights is one additive pass over the objects those lights reach). The
+//! seed: "Up to 4 point light sources per-pass", "Deferred mix with multi-pass rendering";
+//! why 7 here, not 4: [`crate::frame::uniforms::LIGHTS_PER_PASS`].
 //!
 //! Frozen objects use pipelines that compile the frost layer in (`FROST_LAYER` override): CPU
 //! rasterisers execute a skipped branch's body anyway (masked SIMD), so unfrozen objects get

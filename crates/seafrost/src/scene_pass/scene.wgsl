@@ -35,9 +35,10 @@ struct PointLight {
     pos_radius: vec4f,
     color_shadow: vec4f, // rgb = colour · intensity, w = shadow slot (-1 = none)
 };
+// Up to LIGHTS_PER_PASS (frame/uniforms.rs) lights: 7, what one 256-byte record holds.
 struct LightBatch {
     count: vec4u,
-    lights: array<PointLight, 4>,
+    lights: array<PointLight, 7>,
 };
 // Read-only storage too (see `material`): the light loop runs `count` times and branches on
 // each light's shadow slot. A pipeline whose first draw saw a batch with no lights, or none
@@ -185,7 +186,7 @@ fn lit_surface(in: VsOut, front: bool) -> FrostedSurface {
 // with no point lights (docs/PERFORMANCE.md).
 fn reaching(world: vec3f) -> u32 {
     var m = 0u;
-    let count = min(batch.count.x, 4u);
+    let count = min(batch.count.x, 7u);
     for (var i = 0u; i < count; i = i + 1u) {
         let pl = batch.lights[i];
         let d = pl.pos_radius.xyz - world;
@@ -246,7 +247,7 @@ fn fs_base(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4f 
     return vec4f(mix(c, fog_color(in.world) * frame.sun_color.w, f), 1.0);
 }
 
-// Further batches of 4 lights, blended additively.
+// Further batches of 7 lights, blended additively.
 @fragment
 fn fs_add(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
     let fsurf = lit_surface(in, front);
@@ -319,7 +320,7 @@ fn batch_lights_split(s: Surface, world: vec3f, v: vec3f) -> array<vec3f, 2> {
 }
 
 // The base of a blended surface: emissive, sun with shadows, sky ambient and reflection, the
-// first 4 point lights, then fog or the medium (`toward_eye`); premultiplied by alpha (the
+// first 7 point lights, then fog or the medium (`toward_eye`); premultiplied by alpha (the
 // pipelines blend `One, OneMinusSrcAlpha` for alpha materials and `One, One` for additive
 // ones, whose light is all scaled by alpha).
 @fragment
@@ -364,7 +365,7 @@ fn fog_hidden(alpha: f32, world: vec3f) -> vec3f {
     return toward_eye(vec3f(0.0), vec3f(0.0), alpha, world);
 }
 
-// Further batches of 4 lights on a blended surface, added (`One, One`).
+// Further batches of 7 lights on a blended surface, added (`One, One`).
 @fragment
 fn fs_transparent_add(in: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4f {
     let fsurf = lit_surface(in, front);

@@ -1,7 +1,7 @@
 //! `scene.transparent`: blended surfaces (`blend = "alpha"` or `"additive"`), drawn after the
 //! opaque scene without writing depth, sorted back to front by their bounding spheres'
 //! centres, lit like `scene.opaque` (the sun with its cascaded shadows, sky ambient and
-//! reflection, point lights in batches of 4 with their shadows), then fogged above the water or
+//! reflection, point lights in batches of 7 with their shadows), then fogged above the water or
 //! carried through the water's medium below it. The seed's water section asks for caustics
 //! "for opaque and transparent geometry" and names alpha blending as what its object motion
 //! blur could not handle; docs/TRANSPARENCY.md says what this does about both.

@@ -12,7 +12,6 @@
 use super::reflection::{self as wr, Reflection};
 use super::{Water, WaterSettings};
 use crate::camera::{self, Frustum};
-use crate::frame::gpu_scene::UniformArray;
 use crate::frame::uniforms::FrameUniform;
 use crate::frame::{FrameContext, FrameStats, MirrorView, Recorder, View, names};
 use crate::gpu::Gpu;
@@ -23,7 +22,7 @@ use crate::sky::SkyPass;
 use glam::Vec3;
 
 pub struct ReflectionPass {
-    /// `fs_base` (sun, ambient, the first 4 lights, no frost), depth-tested and written,
+    /// `fs_base` (sun, ambient, the first `REFLECTION_LIGHTS` lights, no frost), depth-tested and written,
     /// front faces clockwise (the mirror flips winding).
     pipelines: [wgpu::RenderPipeline; 2],
     /// The same with the alpha test of `blend = "mask"` materials (no prepass runs here).
@@ -110,7 +109,7 @@ impl ReflectionPass {
                     multiview_mask: None,
                 });
                 pass.set_bind_group(0, &self.frame_bind, &[]);
-                pass.set_bind_group(3, &g.batch_bind, &[UniformArray::offset(0)]);
+                pass.set_bind_group(3, &g.batch_bind, &[ctx.reflection_batch()]);
                 let mut skipped = 0;
                 for di in 0..ctx.draws.len() {
                     if ctx.draws[di].blended {
@@ -135,7 +134,7 @@ impl ReflectionPass {
                 if let Some(t) = transparent {
                     // The sky's draw bound its own group 0.
                     pass.set_bind_group(0, &self.frame_bind, &[]);
-                    pass.set_bind_group(3, &g.batch_bind, &[UniformArray::offset(0)]);
+                    pass.set_bind_group(3, &g.batch_bind, &[ctx.reflection_batch()]);
                     let keep = |di| !cut(ctx, mirror, refl, ws, di);
                     t.draw_mirrored(&mut pass, ctx, mirror, keep, stats);
                 }

@@ -4,8 +4,8 @@
 //!   `seafrost::lighting` (imported) evaluates `shade()` and `point_falloff()` over a grid of
 //!   angles, roughness, metalness, fresnel, albedo and shading models (f32 results, stored
 //!   bit-exact in an Rgba32Uint target, which unlike Rgba32Float the GL backend can render to); every texel must match `render::lighting` within a tight relative tolerance.
-//! * `nine_point_lights_over_three_passes_match_one_cpu_sum`: the real renderer draws a flat
-//!   plane lit by 9 point lights (4 + 4 + 1 over three additive passes), sun, ambient, fog and
+//! * `nine_point_lights_over_two_passes_match_one_cpu_sum`: the real renderer draws a flat
+//!   plane lit by 9 point lights (7 in the base pass, 2 in one additive pass), sun, ambient, fog and
 //!   shadows off; the linear HDR target must equal, pixel by pixel, the CPU sum of the 9
 //!   lights at each pixel's world position.
 
@@ -422,7 +422,7 @@ fn multipass_settings() -> RenderSettings {
 }
 
 #[test]
-fn nine_point_lights_over_three_passes_match_one_cpu_sum() {
+fn nine_point_lights_over_two_passes_match_one_cpu_sum() {
     let gpu = common::gpu();
     let lights = nine_lights();
     let size = (common::W, common::H);
@@ -442,8 +442,8 @@ fn nine_point_lights_over_three_passes_match_one_cpu_sum() {
         );
         assert_eq!(
             counter("light_passes"),
-            Some(3.0),
-            "9 lights must take 3 passes of 4"
+            Some(2.0),
+            "9 lights must take 2 passes (7 and 2)"
         );
         let hdr = common::read_hdr(&gpu, &r);
         common::assert_no_gpu_errors(&gpu);
