@@ -41,6 +41,11 @@ pub struct BenchArgs {
     /// error (docs/RELIABILITY.md).
     #[arg(long, conflicts_with_all = ["json", "warmup", "static_camera", "time", "camera", "look_at"])]
     pub soak: bool,
+    /// Copies of the scene's props: 4 draws every still, free-standing object four times,
+    /// turned about the scene's centre (`seafrost::scene::props`), for the scaling study of
+    /// docs/PERFORMANCE.md.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
+    pub props: u32,
     #[command(flatten)]
     pub pose: common::PoseArgs,
     #[command(flatten)]
@@ -97,6 +102,7 @@ pub fn run(a: &BenchArgs) -> CliResult {
         seafrost::limits::MAX_WARMUP.into(),
     )?;
     common::check_time(a.time, a.fps)?;
+    common::check_count("props", a.props.into(), 1, 64)?;
     a.pose.pose()?;
     if a.soak {
         return super::soak::run(&super::soak::SoakArgs {
@@ -112,6 +118,7 @@ pub fn run(a: &BenchArgs) -> CliResult {
         mut settings,
     } = common::load_scene(a.scene.as_deref(), &a.assets)?;
     a.pose.apply(&mut scene)?;
+    seafrost::scene::props::multiply_props(&mut scene, a.props);
     a.aa.apply(&mut settings);
     let gpu = common::gpu()?;
     let mut renderer =
@@ -219,6 +226,8 @@ pub fn run(a: &BenchArgs) -> CliResult {
             "width": width,
             "height": height,
             "frames": frames,
+            "props": a.props,
+            "objects": scene.objects.len(),
             "frame_ms": {
                 "cpu_median": median(&mut cpu_frame),
                 "gpu_median": median(&mut gpu_frame),
@@ -255,12 +264,14 @@ pub fn run(a: &BenchArgs) -> CliResult {
         );
         outln!(
             out,
-            "scene: {}, {}x{}, {} frames (+{} warm-up)",
+            "scene: {}, {}x{}, {} frames (+{} warm-up), {} objects (props x{})",
             scene.name,
             width,
             height,
             frames,
-            a.warmup
+            a.warmup,
+            scene.objects.len(),
+            a.props
         );
         let f = |v: Option<f64>| v.map(|x| format!("{x:.3}")).unwrap_or_else(|| "n/a".into());
         outln!(

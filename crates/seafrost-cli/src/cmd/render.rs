@@ -51,6 +51,9 @@ pub struct RenderArgs {
         default_value_t = 1
     )]
     pub supersample: u32,
+    /// Copies of the scene's props, as `bench --props` (`seafrost::scene::props`).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
+    pub props: u32,
     #[command(flatten)]
     pub pose: common::PoseArgs,
     #[command(flatten)]
@@ -152,6 +155,7 @@ pub fn run(a: &RenderArgs) -> CliResult {
     common::check_count("frames", a.frames, 1, limits::MAX_FRAMES)?;
     common::check_count("warmup", a.warmup.into(), 0, limits::MAX_WARMUP.into())?;
     common::check_time(a.time, a.fps)?;
+    common::check_count("props", a.props.into(), 1, 64)?;
     if let Some(k) = a.motion_reference {
         common::check_count(
             "motion-reference",
@@ -167,6 +171,7 @@ pub fn run(a: &RenderArgs) -> CliResult {
         mut settings,
     } = common::load_scene(a.scene.as_deref(), &a.assets)?;
     a.pose.apply(&mut scene)?;
+    seafrost::scene::props::multiply_props(&mut scene, a.props);
     a.aa.apply(&mut settings);
     // The output folder, before any rendering (a sequence into a new folder just works).
     if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {

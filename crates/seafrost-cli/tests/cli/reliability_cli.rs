@@ -227,6 +227,21 @@ fn counts_and_times_are_bounded() {
         2,
         "--warmup must be in 0..=10000",
     );
+    expect(
+        &["bench", "--props", "0"],
+        2,
+        "--props must be in 1..=64, got 0",
+    );
+    expect(
+        &["bench", "--props", "65"],
+        2,
+        "--props must be in 1..=64, got 65",
+    );
+    expect(
+        &["render", "--props", "65", "--out", png],
+        2,
+        "--props must be in 1..=64, got 65",
+    );
     expect(&["bench", "--time", "nan"], 2, "--time must be finite");
     expect(&["bench", "--time", "inf"], 2, "--time must be finite");
     // Negative numbers are values, not unknown flags.

@@ -204,6 +204,34 @@ fn bench_json_has_the_documented_shape() {
             .expect("a per-frame counter");
         assert!((per * frames - total.as_f64().unwrap()).abs() < 1e-6, "{k}");
     }
+    // `--props 3`: two more copies of each prop, more objects drawn.
+    assert_eq!(v["props"], 1);
+    let o = seafrost()
+        .args(["bench", "@courtyard", "--width", "32", "--height", "18"])
+        .args(["--frames", "1", "--warmup", "0", "--json", "--props", "3"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let w: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    let (one, three) = (
+        v["objects"].as_u64().unwrap(),
+        w["objects"].as_u64().unwrap(),
+    );
+    assert!(
+        three > one && (three - one) % 2 == 0,
+        "{one} -> {three} objects"
+    );
+    let draws = |j: &serde_json::Value| {
+        let p = j["passes"].as_array().unwrap();
+        let o = p.iter().find(|p| p["name"] == "scene.opaque").unwrap();
+        o["draw_calls"].as_f64().unwrap()
+    };
+    assert!(
+        draws(&w) > draws(&v),
+        "{} -> {} draws",
+        draws(&v),
+        draws(&w)
+    );
 }
 
 #[test]

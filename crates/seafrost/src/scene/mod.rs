@@ -20,6 +20,7 @@ mod gltf_uri;
 pub mod mesh;
 pub mod noise;
 pub mod procedural;
+pub mod props;
 pub mod terrain;
 pub mod water_decal;
 
