@@ -12,7 +12,8 @@ use super::{InReflection, Scene};
 use glam::{Quat, Vec3};
 
 /// Add `factor − 1` turned copies of every prop (`factor` 1 leaves the scene as it is).
-/// Returns the number of props found (the objects copied).
+/// Returns the number of props found (the objects copied). Tested on the island in
+/// `tests/scene_and_frozen/scene_props.rs`.
 pub fn multiply_props(scene: &mut Scene, factor: u32) -> usize {
     let parents: Vec<usize> = scene.objects.iter().filter_map(|o| o.parent).collect();
     let tiles: Vec<String> = scene.terrains.iter().flat_map(|t| t.tile_names()).collect();
@@ -46,44 +47,4 @@ pub fn multiply_props(scene: &mut Scene, factor: u32) -> usize {
     }
     scene.objects.extend(copies);
     props.len()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn props_are_copied_turned_and_the_rest_left_alone() {
-        let mut scene = crate::scene_file::island::island().scene;
-        let before = scene.objects.clone();
-        let n = multiply_props(&mut scene, 4);
-        assert!(n > 20, "the island has props: {n}");
-        assert_eq!(scene.objects.len(), before.len() + 3 * n);
-        for (a, b) in scene.objects.iter().zip(&before) {
-            assert_eq!(a.name, b.name, "originals kept in order");
-            assert_eq!(a.transform.translation, b.transform.translation);
-        }
-        // Every copy is a turned prop: same mesh, material and distance from the axis.
-        for o in &scene.objects[before.len()..] {
-            let (name, k) = o.name.rsplit_once('#').expect("a copy's name");
-            let k: f32 = k.parse().unwrap();
-            let src = before
-                .iter()
-                .find(|b| b.name == name)
-                .expect("its original");
-            assert_eq!((o.mesh, o.material), (src.mesh, src.material));
-            let (a, b) = (o.transform.translation, src.transform.translation);
-            assert!((a.x.hypot(a.z) - b.x.hypot(b.z)).abs() < 1e-3 * (1.0 + b.length()));
-            let angle = |v: Vec3| v.z.atan2(v.x);
-            let turned = (angle(b) - angle(a)).rem_euclid(std::f32::consts::TAU);
-            let want = k * std::f32::consts::FRAC_PI_2;
-            if b.x.hypot(b.z) > 1.0 {
-                assert!((turned - want).abs() < 1e-3, "{} turned {turned}", o.name);
-            }
-            assert!(src.animation == crate::scene::animation::Animation::None);
-        }
-        let mut one = crate::scene_file::island::island().scene;
-        multiply_props(&mut one, 1);
-        assert_eq!(one.objects.len(), before.len());
-    }
 }

@@ -20,3 +20,4 @@ mod scene_gltf;
 mod scene_island;
 mod scene_island_flight;
 mod scene_limits;
+mod scene_props;
