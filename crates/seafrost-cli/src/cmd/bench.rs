@@ -41,7 +41,7 @@ pub struct BenchArgs {
     /// error (docs/RELIABILITY.md).
     #[arg(long, conflicts_with_all = ["json", "warmup", "static_camera", "time", "camera", "look_at"])]
     pub soak: bool,
-    /// Copies of the scene's props: 4 draws every still, free-standing object four times,
+    /// Copies of the scene's props: `--props 4` draws every still, free-standing object 4 times,
     /// turned about the scene's centre (`seafrost::scene::props`), for the scaling study of
     /// docs/PERFORMANCE.md.
     #[arg(long, allow_negative_numbers = true, default_value_t = 1)]

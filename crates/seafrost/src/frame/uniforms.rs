@@ -98,6 +98,8 @@ pub const LIGHTS_PER_PASS: usize = 7;
 pub const REFLECTION_LIGHTS: usize = 4;
 /// Stride of dynamic-offset uniform records.
 pub const UNIFORM_STRIDE: u64 = 256;
+// A batch of LIGHTS_PER_PASS lights must fit one record.
+const _: () = assert!(std::mem::size_of::<LightBatchUniform>() <= UNIFORM_STRIDE as usize);
 
 #[cfg(test)]
 mod tests {

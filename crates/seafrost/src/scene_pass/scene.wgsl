@@ -35,10 +35,11 @@ struct PointLight {
     pos_radius: vec4f,
     color_shadow: vec4f, // rgb = colour · intensity, w = shadow slot (-1 = none)
 };
-// Up to LIGHTS_PER_PASS (frame/uniforms.rs) lights: 7, what one 256-byte record holds.
+// LIGHTS_PER_PASS (frame/uniforms.rs): 7, what one 256-byte record holds.
+const BATCH_LIGHTS: u32 = 7u;
 struct LightBatch {
     count: vec4u,
-    lights: array<PointLight, 7>,
+    lights: array<PointLight, BATCH_LIGHTS>,
 };
 // Read-only storage too (see `material`): the light loop runs `count` times and branches on
 // each light's shadow slot. A pipeline whose first draw saw a batch with no lights, or none
@@ -186,7 +187,7 @@ fn lit_surface(in: VsOut, front: bool) -> FrostedSurface {
 // with no point lights (docs/PERFORMANCE.md).
 fn reaching(world: vec3f) -> u32 {
     var m = 0u;
-    let count = min(batch.count.x, 7u);
+    let count = min(batch.count.x, BATCH_LIGHTS);
     for (var i = 0u; i < count; i = i + 1u) {
         let pl = batch.lights[i];
         let d = pl.pos_radius.xyz - world;
