@@ -5,16 +5,18 @@
 //! of length N along kz (each `Complex<Lanes<4>>` transform is four scalar transforms), out of
 //! place from a worker's batch buffer into the spectrum; pass 2, N/4 more along kx, out of
 //! place from a batch buffer into a worker's output buffer. That is 2N scalar length-N
-//! complex transforms, one N×N complex 2-D FFT, per packed spectrum. The floor makes the
-//! same calls with the same plan, batch size, scratch and thread split, but skips the
-//! spectrum fill, the 4×4 transposes and the unpacking, so `step / floor` measures what the
-//! non-FFT work costs.
+//! complex transforms, one N×N complex 2-D FFT, per packed spectrum. The lone spectrum of
+//! the velocities (`step::LONE`, one real field) takes fewer: N/8 + 1 in pass 1 (the two
+//! self-mirrored groups and one group of each mirror pair) and N/8 in pass 2 (two output
+//! blocks per transform). The floor makes the same calls with the same plan, batch size,
+//! scratch and thread split, but skips the spectrum fill, the 4×4 transposes and the
+//! unpacking, so `step / floor` measures what the non-FFT work costs.
 
 use std::sync::Arc;
 
 use rustfft::{Fft, FftPlannerScalar};
 
-use crate::step::{C4, L4};
+use crate::step::{C4, L4, LONE};
 
 /// Row groups per transform call, as in the step (module `step`): one.
 const BATCH: usize = 1;
@@ -31,7 +33,7 @@ struct FloorWorker {
 #[doc(hidden)]
 pub struct FftFloor {
     n: usize,
-    fft: Arc<dyn Fft<L4>>,
+    pub(crate) fft: Arc<dyn Fft<L4>>,
     /// One N/4 × N lane array per packed spectrum, like `Ocean`'s spectra.
     spec: Vec<Vec<C4>>,
     workers: Vec<FloorWorker>,
@@ -82,7 +84,7 @@ impl FftFloor {
             })
             .collect();
         let spec = (0..fields)
-            .map(|_| vec![C4::default(); n / 4 * n])
+            .map(|f| vec![C4::default(); Self::calls(n, f, 0) * n])
             .collect();
         Self {
             n,
@@ -92,9 +94,22 @@ impl FftFloor {
         }
     }
 
-    /// Scalar length-N complex transforms per run: 2N per packed spectrum.
+    /// Lane-wise transform calls of packed spectrum `f` in `pass` (0 or 1) of a step.
+    fn calls(n: usize, f: usize, pass: usize) -> usize {
+        match (f == LONE, pass) {
+            (false, _) => n / 4,
+            (true, 0) => n / 8 + 1,
+            (true, _) => n / 8,
+        }
+    }
+
+    /// Scalar length-N complex transforms per run: 2N per packed spectrum (N + 4 for the
+    /// lone one), four per lane-wise call.
     pub fn transforms(&self) -> usize {
-        2 * self.n * self.spec.len()
+        let n = self.n;
+        (0..self.spec.len())
+            .map(|f| 4 * (Self::calls(n, f, 0) + Self::calls(n, f, 1)))
+            .sum()
     }
 
     /// One step's transforms.
@@ -107,8 +122,9 @@ impl FftFloor {
         for pass in 0..2 {
             // Each thread owns a contiguous range of row groups of every spectrum.
             let mut chunks: Vec<Vec<&mut [C4]>> = (0..threads).map(|_| Vec::new()).collect();
-            for field in self.spec.iter_mut() {
-                for (t, c) in field.chunks_mut(per).enumerate() {
+            for (f, field) in self.spec.iter_mut().enumerate() {
+                let len = Self::calls(n, f, pass) * n;
+                for (t, c) in field[..len].chunks_mut(per).enumerate() {
                     chunks[t].push(c);
                 }
             }

@@ -48,7 +48,9 @@ struct Freq {
 /// * two real fields f, g share one complex transform as F + i·G (F and G are Hermitian,
 ///   so the inverse transform of F + iG is f + ig). The four packed spectra are
 ///   (Dx, Dz), (h, ∂Dx/∂z), (∂h/∂x, ∂h/∂z), (∂Dx/∂x, ∂Dz/∂z); with velocities two more:
-///   (∂h/∂t, ∂Dx/∂t), (∂Dz/∂t, 0), where ∂H/∂t = iω(h̃₀e^{iωt} − h̃₀*(−k)e^{−iωt}).
+///   (∂h/∂t, ∂Dx/∂t), (∂Dz/∂t, 0), where ∂H/∂t = iω(h̃₀e^{iωt} − h̃₀*(−k)e^{−iωt}). The last,
+///   the *lone* spectrum of one real field, is transformed at half size by its own Hermitian
+///   symmetry (module `step`, `write_lone`).
 /// * Each packed spectrum is stored as `Complex<Lanes<4>>` whose four lanes are four
 ///   *adjacent rows* (kx indices 4g..4g+3) of that spectrum, so every per-mode formula runs
 ///   on four modes at once, and rustfft's scalar algorithms transform four rows per call
@@ -104,7 +106,8 @@ pub struct Ocean {
     sin: Vec<f64>,
     cos: Vec<f64>,
     fft: Arc<dyn Fft<L4>>,
-    /// The packed spectra (4, or 6 with velocities), each N/4 row groups × N.
+    /// The packed spectra (4, or 6 with velocities), each N/4 row groups × N (the lone one
+    /// N/8 blocks × N, `step::spectrum_len`).
     spec: Vec<Vec<C4>>,
     workers: Vec<Worker>,
     frame: OceanFrame,
@@ -210,7 +213,7 @@ impl Ocean {
             .map(|_| Worker::new(fields, n, scratch_len))
             .collect();
         let spec = (0..fields)
-            .map(|_| vec![C4::default(); groups * n])
+            .map(|f| vec![C4::default(); crate::step::spectrum_len(n, f)])
             .collect();
         let frame = OceanFrame::empty(n, params.patch, params.choppiness, params.velocity);
         let table = freqs.len().next_power_of_two();
@@ -417,6 +420,105 @@ mod tests {
                         "N={n} t={t}"
                     );
                 }
+            }
+        }
+    }
+
+    /// A transform that counts its calls.
+    struct Counting {
+        inner: Arc<dyn Fft<L4>>,
+        calls: std::sync::atomic::AtomicUsize,
+    }
+
+    impl Counting {
+        fn count(&self) {
+            self.calls
+                .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
+    }
+
+    impl rustfft::Length for Counting {
+        fn len(&self) -> usize {
+            self.inner.len()
+        }
+    }
+
+    impl rustfft::Direction for Counting {
+        fn fft_direction(&self) -> rustfft::FftDirection {
+            self.inner.fft_direction()
+        }
+    }
+
+    impl Fft<L4> for Counting {
+        fn process_with_scratch(&self, b: &mut [Complex<L4>], s: &mut [Complex<L4>]) {
+            self.count();
+            self.inner.process_with_scratch(b, s)
+        }
+        fn process_outofplace_with_scratch(
+            &self,
+            i: &mut [Complex<L4>],
+            o: &mut [Complex<L4>],
+            s: &mut [Complex<L4>],
+        ) {
+            self.count();
+            self.inner.process_outofplace_with_scratch(i, o, s)
+        }
+        fn process_immutable_with_scratch(
+            &self,
+            i: &[Complex<L4>],
+            o: &mut [Complex<L4>],
+            s: &mut [Complex<L4>],
+        ) {
+            self.count();
+            self.inner.process_immutable_with_scratch(i, o, s)
+        }
+        fn get_inplace_scratch_len(&self) -> usize {
+            self.inner.get_inplace_scratch_len()
+        }
+        fn get_outofplace_scratch_len(&self) -> usize {
+            self.inner.get_outofplace_scratch_len()
+        }
+        fn get_immutable_scratch_len(&self) -> usize {
+            self.inner.get_immutable_scratch_len()
+        }
+    }
+
+    /// The FFT floor makes as many transform calls as a step, with and without velocities
+    /// (whose lone spectrum takes N/4 + 1 calls instead of N/2), on 1 and 2 threads, and
+    /// `transforms()` says so.
+    #[test]
+    fn the_floor_makes_the_calls_of_a_step() {
+        for (n, velocity) in [(16, false), (64, false), (64, true), (128, true)] {
+            for threads in [1, 2] {
+                let mut o = Ocean::new(OceanParams {
+                    size: n,
+                    velocity,
+                    threads,
+                    ..OceanParams::default()
+                })
+                .expect("valid");
+                let step = Arc::new(Counting {
+                    inner: o.fft.clone(),
+                    calls: 0.into(),
+                });
+                o.fft = step.clone();
+                o.step(1.0);
+                let mut floor = crate::FftFloor::new(n, o.packed_spectra(), threads);
+                let fl = Arc::new(Counting {
+                    inner: floor.fft.clone(),
+                    calls: 0.into(),
+                });
+                floor.fft = fl.clone();
+                floor.run();
+                let (a, b) = (
+                    step.calls.load(std::sync::atomic::Ordering::Relaxed),
+                    fl.calls.load(std::sync::atomic::Ordering::Relaxed),
+                );
+                let full = if velocity { 5 } else { 4 } * n / 2;
+                let lone = if velocity { n / 4 + 1 } else { 0 };
+                assert_eq!(a, full + lone, "N={n} velocity={velocity}");
+                assert_eq!(b, a, "N={n} velocity={velocity} threads={threads}");
+                assert_eq!(floor.transforms(), 4 * a);
             }
         }
     }

@@ -24,12 +24,20 @@
 //!   (N/8, 7N/8, 3N/8, 5N/8), which hold the rows without a partner (0 and the Nyquist row
 //!   N/2). The other rows, 1…N/2−1 without the multiples of N/8, form the pairs.
 //!
+//! # The lone spectrum
+//!
+//! With velocities, the sixth packed spectrum holds one real field, ∂Dz/∂t, and would waste
+//! half of its transforms. It uses its own Hermitian symmetry instead ([`write_lone`]): a
+//! pair's mirror group is the conjugate of its first after pass 1, and two output rows z and
+//! z + N/2 share a pass-2 transform as real and imaginary part. It is stored as N/8 blocks.
+//!
 //! # Work units and threads
 //!
 //! Pass 1 has one unit per self-mirrored group and one per pair: it fills and transforms
 //! them, then transposes each transformed group in 4×4 blocks and writes block h (output rows z = 4h..4h+3) to `spec[f][h·N + kx]`, so that pass 2
 //! finds each of its kx sequences contiguous and transforms it from there, with no gather,
-//! like the FFT floor. Pass 2 has one unit per group of four output rows. Threads claim units from an atomic counter, so a thread that the
+//! like the FFT floor. Pass 2 has one unit per two blocks of four output rows, h and
+//! h + N/8 (the two that share the lone spectrum's block h). Threads claim units from an atomic counter, so a thread that the
 //! operating system holds back (a busy machine) does not hold up the others: whoever is
 //! running takes the next unit. Which thread runs a unit never changes its bytes.
 
@@ -156,6 +164,16 @@ pub(crate) fn parallel<U: Send, W: Send>(
 /// The most packed spectra (with velocities).
 const MAX_FIELDS: usize = 6;
 
+/// The lone packed spectrum (∂Dz/∂t, 0) of the velocities: one real field, which a full
+/// complex transform would waste half of. It is stored and transformed at half size
+/// ([`write_lone`], [`pass2`]): N/8 blocks of N values instead of N/4.
+pub(crate) const LONE: usize = 5;
+
+/// Length of packed spectrum `f` of an N×N step.
+pub(crate) fn spectrum_len(n: usize, f: usize) -> usize {
+    if f == LONE { n / 8 * n } else { n / 4 * n }
+}
+
 /// The fill buffers of one pass-1 unit: `len · N` values per packed spectrum.
 type Rows<'a> = [&'a mut [C4]; MAX_FIELDS];
 
@@ -170,8 +188,8 @@ type Rows<'a> = [&'a mut [C4]; MAX_FIELDS];
 /// group, and every group to exactly one unit.
 struct Scatter<'a> {
     ptr: [*mut C4; MAX_FIELDS],
-    /// length of every spectrum
-    len: usize,
+    /// length of each spectrum
+    len: [usize; MAX_FIELDS],
     _spec: core::marker::PhantomData<&'a mut [C4]>,
 }
 
@@ -182,9 +200,9 @@ unsafe impl Sync for Scatter<'_> {}
 impl<'a> Scatter<'a> {
     fn new(spec: &'a mut [Vec<C4>]) -> Self {
         let mut ptr = [core::ptr::null_mut(); MAX_FIELDS];
-        let len = spec.first().map_or(0, |f| f.len());
-        for (p, f) in ptr.iter_mut().zip(spec.iter_mut()) {
-            assert_eq!(f.len(), len);
+        let mut len = [0; MAX_FIELDS];
+        for ((p, l), f) in ptr.iter_mut().zip(len.iter_mut()).zip(spec.iter_mut()) {
+            *l = f.len();
             *p = f.as_mut_ptr();
         }
         Self {
@@ -198,7 +216,7 @@ impl<'a> Scatter<'a> {
     /// per pass (see the type's docs).
     #[inline(always)]
     fn write(&self, f: usize, i: usize, v: C4) {
-        assert!(i < self.len && !self.ptr[f].is_null());
+        assert!(i < self.len[f] && !self.ptr[f].is_null());
         // SAFETY: in bounds (checked above) of a live, exclusively borrowed allocation;
         // no other thread writes or reads element i during the pass.
         unsafe { self.ptr[f].add(i).write(v) }
@@ -231,32 +249,72 @@ pub(crate) fn run(
         }
     }
 
-    // Pass 2: output rows z = 4h..4h+3, from the contiguous blocks h·N..(h+1)·N.
-    let mut fields = spec.iter_mut();
-    let mut blocks: [Option<core::slice::ChunksMut<'_, C4>>; MAX_FIELDS] =
-        core::array::from_fn(|_| fields.next().map(|f| f.chunks_mut(n)));
-    let rows = 4 * n;
-    let disp = frame.displacement_j.chunks_mut(rows);
-    let slopes = frame.slopes.chunks_mut(rows);
-    let mut vel = frame.velocity.as_deref_mut().map(|v| v.chunks_mut(rows));
-    let units = disp.zip(slopes).map(|(d, s)| {
-        let mut inp: Rows<'_> = Default::default();
-        for (i, b) in inp.iter_mut().zip(blocks.iter_mut()) {
-            *i = b.as_mut().and_then(|b| b.next()).unwrap_or_default();
+    // Pass 2: a unit is the output blocks h and h + N/8 (rows z = 4h..4h+3 and N/2 more),
+    // each from the contiguous block of every packed spectrum, and the lone spectrum's block
+    // h, which holds both.
+    let n8 = n / 8;
+    let mut lo: [Option<core::slice::ChunksMut<'_, C4>>; MAX_FIELDS] = Default::default();
+    let mut hi: [Option<core::slice::ChunksMut<'_, C4>>; MAX_FIELDS] = Default::default();
+    for (f, field) in spec.iter_mut().enumerate() {
+        if f == LONE {
+            lo[f] = Some(field.chunks_mut(n));
+        } else {
+            let (a, b) = field.split_at_mut(n8 * n);
+            lo[f] = Some(a.chunks_mut(n));
+            hi[f] = Some(b.chunks_mut(n));
         }
-        (inp, d, s, vel.as_mut().and_then(|v| v.next()))
+    }
+    let rows = 4 * n;
+    let disp = halves(&mut frame.displacement_j, n8 * rows, rows);
+    let slopes = halves(&mut frame.slopes, n8 * rows, rows);
+    let mut vel = frame
+        .velocity
+        .as_deref_mut()
+        .map(|v| halves(v, n8 * rows, rows));
+    let units = disp.zip(slopes).map(|((d0, d1), (s0, s1))| Pass2 {
+        inp: [next(&mut lo), next(&mut hi)],
+        disp: [d0, d1],
+        slopes: [s0, s1],
+        vel: vel.as_mut().and_then(|v| v.next()).map(|(v0, v1)| [v0, v1]),
     });
     if threads == 1 {
         let w = &mut workers[0];
-        for (inp, d, s, v) in units {
-            pass2(sh, inp, d, s, v, w);
+        for u in units {
+            pass2(sh, u, w);
         }
     } else {
         let units: Vec<_> = units.collect();
-        parallel(workers, units, &|(inp, d, s, v), w| {
-            pass2(sh, inp, d, s, v, w)
-        });
+        parallel(workers, units, &|u, w| pass2(sh, u, w));
     }
+}
+
+/// The chunks of `v` before `mid` paired with those after it.
+fn halves(
+    v: &mut [[f32; 4]],
+    mid: usize,
+    chunk: usize,
+) -> impl Iterator<Item = (&mut [[f32; 4]], &mut [[f32; 4]])> {
+    let (a, b) = v.split_at_mut(mid);
+    a.chunks_mut(chunk).zip(b.chunks_mut(chunk))
+}
+
+/// The next block of every packed spectrum (empty where a spectrum has none).
+fn next<'a>(blocks: &mut [Option<core::slice::ChunksMut<'a, C4>>; MAX_FIELDS]) -> Rows<'a> {
+    let mut inp: Rows<'a> = Default::default();
+    for (i, b) in inp.iter_mut().zip(blocks.iter_mut()) {
+        *i = b.as_mut().and_then(|b| b.next()).unwrap_or_default();
+    }
+    inp
+}
+
+/// One pass-2 unit: output blocks h and h + N/8 (see [`run`]).
+struct Pass2<'a> {
+    /// per half: block h (or h + N/8) of every packed spectrum; the lone spectrum's block h
+    /// in the first half only
+    inp: [Rows<'a>; 2],
+    disp: [&'a mut [[f32; 4]]; 2],
+    slopes: [&'a mut [[f32; 4]]; 2],
+    vel: Option<[&'a mut [[f32; 4]]; 2]>,
 }
 
 /// Fills the packed spectra of groups `g..g+len` (a self-mirrored group or a pair),
@@ -287,13 +345,22 @@ fn pass1(sh: &Shared<'_>, g: usize, len: usize, spec: &Scatter<'_>, w: &mut Work
             }
         }
     }
-    // One transform call per group and spectrum, as the FFT floor makes them.
+    // One transform call per group and spectrum, as the FFT floor makes them; the lone
+    // spectrum of a pair only for its first group (the mirror's rows are its conjugates).
     for q in 0..len {
         let rows = sh.rows[g + q];
         for (f, (inp, out)) in w.inp.iter_mut().zip(w.out.iter_mut()).enumerate() {
+            if f == LONE && q == 1 {
+                continue;
+            }
             let (inp, out) = (&mut inp[q * n..(q + 1) * n], &mut out[..n]);
             sh.fft
                 .process_outofplace_with_scratch(inp, out, &mut w.scratch);
+            if f == LONE {
+                let mirror = (len == 2).then(|| sh.rows[g + 1]);
+                write_lone(spec, n, out, rows, mirror);
+                continue;
+            }
             // Block h: lanes over the four rows × z = 4h..4h+3 → lanes over z, at kx = rows[r].
             for (h, src) in out.chunks_exact(4).enumerate() {
                 let re = transpose4([src[0].re, src[1].re, src[2].re, src[3].re]);
@@ -305,6 +372,51 @@ fn pass1(sh: &Shared<'_>, g: usize, len: usize, spec: &Scatter<'_>, w: &mut Work
                     };
                     spec.write(f, h * n + rows[r], v);
                 }
+            }
+        }
+    }
+}
+
+/// The lone spectrum of one row group after its transform along kz (`out`: P(a, z) for the
+/// group's rows a in the lanes, z = 0..N), written in pass-2 order as Q(a, z) = P(a, z) +
+/// i·P(a, z + N/2) for z < N/2 (blocks h < N/8). The field is real, so P is Hermitian in kx
+/// (P(−a, z) = P(a, z)*) and the kx transform of Q is f(x, z) + i·f(x, z + N/2): two output
+/// rows per transform. For a pair (`mirror`: the rows N − a, lane for lane) the mirror's
+/// rows are written from the same P, as Q(−a, z) = P(a, z)* + i·P(a, z + N/2)*, so the
+/// mirror group is not transformed at all.
+fn write_lone(
+    spec: &Scatter<'_>,
+    n: usize,
+    out: &[C4],
+    rows: [usize; 4],
+    mirror: Option<[usize; 4]>,
+) {
+    let (lo, hi) = out[..n].split_at(n / 2);
+    for (h, (p, p2)) in lo.chunks_exact(4).zip(hi.chunks_exact(4)).enumerate() {
+        let re = transpose4(core::array::from_fn(|j| p[j].re - p2[j].im));
+        let im = transpose4(core::array::from_fn(|j| p[j].im + p2[j].re));
+        for r in 0..4 {
+            spec.write(
+                LONE,
+                h * n + rows[r],
+                Complex {
+                    re: re[r],
+                    im: im[r],
+                },
+            );
+        }
+        if let Some(m) = mirror {
+            let re = transpose4(core::array::from_fn(|j| p[j].re + p2[j].im));
+            let im = transpose4(core::array::from_fn(|j| p2[j].re - p[j].im));
+            for r in 0..4 {
+                spec.write(
+                    LONE,
+                    h * n + m[r],
+                    Complex {
+                        re: re[r],
+                        im: im[r],
+                    },
+                );
             }
         }
     }
@@ -500,8 +612,9 @@ fn fill_pair<const F: usize>(sh: &Shared<'_>, g: usize, mut out: [&mut [C4]; F])
             out[f][b] = v[f];
         }
         if b != 0 && b != n / 2 {
+            // (not the lone spectrum: the mirror group's is never transformed, `write_lone`)
             let v = t.mirror::<F>();
-            for f in 0..F {
+            for f in 0..F.min(LONE) {
                 out[f][2 * n - b] = v[f];
             }
         }
@@ -550,33 +663,46 @@ pub(crate) fn transpose4(inp: [L4; 4]) -> [L4; 4] {
     ]
 }
 
-/// Output rows z = 4h..4h+3 (`disp`, `slopes`, `vel`: those rows of the frame) from block
-/// h of every packed spectrum (`inp`, in kx order with lanes over z; used as scratch by the
-/// out-of-place transforms): transforms along kx and unpacks.
-fn pass2(
-    sh: &Shared<'_>,
-    mut inp: Rows<'_>,
-    disp: &mut [[f32; 4]],
-    slopes: &mut [[f32; 4]],
-    vel: Option<&mut [[f32; 4]]>,
-    w: &mut Worker,
-) {
+/// Output blocks h and h + N/8 of the frame from their blocks of every packed spectrum (in kx
+/// order with lanes over z; used as scratch by the out-of-place transforms): transforms
+/// along kx and unpacks. The lone spectrum's block is transformed once for both: its real
+/// part is ∂Dz/∂t of block h, its imaginary part that of block h + N/8 ([`write_lone`]).
+fn pass2(sh: &Shared<'_>, u: Pass2<'_>, w: &mut Worker) {
     let n = sh.n;
-    for (inp, out) in inp.iter_mut().zip(w.out.iter_mut()).take(sh.fields) {
+    let Pass2 {
+        inp: [mut lo, mut hi],
+        disp,
+        slopes,
+        vel,
+    } = u;
+    if sh.fields > LONE {
         sh.fft
-            .process_outofplace_with_scratch(inp, &mut out[..n], &mut w.scratch);
+            .process_outofplace_with_scratch(lo[LONE], &mut w.out[LONE][..n], &mut w.scratch);
     }
-    let c = &w.out;
-    unpack_group(sh.lambda, [&c[0], &c[1], &c[2], &c[3]], n, disp, slopes);
-    if let Some(v) = vel {
-        let lam = l4(sh.lambda);
-        let [v0, v1, v2, v3] = rows4(v, n);
-        for (x, (p5, p6)) in c[4][..n].iter().zip(&c[5][..n]).enumerate() {
-            let t = transpose4([lam * p5.im, p5.re, lam * p6.re, l4(0.0)]);
-            v0[x] = t[0].0;
-            v1[x] = t[1].0;
-            v2[x] = t[2].0;
-            v3[x] = t[3].0;
+    let full = sh.fields.min(LONE);
+    let mut vel = vel.map(|v| v.map(Some));
+    for (half, (inp, (disp, slopes))) in [&mut lo, &mut hi]
+        .into_iter()
+        .zip(disp.into_iter().zip(slopes))
+        .enumerate()
+    {
+        for (inp, out) in inp.iter_mut().zip(w.out.iter_mut()).take(full) {
+            sh.fft
+                .process_outofplace_with_scratch(inp, &mut out[..n], &mut w.scratch);
+        }
+        let c = &w.out;
+        unpack_group(sh.lambda, [&c[0], &c[1], &c[2], &c[3]], n, disp, slopes);
+        if let Some(v) = vel.as_mut().and_then(|v| v[half].take()) {
+            let lam = l4(sh.lambda);
+            let [v0, v1, v2, v3] = rows4(v, n);
+            for (x, (p5, p6)) in c[4][..n].iter().zip(&c[LONE][..n]).enumerate() {
+                let dz = if half == 0 { p6.re } else { p6.im };
+                let t = transpose4([lam * p5.im, p5.re, lam * dz, l4(0.0)]);
+                v0[x] = t[0].0;
+                v1[x] = t[1].0;
+                v2[x] = t[2].0;
+                v3[x] = t[3].0;
+            }
         }
     }
 }

@@ -151,6 +151,8 @@ fn golden_hashes() {
 
 const GOLDEN: [u64; 3] = [
     0xfa5e_2b2f_b554_a6b1,
-    0x161c_7f0f_aaf3_652f,
+    // 2026-12-25: the lone velocity spectrum (∂Dz/∂t) at half size (module `step`): that
+    // component moved by at most 2.4e-7 (of ~1 m/s), every other byte unchanged.
+    0x3bec_aa7a_0f3f_85d3,
     0x7ce1_efdc_5940_d579,
 ];
