@@ -524,7 +524,14 @@ pub fn frame<'a>(
             stats,
         );
         let phase = w.water.shore_phase();
-        w.water.rollers.prepare(gpu, &s.rollers, phase, at);
+        let cull = crate::water::rollers::Cull {
+            frustum: view.frustum,
+            sea_level: scene.sea.level,
+            // the FFT's height and choppy displacement (`max_height` is the sea state's
+            // largest crest), the wave field's rings and wakes, and room to spare
+            water_reach: 3.0 * w.water.max_height() + 5.0,
+        };
+        w.water.rollers.prepare(gpu, &s.rollers, phase, at, &cull);
         let normals = &targets.normal_view;
         w.water
             .prepare_swash(gpu, &s.swash, scene.sea.level, normals);

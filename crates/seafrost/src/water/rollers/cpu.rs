@@ -25,6 +25,8 @@ pub struct Crests {
     cells: Vec<u32>,
     /// Re A, Im A and breaking of every texel.
     texels: Vec<[f32; 3]>,
+    /// The largest |A| at a corner of a breaking cell, m.
+    max_amplitude: f32,
 }
 
 /// Cells whose corners all break less than this are left out.
@@ -57,13 +59,29 @@ impl Crests {
                 }
             }
         }
+        let corners = |&c: &u32| {
+            let k = c as usize;
+            [k, k + 1, k + nx, k + nx + 1]
+        };
+        let max_amplitude = cells
+            .iter()
+            .flat_map(corners)
+            .map(|k| texels[k][0].hypot(texels[k][1]))
+            .fold(0.0f32, f32::max);
         Crests {
             nx,
             origin: waves.origin,
             dx: waves.dx,
             cells,
             texels,
+            max_amplitude,
         }
+    }
+
+    /// The largest local amplitude |A| of the swell where it breaks, m (the bilinear swell
+    /// between texels is no larger).
+    pub fn max_amplitude(&self) -> f32 {
+        self.max_amplitude
     }
 
     /// Cells searched each frame.
@@ -150,6 +168,13 @@ fn mix(a: f32, b: f32, t: f32) -> f32 {
     a * (1.0 - t) + b * t
 }
 
+/// How far any point of a roller's cross-section lies from its crest's surface point, at
+/// most, for an amplitude up to `a` (m): [`section`]'s forward offset is at most lean·r and
+/// its rise between −2r and r, with r ≤ size·a.
+pub fn curl_reach(a: f32, size: f32, lean: f32) -> f32 {
+    size * a.max(0.0) * (lean + 2.0)
+}
+
 /// The roller's cross-section at `s` ∈ [0, 1] (the GPU's `roller_section` in `profile.wgsl`,
 /// where the shape is explained): the offset `[forward, up]` (m) from the crest's surface
 /// point and the section's unit normal `[forward, up]`, for a crest of amplitude `a` (m)
@@ -178,6 +203,33 @@ pub fn section(s: f32, a: f32, b: f32, depth: f32, size: f32, lean: f32) -> [f32
 mod tests {
     use super::*;
     use seafrost_ocean::shore::{Bathymetry, Swell};
+
+    /// [`curl_reach`] bounds every point of [`section`], over the settings' whole ranges.
+    #[test]
+    fn curl_reach_bounds_the_section() {
+        let mut worst = 0.0f32;
+        for size in [0.1, 1.0, 3.0] {
+            for lean in [0.5, 1.6, 4.0] {
+                for a in [0.0, 0.2, 1.0, 5.0] {
+                    for b in [0.0, 0.1, 0.5, 1.0] {
+                        for depth in [0.0, 0.3, 2.0] {
+                            for i in 0..=64 {
+                                let q = section(i as f32 / 64.0, a, b, depth, size, lean);
+                                let d = q[0].hypot(q[1]);
+                                let r = curl_reach(a, size, lean);
+                                assert!(d <= r + 1e-5, "{d} > {r}");
+                                if r > 0.0 {
+                                    worst = worst.max(d / r);
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // not loose either: the plunging lip reaches most of it
+        assert!(worst > 0.7, "{worst}");
+    }
 
     /// A swell from −x onto a 1:25 beach along z (land past x = 100 m).
     fn beach() -> ShoreWaves {

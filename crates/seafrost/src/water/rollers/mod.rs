@@ -65,6 +65,26 @@ crate::settings_struct! {
     }
 }
 
+/// What [`Rollers::prepare`] culls against: the view's frustum, the sea level, and how far the
+/// water's other motion can carry a point of the surface from (x, sea level, z).
+#[derive(Clone, Copy, Debug)]
+pub struct Cull {
+    pub frustum: crate::camera::Frustum,
+    pub sea_level: f32,
+    /// metres: the FFT ocean's displacement and height and the wave field's, with room
+    pub water_reach: f32,
+}
+
+impl Cull {
+    /// Whether segment `[x0, z0, x1, z1]` with everything drawn for it within `margin` m of
+    /// it can be in view: a sphere about its middle, at the sea level, against the frustum.
+    pub fn keeps(&self, g: &[f32; 4], margin: f32) -> bool {
+        let mid = glam::Vec3::new(0.5 * (g[0] + g[2]), self.sea_level, 0.5 * (g[1] + g[3]));
+        let half = 0.5 * (g[2] - g[0]).hypot(g[3] - g[1]);
+        self.frustum.intersects_sphere(mid, half + margin)
+    }
+}
+
 impl crate::schema::Panel for RollerSettings {
     const TITLE: &'static str = "Rolling waves";
     const ROWS: &'static [crate::schema::Row] = &[
@@ -195,13 +215,26 @@ impl Rollers {
 
     /// This frame's segments: the breaking crests at the swell's phase `(cos ωt, sin ωt)`
     /// (`Water::shore[1].xy`, the same f32 values the shader has) within `s.distance` of
-    /// `camera` (x, z); none when switched off or without a shore field.
-    pub fn prepare(&mut self, gpu: &Gpu, s: &RollerSettings, phase: (f32, f32), camera: [f32; 2]) {
+    /// `camera` (x, z), less those whose roller cannot reach into the view (`cull`); none
+    /// when switched off or without a shore field.
+    pub fn prepare(
+        &mut self,
+        gpu: &Gpu,
+        s: &RollerSettings,
+        phase: (f32, f32),
+        camera: [f32; 2],
+        cull: &Cull,
+    ) {
         self.segments.clear();
         let Some(c) = self.crests.as_ref().filter(|_| s.enabled && s.size > 0.0) else {
             return;
         };
         c.segments(phase, camera, s.distance, MAX_SEGMENTS, &mut self.segments);
+        // The vertex shader's `vary` widens the curl by up to 1.25; the swell's own
+        // displacement is at most its amplitude up and (choppiness ≤ 1) along.
+        let a = c.max_amplitude();
+        let margin = cpu::curl_reach(a, 1.25 * s.size, s.lean) + 2.0 * a + cull.water_reach;
+        self.segments.retain(|g| cull.keeps(g, margin));
         if self.segments.is_empty() {
             return;
         }
@@ -252,6 +285,34 @@ impl Rollers {
 
 #[cfg(test)]
 mod tests {
+    /// Segments behind the camera or far to its side go; those in view, or beside its edge
+    /// by less than the margin, stay.
+    #[test]
+    fn cull_keeps_what_can_reach_the_view() {
+        use glam::{Mat4, Vec3};
+        let view = Mat4::look_at_rh(
+            Vec3::new(0.0, 2.0, 0.0),
+            Vec3::new(0.0, 0.0, -20.0),
+            Vec3::Y,
+        );
+        let proj = crate::camera::projection(60.0, 16.0 / 9.0, 0.2);
+        let cull = super::Cull {
+            frustum: crate::camera::Frustum::from_matrix(proj * view),
+            sea_level: 0.0,
+            water_reach: 0.0,
+        };
+        let seg = |x: f32, z: f32| [x - 0.5, z, x + 0.5, z];
+        assert!(cull.keeps(&seg(0.0, -20.0), 0.0), "straight ahead");
+        assert!(!cull.keeps(&seg(0.0, 20.0), 1.0), "behind");
+        assert!(!cull.keeps(&seg(200.0, -20.0), 5.0), "far to the right");
+        // 20 m ahead the view's half width is 20·tan(30°)·16/9 = 20.5 m
+        assert!(!cull.keeps(&seg(24.0, -20.0), 0.5));
+        assert!(
+            cull.keeps(&seg(24.0, -20.0), 4.0),
+            "within the margin of the edge"
+        );
+    }
+
     #[test]
     fn layouts_match_wgsl() {
         use crate::shaders::{check_layout, compose_module, rust_layout};
