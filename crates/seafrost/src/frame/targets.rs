@@ -219,4 +219,14 @@ impl Targets {
     pub fn reset_pairs(&mut self) {
         self.swapped = [false; 3];
     }
+
+    /// Start the display part again ([`crate::render::Renderer::redisplay`]): the LDR and
+    /// output pairs on their first texture, the HDR pair where the last pass left it.
+    pub fn reset_display_pairs(&mut self) {
+        for slot in [Slot::Ldr, Slot::Output] {
+            if let Some(i) = pair_index(slot) {
+                self.swapped[i] = false;
+            }
+        }
+    }
 }

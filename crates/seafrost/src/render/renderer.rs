@@ -51,6 +51,9 @@ pub struct Renderer {
     /// GPU pass times of the most recent frame whose queries have resolved.
     pub gpu_times: Vec<(String, f64)>,
     frames_rendered: u64,
+    /// The input of the last displayed frame, with the frame count it was displayed at, for
+    /// [`Renderer::redisplay`]; `None` before the first frame and after a resize.
+    last_display: Option<(FrameInput, u64)>,
 }
 
 fn max_size(gpu: &Gpu) -> u32 {
@@ -193,6 +196,7 @@ impl Renderer {
             stats: FrameStats::default(),
             gpu_times: Vec::new(),
             frames_rendered: 0,
+            last_display: None,
         })
     }
 
@@ -253,6 +257,7 @@ impl Renderer {
         check_size(gpu, size)?;
         gpu.scoped(|| {
             self.targets = Targets::new(gpu, size);
+            self.last_display = None;
             let e = &mut self.effects;
             e.finish.resize(gpu, size);
             e.motion_blur.resize(gpu, size);
@@ -444,6 +449,7 @@ impl Renderer {
         run(schedule::FRAME, 0, effects, custom, &s, &ctx, &mut rec);
         drop(ctx);
         if !reference_subframe {
+            self.last_display = Some((*input, self.frames_rendered));
             self.frames_rendered += 1;
         }
         self.submit(gpu, encoder, stats, record_start);
@@ -500,6 +506,44 @@ impl Renderer {
         result?;
         // The mean as one frame: resolve the sums into the HDR target, then the display part
         // of the schedule.
+        let at = self.frames_rendered;
+        self.display_part(gpu, scene, last, at, true);
+        self.frames_rendered += 1;
+        Ok(())
+    }
+
+    /// Run the display part of the schedule again (from [`schedule::DISPLAY_FROM`]: bloom,
+    /// exposure, tonemap, grade, FXAA) on the last frame's HDR image, with the current
+    /// [`Renderer::settings`], into [`Renderer::output`]. The scene is not drawn again, so a
+    /// change of the display's settings (exposure, tonemapper, bloom, the look) shows at the
+    /// cost of a few full-screen passes. With a fixed exposure the output is what a frame
+    /// rendered with these settings gives (`tests/render`, `redisplay_*`); with auto
+    /// exposure the adaptation takes one more step, as if the same frame came again. The
+    /// frame's input and number are the last frame's, so film grain and the look of the
+    /// hour stay. Errors before the first frame, after a resize, or on invalid settings.
+    pub fn redisplay(&mut self, gpu: &Gpu, scene: &Scene) -> Result<(), RenderError> {
+        let Some((input, at)) = self.last_display else {
+            return Err(RenderError::Settings(
+                "nothing to display again: no frame rendered at this size yet".into(),
+            ));
+        };
+        self.settings.validate().map_err(RenderError::Settings)?;
+        gpu.scoped(|| self.display_part(gpu, scene, &input, at, false));
+        gpu.check_errors()?;
+        Ok(())
+    }
+
+    /// The display part of the schedule for the frame `input`, numbered `at`: on the
+    /// `--motion-reference` mean (`reference`: the pairs start over and the accumulated sums
+    /// are resolved into the HDR target first) or on the HDR image the last frame left.
+    fn display_part(
+        &mut self,
+        gpu: &Gpu,
+        scene: &Scene,
+        input: &FrameInput,
+        at: u64,
+        reference: bool,
+    ) {
         let record_start = Instant::now();
         let mut stats = std::mem::take(&mut self.stats);
         let s = self.settings.clone();
@@ -507,31 +551,38 @@ impl Renderer {
             targets,
             gpu_scene,
             effects,
-            frost,
             custom,
             profiler,
-            frames_rendered,
             ..
         } = self;
         let frame = prepare::Frame {
             gpu,
             scene,
-            input: last,
+            input,
             settings: &s,
-            frames_rendered: *frames_rendered,
+            frames_rendered: at,
             reference_subframe: false,
         };
-        let _ = frost;
         let ctx = prepare::display(&frame, gpu_scene, effects, targets.size);
         let mut encoder = gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("motion_reference"),
+                label: Some(if reference {
+                    "motion_reference"
+                } else {
+                    "redisplay"
+                }),
             });
-        targets.reset_pairs();
-        if let Some(acc) = &effects.reference {
-            acc.resolve(gpu, &mut encoder, targets.hdr_current());
-            stats.counter("motion_reference.subframes", acc.count() as f64);
+        if reference {
+            targets.reset_pairs();
+            if let Some(acc) = &effects.reference {
+                acc.resolve(gpu, &mut encoder, targets.hdr_current());
+                stats.counter("motion_reference.subframes", acc.count() as f64);
+            }
+        } else {
+            // The HDR image stays where the last frame left it; the display's own targets
+            // start over, as in a frame.
+            targets.reset_display_pairs();
         }
         let (from, _) = schedule::find(schedule::DISPLAY_FROM).expect("the display part");
         let mut rec = Recorder {
@@ -550,9 +601,8 @@ impl Renderer {
             &mut rec,
         );
         drop(ctx);
-        self.frames_rendered += 1;
+        self.last_display = Some((*input, at));
         self.submit(gpu, encoder, stats, record_start);
-        Ok(())
     }
 
     /// Wait for the GPU and collect the timings of every frame still in flight.

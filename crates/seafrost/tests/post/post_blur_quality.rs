@@ -251,52 +251,46 @@ fn blur_never_moves_the_flight_away_from_the_reference() {
             k: 32,
         };
         let out = |r: &Renderer| common::read_output_rgb8(&gpu, r);
-        // FLIP of the blurred and of the sharp frame against the reference, with `base`.
-        let measure = |base: &RenderSettings| {
-            let reference = out(&render_shot(
-                &gpu,
-                &scene,
-                &shot,
-                base.clone(),
-                size,
-                Some(shot.k),
-            ));
-            let r = render_shot(&gpu, &scene, &shot, base.clone(), size, None);
-            let blurred = out(&r);
-            // The EV100 the blurred frame was exposed at (its multiplier 1 / (1.2 · 2^EV),
-            // times 2^compensation).
-            let m = r.current_exposure(&gpu).expect("exposure");
-            let ev = -(1.2 * m / 2f32.powf(base.exposure.compensation)).log2();
-            let sharp = out(&render_shot(
-                &gpu,
-                &scene,
-                &shot,
-                blur_off(base.clone()),
-                size,
-                None,
-            ));
+        // The reference, the blurred and the sharp frame.
+        let mut frames = [
+            render_shot(&gpu, &scene, &shot, base.clone(), size, Some(shot.k)),
+            render_shot(&gpu, &scene, &shot, base.clone(), size, None),
+            render_shot(&gpu, &scene, &shot, blur_off(base.clone()), size, None),
+        ];
+        // FLIP of the blurred and of the sharp frame against the reference, as displayed now.
+        let measure = |frames: &[Renderer; 3]| {
+            let [reference, blurred, sharp] = frames.each_ref().map(out);
             // The blur must do something at these times, or the rule says nothing.
             assert_ne!(blurred, sharp, "at {time} s nothing blurred");
             (
                 flip_mean(size.0, size.1, &reference, &blurred),
                 flip_mean(size.0, size.1, &reference, &sharp),
-                ev,
             )
         };
-        let (mut b, mut s, ev) = measure(&base);
+        let (mut b, mut s) = measure(&frames);
+        // The EV100 the blurred frame was exposed at (its multiplier 1 / (1.2 · 2^EV), times
+        // 2^compensation).
+        let m = frames[1].current_exposure(&gpu).expect("exposure");
+        let ev = -(1.2 * m / 2f32.powf(base.exposure.compensation)).log2();
         eprintln!(
             "{} at {time} s: FLIP blurred {b:.5}, sharp {s:.5}",
             shot.what
         );
         if (b - s).abs() < 0.01 * s {
             // Within the 8-bit rounding's noise: average it out over three fixed exposures
-            // about the one the blurred frame adapted to.
+            // about the one the blurred frame adapted to. Only the display part runs again
+            // (`Renderer::redisplay`); the HDR images do not depend on the exposure, so this
+            // is what three renders at those exposures give, to the byte (tests/render,
+            // `redisplay_*`).
             (b, s) = (0.0, 0.0);
             for d in [-0.02f32, 0.0, 0.02] {
-                let mut e = base.clone();
-                e.exposure.auto = false;
-                e.exposure.fixed_ev = ev + d;
-                let (be, se, _) = measure(&e);
+                for r in &mut frames {
+                    r.settings.exposure.auto = false;
+                    r.settings.exposure.fixed_ev = ev + d;
+                    r.redisplay(&gpu, &scene).expect("redisplay");
+                }
+                common::assert_no_gpu_errors(&gpu);
+                let (be, se) = measure(&frames);
                 eprintln!(
                     "  at a fixed {:.3} EV: FLIP blurred {be:.5}, sharp {se:.5}",
                     ev + d

@@ -9,6 +9,7 @@ mod custom_pass;
 mod floor;
 mod layers;
 mod noise_perlin;
+mod redisplay;
 mod render_errors;
 mod render_images;
 mod render_lighting;
