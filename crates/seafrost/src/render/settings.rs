@@ -133,6 +133,26 @@ impl RenderSettings {
         self.grade.validate()?;
         Ok(())
     }
+
+    /// Whether `self` differs from `before` only in what the display part of the frame
+    /// reads (bloom, exposure, the tonemapper, the grade), so that
+    /// [`crate::render::Renderer::redisplay`] shows it without drawing the scene again.
+    /// TAA resolves with the exposure, so with TAA on either side the exposure is not
+    /// display-only. False when nothing differs.
+    pub fn display_only_change(&self, before: &RenderSettings) -> bool {
+        use crate::post::fxaa::Antialiasing;
+        let taa = [self, before]
+            .iter()
+            .any(|s| s.antialiasing.mode == Antialiasing::Taa);
+        let mut same = before.clone();
+        same.bloom = self.bloom.clone();
+        same.tonemapper = self.tonemapper;
+        same.grade = self.grade.clone();
+        if !taa {
+            same.exposure = self.exposure.clone();
+        }
+        self != before && same == *self
+    }
 }
 
 impl RenderDesc {
@@ -178,6 +198,31 @@ mod tests {
             assert!(f.log.is_none_or(|p| p > 0.0), "{}.{}", S::PATH, f.key);
         }
         check(&S::default()).unwrap_or_else(|e| panic!("default out of range: {e}"));
+    }
+
+    #[test]
+    fn display_only_changes_are_the_display_parts_settings() {
+        use crate::post::fxaa::Antialiasing;
+        let base = RenderSettings::default();
+        assert!(!base.display_only_change(&base), "no change");
+        let mut s = base.clone();
+        s.exposure.fixed_ev += 1.0;
+        s.bloom.intensity *= 2.0;
+        s.tonemapper = crate::post::tonemap::Tonemapper::Reinhard;
+        assert!(s.display_only_change(&base));
+        s.sun_shafts.enabled = !s.sun_shafts.enabled;
+        assert!(
+            !s.display_only_change(&base),
+            "sun shafts are drawn before the display"
+        );
+        let mut t = base.clone();
+        t.antialiasing.mode = Antialiasing::Taa;
+        let mut u = t.clone();
+        u.exposure.fixed_ev += 1.0;
+        assert!(!u.display_only_change(&t), "TAA resolves with the exposure");
+        u.exposure = t.exposure.clone();
+        u.bloom.intensity *= 2.0;
+        assert!(u.display_only_change(&t));
     }
 
     /// Every key a panel section names is a field of its settings, and every field is on the

@@ -74,6 +74,9 @@ impl Viewer {
             self.renderer.settings = self.last_valid.clone();
         }
         let settings_changed = self.renderer.settings != self.last_valid;
+        // Bloom, exposure, tonemapper or look alone: the last frame's HDR image is displayed
+        // again (`Renderer::redisplay`) when nothing else asks for a new frame.
+        let display_only = self.renderer.settings.display_only_change(&self.last_valid);
         let sun_changed = self.scene.sun != self.last_sun;
         self.last_sun = self.scene.sun.clone();
         let split_changed = self.tools.split.compare != self.last_compare;
@@ -99,7 +102,7 @@ impl Viewer {
         let pose = self.pose_now();
         let moving = cut
             || reloaded
-            || settings_changed
+            || (settings_changed && !display_only)
             || sun_changed
             || split_changed
             || scene_dt > 0.0
@@ -170,6 +173,13 @@ impl Viewer {
             self.last_pose = Some(pose);
             self.frame_index += 1;
         }
+        // A held frame whose display settings changed: only the display part runs again.
+        let redisplayed = hold && display_only && !recording;
+        if redisplayed {
+            self.renderer
+                .redisplay(&self.gpu, &self.scene)
+                .map_err(common::render_error)?;
+        }
         self.rendered_last = !hold;
 
         // ---- the split view's sides, the scopes, a capture
@@ -190,7 +200,7 @@ impl Viewer {
             }
             None => self.blit.set_source(&self.gpu, self.renderer.output()),
         }
-        if self.tools.show_scopes && (!hold || self.scopes.needs_counts()) {
+        if self.tools.show_scopes && (!hold || redisplayed || self.scopes.needs_counts()) {
             self.scopes.record(&self.gpu, self.renderer.output());
         }
         self.scopes.poll(&self.gpu);
