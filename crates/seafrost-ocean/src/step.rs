@@ -392,32 +392,25 @@ fn write_lone(
     mirror: Option<[usize; 4]>,
 ) {
     let (lo, hi) = out[..n].split_at(n / 2);
-    for (h, (p, p2)) in lo.chunks_exact(4).zip(hi.chunks_exact(4)).enumerate() {
-        let re = transpose4(core::array::from_fn(|j| p[j].re - p2[j].im));
-        let im = transpose4(core::array::from_fn(|j| p[j].im + p2[j].re));
+    // Row h·n + rows[r] of the lone spectrum: lane j of `re` and `im` is column j of the block.
+    let put = |h: usize, rows: [usize; 4], re: [L4; 4], im: [L4; 4]| {
+        let (re, im) = (transpose4(re), transpose4(im));
         for r in 0..4 {
-            spec.write(
-                LONE,
-                h * n + rows[r],
-                Complex {
-                    re: re[r],
-                    im: im[r],
-                },
-            );
+            let v = Complex {
+                re: re[r],
+                im: im[r],
+            };
+            spec.write(LONE, h * n + rows[r], v);
         }
+    };
+    for (h, (p, p2)) in lo.chunks_exact(4).zip(hi.chunks_exact(4)).enumerate() {
+        let re = core::array::from_fn(|j| p[j].re - p2[j].im);
+        let im = core::array::from_fn(|j| p[j].im + p2[j].re);
+        put(h, rows, re, im);
         if let Some(m) = mirror {
-            let re = transpose4(core::array::from_fn(|j| p[j].re + p2[j].im));
-            let im = transpose4(core::array::from_fn(|j| p2[j].re - p[j].im));
-            for r in 0..4 {
-                spec.write(
-                    LONE,
-                    h * n + m[r],
-                    Complex {
-                        re: re[r],
-                        im: im[r],
-                    },
-                );
-            }
+            let re = core::array::from_fn(|j| p[j].re + p2[j].im);
+            let im = core::array::from_fn(|j| p2[j].re - p[j].im);
+            put(h, m, re, im);
         }
     }
 }
