@@ -40,6 +40,8 @@ impl Viewer {
             self.configure();
         }
         let reloaded = self.poll_reload()?;
+        let looks_reloaded = reloaded == Reload::Looks;
+        let reloaded = reloaded == Reload::Scene;
 
         // ---- clock and camera
         let scene_dt = self.clock.advance(wall_dt);
@@ -76,7 +78,9 @@ impl Viewer {
         let settings_changed = self.renderer.settings != self.last_valid;
         // Bloom, exposure, tonemapper or look alone: the last frame's HDR image is displayed
         // again (`Renderer::redisplay`) when nothing else asks for a new frame.
-        let display_only = self.renderer.settings.display_only_change(&self.last_valid);
+        // A reloaded look counts as one of them.
+        let display_only =
+            looks_reloaded || self.renderer.settings.display_only_change(&self.last_valid);
         let sun_changed = self.scene.sun != self.last_sun;
         self.last_sun = self.scene.sun.clone();
         let split_changed = self.tools.split.compare != self.last_compare;
@@ -468,39 +472,42 @@ impl Viewer {
         }
     }
 
-    /// Apply a change the file watcher saw. Returns whether anything was reloaded (or tried).
-    fn poll_reload(&mut self) -> CliResult<bool> {
+    /// Apply a change the file watcher saw, and say what it changed.
+    fn poll_reload(&mut self) -> CliResult<Reload> {
         let (Some(r), Some(path)) = (self.reloader.as_mut(), self.scene_path.clone()) else {
-            return Ok(false);
+            return Ok(Reload::Nothing);
         };
         let Some(change) = r.poll() else {
-            return Ok(false);
+            return Ok(Reload::Nothing);
         };
         self.reloads += 1;
-        let result = match &change {
+        let (result, kind) = match &change {
             super::reload::Change::Dependencies(files)
                 if files
                     .iter()
                     .all(|f| f.extension().is_some_and(|e| e == "toml" || e == "cube")) =>
             {
-                self.reload_looks(&path)
+                (self.reload_looks(&path), Reload::Looks)
             }
-            _ => self.reload_scene(&path),
+            _ => (self.reload_scene(&path), Reload::Scene),
         };
-        match result {
+        let kind = match result {
             Ok(what) => {
                 eprintln!("seafrost: reloaded {what}");
                 self.message = Some(format!("reloaded {what}"));
+                kind
             }
             Err(e) => {
                 eprintln!("seafrost: reload failed, kept the last good state: {e}");
                 self.message = Some(format!("{e}\n(kept the last good state)"));
+                // The last good state is still what is drawn; only the panel's message is new.
+                Reload::Nothing
             }
-        }
+        };
         if let Some(r) = self.reloader.as_mut() {
             r.refresh();
         }
-        Ok(true)
+        Ok(kind)
     }
 
     /// Only the looks changed: replace the grade's schedule, keep everything else.
@@ -559,4 +566,15 @@ impl Viewer {
             w as f32 / self.config.width.max(1) as f32,
         ))
     }
+}
+
+/// What a file watcher's change reloaded.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Reload {
+    /// Nothing, or a reload that failed and kept the last good state.
+    Nothing,
+    /// The looks alone: the held frame is displayed again with them.
+    Looks,
+    /// The scene file: a new renderer, a new frame.
+    Scene,
 }
