@@ -51,6 +51,14 @@ impl FrameStats {
             None => self.counters.push((name.to_string(), v)),
         }
     }
+    /// Drop what the nodes `nodes` recorded and the CPU times `cpu`, before those nodes run
+    /// again on the same frame (`Renderer::redisplay`): a pass that does not run this time
+    /// is then not reported as run.
+    pub fn forget(&mut self, nodes: &[&str], cpu: &[&str]) {
+        self.passes.retain(|p| !nodes.contains(&p.name.as_str()));
+        self.skipped.retain(|n| !nodes.contains(&n.as_str()));
+        self.cpu_ms.retain(|(n, _)| !cpu.contains(&n.as_str()));
+    }
     pub fn cpu(&mut self, name: &str, ms: f64) {
         self.cpu_ms.push((name.to_string(), ms));
     }

@@ -545,7 +545,13 @@ impl Renderer {
         reference: bool,
     ) {
         let record_start = Instant::now();
+        let (from, _) = schedule::find(schedule::DISPLAY_FROM).expect("the display part");
         let mut stats = std::mem::take(&mut self.stats);
+        if !reference {
+            // The last frame's statistics, less what the display part is about to record.
+            let display: Vec<&str> = schedule::FRAME[from..].iter().map(|n| n.name).collect();
+            stats.forget(&display, &[names::CPU_RECORD, names::CPU_SUBMIT]);
+        }
         let s = self.settings.clone();
         let Renderer {
             targets,
@@ -584,7 +590,6 @@ impl Renderer {
             // start over, as in a frame.
             targets.reset_display_pairs();
         }
-        let (from, _) = schedule::find(schedule::DISPLAY_FROM).expect("the display part");
         let mut rec = Recorder {
             encoder: &mut encoder,
             profiler,

@@ -13,12 +13,12 @@ use seafrost::scene::Scene;
 const SIZE: (u32, u32) = (160, 90);
 const TIME: f32 = 4.0;
 
-/// The display's settings changed: a fixed exposure, another tonemapper, more bloom.
+/// The display's settings changed: a fixed exposure, another tonemapper, no bloom.
 fn displayed_otherwise(mut s: RenderSettings) -> RenderSettings {
     s.exposure.auto = false;
     s.exposure.fixed_ev = 13.5;
     s.tonemapper = Tonemapper::Hable;
-    s.bloom.intensity *= 2.0;
+    s.bloom.enabled = false;
     s
 }
 
@@ -70,6 +70,28 @@ fn redisplay_with_new_display_settings_is_a_frame_rendered_with_them() {
             "a frame in motion"
         };
         assert_ne!(first, again, "{what}: the new settings changed nothing");
+        // The statistics say which passes ran as a frame with those settings does.
+        let ran = |r: &Renderer| {
+            let mut v: Vec<(String, bool)> = r
+                .stats
+                .passes
+                .iter()
+                .map(|p| (p.name.clone(), p.ran))
+                .collect();
+            v.sort();
+            v
+        };
+        let skipped = |r: &Renderer| {
+            let mut v = r.stats.skipped.clone();
+            v.sort();
+            v
+        };
+        // (After the motion reference a fresh renderer's list also has the display nodes
+        // its sub-frames skipped, so only plain frames compare.)
+        if reference_k.is_none() {
+            assert_eq!(ran(&r), ran(&fresh), "{what}: passes run");
+            assert_eq!(skipped(&r), skipped(&fresh), "{what}: passes skipped");
+        }
         let differing = again.iter().zip(&direct).filter(|(a, b)| a != b).count();
         assert_eq!(
             differing, 0,
