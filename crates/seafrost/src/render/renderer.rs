@@ -508,6 +508,7 @@ impl Renderer {
         // of the schedule.
         let at = self.frames_rendered;
         self.display_part(gpu, scene, last, at, true);
+        self.last_display = Some((*last, at));
         self.frames_rendered += 1;
         Ok(())
     }
@@ -606,7 +607,6 @@ impl Renderer {
             &mut rec,
         );
         drop(ctx);
-        self.last_display = Some((*input, at));
         self.submit(gpu, encoder, stats, record_start);
     }
 

@@ -76,11 +76,14 @@ impl Viewer {
             self.renderer.settings = self.last_valid.clone();
         }
         let settings_changed = self.renderer.settings != self.last_valid;
-        // Bloom, exposure, tonemapper or look alone: the last frame's HDR image is displayed
-        // again (`Renderer::redisplay`) when nothing else asks for a new frame.
-        // A reloaded look counts as one of them.
-        let display_only =
-            looks_reloaded || self.renderer.settings.display_only_change(&self.last_valid);
+        // Bloom, exposure, tonemapper or look alone (a reloaded look file among them): the
+        // last frame's HDR image is displayed again (`Renderer::redisplay`) when nothing else
+        // asks for a new frame. A panel change of anything else in the same frame draws it.
+        let display_only = if settings_changed {
+            self.renderer.settings.display_only_change(&self.last_valid)
+        } else {
+            looks_reloaded
+        };
         let sun_changed = self.scene.sun != self.last_sun;
         self.last_sun = self.scene.sun.clone();
         let split_changed = self.tools.split.compare != self.last_compare;
